@@ -1,0 +1,11 @@
+fsvf_add_library(fsvf_common
+  SOURCES
+    math/rotation.cpp
+    config/config_node.cpp
+  DEPS Eigen3::Eigen yaml-cpp::yaml-cpp)
+
+fsvf_add_test(common_test
+  SOURCES
+    math/rotation_test.cpp
+    config/config_node_test.cpp
+  DEPS fsvf_common)

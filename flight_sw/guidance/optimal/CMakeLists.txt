@@ -1,0 +1,1 @@
+# optimal guidance (Ipopt)

@@ -1,0 +1,1 @@
+# link: see docs/architecture.md

@@ -1,0 +1,1 @@
+# Cross-module tests (closed-loop missions, check cases, equivalence, soak, fuzz).
