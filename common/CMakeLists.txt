@@ -9,3 +9,6 @@ fsvf_add_test(common_test
     math/rotation_test.cpp
     config/config_node_test.cpp
   DEPS fsvf_common)
+
+# Vehicle and mission parameter structs and their YAML loaders.
+add_subdirectory(params)

@@ -79,6 +79,10 @@ class ConfigNode {
   /// Sequence of mappings (empty if absent and not required).
   [[nodiscard]] std::vector<ConfigNode> List(const std::string& key, bool required = false);
 
+  /// Marks a key as read by another parser (e.g. vehicle_sim skips the flight_sw section, which the
+  /// flight software validates). Nothing is recorded in the resolved tree.
+  void Ignore(const std::string& key) { MarkUsed(key); }
+
   /// Rejects every key of this mapping that was never read.
   void Finish() const;
   /// Throws ConfigError located at `key` of this mapping (or at the mapping itself if absent).

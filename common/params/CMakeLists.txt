@@ -1,0 +1,1 @@
+# Parameter loaders (vehicle, mission): see docs/vehicle_sim.md

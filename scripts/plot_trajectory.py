@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""Figure-9-style plot of a run folder: flown path solid, every computed trajectory dotted in its own
+colour, takeoff/landing/abort pads as dots, glide-slope cones. Reads log.csv and plans.json.
+
+usage: /usr/bin/python3 scripts/plot_trajectory.py RUN_DIR [--out FILE.png]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_log(path):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        names = [h.split(" {")[0].strip() for h in header]
+        rows = [[float(x) for x in row] for row in reader if row]
+    data = np.array(rows) if rows else np.zeros((0, len(names)))
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def cone(ax, apex, slope_deg, height, color):
+    # r_up - apex_up >= tan(gs) * |r_h - apex_h|: radius grows as height / tan(gs).
+    t = math.tan(math.radians(slope_deg))
+    if t <= 0:
+        return
+    theta = np.linspace(0, 2 * math.pi, 40)
+    for h in np.linspace(height / 4, height, 4):
+        rad = h / t
+        ax.plot(apex[1] + rad * np.cos(theta), apex[2] + rad * np.sin(theta), apex[0] + h,
+                color=color, lw=0.4, alpha=0.5)
+    for a in np.linspace(0, 2 * math.pi, 9)[:-1]:
+        rad = height / t
+        ax.plot([apex[1], apex[1] + rad * math.cos(a)], [apex[2], apex[2] + rad * math.sin(a)],
+                [apex[0], apex[0] + height], color=color, lw=0.4, alpha=0.5)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("run_dir")
+    p.add_argument("--out", default=None)
+    args = p.parse_args()
+    log = read_log(os.path.join(args.run_dir, "log.csv"))
+    with open(os.path.join(args.run_dir, "plans.json")) as f:
+        plans = json.load(f)
+
+    fig = plt.figure(figsize=(9, 7))
+    ax = fig.add_subplot(111, projection="3d")
+    ax.plot(log["r_east"], log["r_north"], log["r_up"], "k-", lw=1.8, label="flown")
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, plan in enumerate(plans.get("plans", [])):
+        r = np.array(plan["r_I_m"])
+        if r.size == 0:
+            continue
+        c = colors[i % len(colors)]
+        ax.plot(r[:, 1], r[:, 2], r[:, 0], ":", color=c, lw=1.5,
+                label=f"plan {plan['id']} t={plan['t_apply_s']:.1f} s ({plan['reason']}, {plan['status']})")
+    top = max(float(np.max(log["r_up"])) if log["r_up"].size else 10.0, 10.0)
+    for pad in plans.get("pads", []):
+        r = pad["r_I_m"]
+        kind = pad["name"]
+        style = {"takeoff": ("o", "tab:green"), "landing": ("o", "tab:red")}.get(kind, ("o", "tab:orange"))
+        ax.scatter([r[1]], [r[2]], [r[0]], marker=style[0], color=style[1], s=40, label=f"pad {kind}")
+        if pad.get("cone", False):
+            cone(ax, r, plans.get("glide_slope_deg", 0.0), 0.35 * top, style[1])
+    ax.set_xlabel("East [m]")
+    ax.set_ylabel("North [m]")
+    ax.set_zlabel("Up [m]")
+    ax.set_title(plans.get("title", os.path.basename(os.path.normpath(args.run_dir))))
+    ax.legend(fontsize=7, loc="upper left")
+    out = args.out or os.path.join(args.run_dir, "trajectory.png")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
