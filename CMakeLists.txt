@@ -16,4 +16,5 @@ add_subdirectory(common)
 add_subdirectory(link)
 add_subdirectory(vehicle_sim)
 add_subdirectory(flight_sw)
+add_subdirectory(vehicle_sim/fes)   # composes vehicle_sim and flight_sw
 add_subdirectory(tests/integration)

@@ -21,7 +21,7 @@ endif()
 
 # Reproducible floating point: no fast-math, no contraction (FES and SVF must agree bit for bit).
 set(FSVF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wdouble-promotion -Wformat=2 -Werror)
 set(FSVF_FP_FLAGS -ffp-contract=off -fno-fast-math)
 

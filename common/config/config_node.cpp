@@ -59,6 +59,19 @@ ConfigNode::ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node
       path_(std::move(path)),
       used_(std::make_shared<std::vector<std::string>>()) {}
 
+ConfigNode::ConfigNode()
+    : ConfigNode(std::make_shared<State>(), YAML::Node(), YAML::Node(), "") {}
+
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  if (this == &other) return *this;
+  state_ = other.state_;
+  node_.reset(other.node_);
+  resolved_.reset(other.resolved_);
+  path_ = other.path_;
+  used_ = other.used_;
+  return *this;
+}
+
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
@@ -244,6 +257,29 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, Range each) {
   return out;
 }
 
+std::vector<std::string> ConfigNode::Strings(const std::string& key,
+                                             const std::vector<std::string>& choices) {
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of strings");
+  std::vector<std::string> out;
+  YAML::Node res(YAML::NodeType::Sequence);
+  res.SetStyle(YAML::EmitterStyle::Flow);
+  for (const auto& item : n) {
+    if (!item.IsScalar()) throw ConfigError(Located(item) + ": " + KeyPath(key) + ": expected a string");
+    const std::string& s = item.Scalar();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+      throw ConfigError(Located(item) + ": " + KeyPath(key) + ": '" + s + "' is not one of: " + list);
+    }
+    out.push_back(s);
+    res.push_back(s);
+  }
+  MarkUsed(key);
+  resolved_[key] = res;
+  return out;
+}
+
 Vec3 ConfigNode::Vector3(const std::string& key, Range each) {
   const std::vector<double> v = Numbers(key, each);
   if (v.size() != 3) Fail(key, "expected 3 numbers [Up, East, North] or [x, y, z], got " +
@@ -291,6 +327,9 @@ std::vector<ConfigNode> ConfigNode::List(const std::string& key, bool required) 
   if (!n.IsSequence()) Fail(key, "expected a list");
   MarkUsed(key);
   YAML::Node res(YAML::NodeType::Sequence);
+  // Attach `res` to the resolved tree before adding items: yaml-cpp merges node memory on
+  // assignment, and items created after a late attach lived in memory freed with the ConfigNodes.
+  resolved_[key] = res;
   std::size_t i = 0;
   for (const auto& item : n) {
     const std::string item_path = KeyPath(key) + "[" + std::to_string(i++) + "]";
@@ -299,7 +338,6 @@ std::vector<ConfigNode> ConfigNode::List(const std::string& key, bool required) 
     res.push_back(item_res);
     out.push_back(ConfigNode(state_, item, item_res, item_path));
   }
-  resolved_[key] = res;
   return out;
 }
 

@@ -45,6 +45,15 @@ struct Range {
 
 class ConfigNode {
  public:
+  /// An empty mapping with no file (placeholder before a load).
+  ConfigNode();
+  // yaml-cpp's Node::operator= writes through to the node it refers to; a ConfigNode assignment must
+  // rebind instead (Node::reset), or assigning one loaded file over another corrupts both trees.
+  ConfigNode(const ConfigNode&) = default;
+  ConfigNode(ConfigNode&&) noexcept = default;
+  ConfigNode& operator=(const ConfigNode& other);
+  ConfigNode& operator=(ConfigNode&& other) noexcept { return *this = static_cast<const ConfigNode&>(other); }
+  ~ConfigNode() = default;
   /// Parses a file; throws ConfigError on a missing file, YAML syntax error or duplicate key.
   static ConfigNode LoadFile(const std::string& path);
   /// Parses text (tests); `name` stands in for the file name in messages.
@@ -68,6 +77,9 @@ class ConfigNode {
   [[nodiscard]] bool Bool(const std::string& key, bool dflt);
   [[nodiscard]] std::string String(const std::string& key, const std::string& dflt);
   [[nodiscard]] Vec3 Vector3(const std::string& key, const Vec3& dflt, Range each = Range::Any());
+  /// List of strings, each one of `choices` (empty `choices`: any string).
+  [[nodiscard]] std::vector<std::string> Strings(const std::string& key,
+                                                 const std::vector<std::string>& choices = {});
   /// One of `choices`; error lists them.
   [[nodiscard]] std::string Choice(const std::string& key, const std::vector<std::string>& choices);
   [[nodiscard]] std::string Choice(const std::string& key, const std::vector<std::string>& choices,

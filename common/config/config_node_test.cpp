@@ -47,3 +47,16 @@ TEST_CASE("Config errors name file, line, column, key and reason", "[common][con
         "f.yaml:1:4: k: 'maybe' is not one of: yes, no");
   CHECK(ErrorOf("n: 1.5\n", [](ConfigNode& n) { (void)n.Integer("n"); }) == "f.yaml:1:4: n: expected an integer");
 }
+
+TEST_CASE("Assigning a ConfigNode rebinds it and leaves the source tree intact", "[common][config]") {
+  ConfigNode a = ConfigNode::LoadString("x_m: 1\n", "a.yaml");
+  ConfigNode b = ConfigNode::LoadString("y_m: 2\n", "b.yaml");
+  ConfigNode held;
+  held = a;
+  CHECK(held.Has("x_m"));
+  held = b;  // must not overwrite a's tree with b's
+  CHECK(a.Has("x_m"));
+  CHECK_FALSE(a.Has("y_m"));
+  CHECK(held.Number("y_m") == 2.0);
+  CHECK(held.File() == "b.yaml");
+}

@@ -1,0 +1,167 @@
+#pragma once
+// The vehicle simulator's part of a mission file (config/missions/*.yaml). Keys owned by other
+// parsers (flight_sw, pass_criteria) are skipped here and validated by their owners.
+// SI units in code; the file uses units in key names (deg converted to rad at load).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config/config_node.hpp"
+#include "common/math/types.hpp"
+#include "common/params/vehicle_params.hpp"
+
+namespace fsvf {
+
+struct PadParams {
+  std::string name;            ///< e.g. takeoff, landing, abort_1
+  Vec3 r_I_m = Vec3::Zero();   ///< pad position in I (Up component 0 for flat ground)
+};
+
+struct IntegratorParams {
+  std::string method = "adams";  ///< adams (fixed-point iteration) or bdf (Newton, dense)
+  double rel_tol = 1e-6;
+  double abs_tol = 1e-6;
+  double max_step_s = 0.0;       ///< 0: no limit beyond the G&C step
+  int max_order = 0;             ///< 0: CVODE default (12 Adams, 5 BDF)
+  int max_num_steps = 5000;      ///< per Advance segment
+  int max_nonlin_iters = 3;      ///< CVODE corrector iterations per step (CVodeSetMaxNonlinIters)
+  double nonlin_conv_coef = 0.1; ///< CVodeSetNonlinConvCoef
+  bool init_step_from_last = true;  ///< after a reinit, start from the last step size
+  bool reinit_on_input_change = true;  ///< false: integrate through command/wind changes
+};
+
+/// Optional override of the initial state (default: resting on the takeoff pad, upright, engine off).
+struct InitialStateParams {
+  Vec3 r_I_m = Vec3::Zero();     ///< default: takeoff pad
+  bool r_given = false;
+  Vec3 v_I_mps = Vec3::Zero();
+  Quat q_BI = Quat(1, 0, 0, 0);
+  Vec3 w_B_radps = Vec3::Zero();
+  double mass_kg = 0.0;          ///< 0: wet mass
+  bool engine_running = false;   ///< start with the engine running (skips the start sequence)
+  double thrust_N = 0.0;         ///< initial gross thrust when running
+};
+
+struct AtmosphereParams {
+  double pad_altitude_m = 0.0;        ///< geopotential altitude of the ground above mean sea level
+  double temperature_offset_K = 0.0;  ///< ISA + dT day
+};
+
+enum class GustShape { kStep, kOneMinusCos };
+
+struct GustParams {
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  double speed_mps = 0.0;
+  Vec3 towards_I = Vec3::Zero();  ///< unit vector the air moves towards (UEN), e.g. West = [0,-1,0]
+  GustShape shape = GustShape::kStep;
+  double ramp_s = 0.0;            ///< 1-cos ramp-up and ramp-down duration
+};
+
+struct TurbulenceParams {
+  bool enabled = false;
+  double wind_speed_20ft_mps = 0.0;  ///< W20 of MIL-F-8785C low-altitude model (sigma_w = 0.1 W20)
+  double airspeed_min_mps = 5.0;     ///< floor on V in L/V (hover: the model needs a convection speed)
+  double scale = 1.0;                ///< intensity multiplier (dispersion)
+};
+
+struct WindParams {
+  Vec3 steady_I_mps = Vec3::Zero();
+  std::vector<GustParams> gusts;
+  TurbulenceParams turbulence;
+};
+
+struct EnvironmentParams {
+  double gravity_mps2 = 9.80665;
+  AtmosphereParams atmosphere;
+  WindParams wind;
+};
+
+/// White noise (1-sigma, per axis) and constant bias of each navigation output.
+struct SensorParams {
+  double position_noise_m = 0.0;
+  Vec3 position_bias_m = Vec3::Zero();
+  double velocity_noise_mps = 0.0;
+  Vec3 velocity_bias_mps = Vec3::Zero();
+  double attitude_noise_rad = 0.0;     ///< small-angle rotation noise per body axis
+  Vec3 attitude_bias_rad = Vec3::Zero();
+  double rate_noise_radps = 0.0;
+  Vec3 rate_bias_radps = Vec3::Zero();
+  double mass_noise_kg = 0.0;
+  double mass_bias_kg = 0.0;
+  double thrust_noise_N = 0.0;
+  double thrust_bias_N = 0.0;
+};
+
+enum class FaultType { kThrustRange, kVaneRange, kThrustEfficiency };
+
+struct FaultParams {
+  FaultType type = FaultType::kThrustRange;
+  double t_s = 0.0;
+  double thrust_min_N = 0.0;   ///< kThrustRange: new available range (total, sea level)
+  double thrust_max_N = 0.0;
+  double vane_max_rad = 0.0;   ///< kVaneRange: new symmetric vane limit
+  double efficiency = 1.0;     ///< kThrustEfficiency: thrust produced per gross thrust (0, 1]
+};
+
+/// Parameters a campaign perturbs (1 / 0 = nominal).
+struct DispersionParams {
+  double drag_scale = 1.0;          ///< multiplies both CdA values
+  double cop_offset_m = 0.0;        ///< added to l_P
+  double engine_tau_scale = 1.0;    ///< multiplies the engine time constant
+  double sensor_noise_scale = 1.0;  ///< multiplies every noise sigma (not the biases)
+};
+
+struct OpenLoopPoint {
+  double t_s = 0.0;
+  double thrust_N = 0.0;
+  double vane_pitch_rad = 0.0;
+  double vane_yaw_rad = 0.0;
+  double vane_roll_rad = 0.0;
+};
+
+/// Command profile for the open-loop vehicle_sim run (linear interpolation, held after the last point).
+struct OpenLoopParams {
+  bool present = false;
+  double engine_start_s = 0.0;
+  double shutdown_s = -1.0;  ///< < 0: never
+  std::vector<OpenLoopPoint> profile;
+};
+
+struct SimMissionParams {
+  std::string name = "unnamed";
+  std::string description;
+  std::string expected_outcome;
+  std::string vehicle_path;         ///< resolved (relative to the mission file's directory)
+  double duration_s = 10.0;
+  std::uint64_t seed = 1;
+  double gnc_rate_hz = 100.0;
+  IntegratorParams integrator;
+  std::vector<PadParams> pads;      ///< pads[0] is the takeoff pad (default one at the origin)
+  std::string touchdown_pad;        ///< pad the touchdown error refers to ("" = landing, else takeoff)
+  InitialStateParams initial;
+  EnvironmentParams environment;
+  SensorParams sensors;
+  std::vector<FaultParams> faults;  ///< sorted by time
+  DispersionParams dispersions;
+  OpenLoopParams open_loop;
+
+  [[nodiscard]] const PadParams* FindPad(const std::string& pad_name) const;
+};
+
+/// Reads the simulator's keys of a mission file, ignores flight_sw and pass_criteria, rejects the rest.
+[[nodiscard]] SimMissionParams ParseSimMission(ConfigNode& root, const std::string& mission_path);
+
+struct LoadedMission {
+  VehicleParams vehicle;
+  SimMissionParams mission;
+  ConfigNode vehicle_root;   ///< for config.resolved.yaml
+  ConfigNode mission_root;
+};
+
+/// Loads a mission file and its vehicle file (or `vehicle_override` when not empty).
+[[nodiscard]] LoadedMission LoadSimMission(const std::string& mission_path,
+                                           const std::string& vehicle_override = "");
+
+}  // namespace fsvf

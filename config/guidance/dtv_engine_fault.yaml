@@ -1,0 +1,37 @@
+# DTV single-engine: DESCENT after an engine fault: the vehicle spec changes to a thrust range of
+# [300, 700] N and a tilt limit of 10 deg (the target manager replans with the new spec).
+name: dtv_engine_fault
+gravity_I_mps2: [-9.80665, 0.0, 0.0]
+vehicle:
+  mass_kg: 59.0
+  mass_dry_kg: 52.0
+  alpha_s_per_m: 4.0e-5
+  thrust_min_N: 300.0
+  thrust_max_N: 700.0
+  thrust_rate_max_Nps: 600.0
+  tilt_max_deg: 10.0
+  beta_per_m: 1.0e-4
+  nu_D: 0.05
+initial:
+  r_I_m: [100.0, -50.0, 25.0]
+  v_I_mps: [0.0, 0.0, 0.0]
+  thrust_I_N: [578.59, 0.0, 0.0]   # hover: m0 |g|
+target:
+  r_I_m: [4.0, -100.0, 50.0]
+  v_I_mps: [-0.5, 0.0, 0.0]
+  r_tol_m: 0.1
+  v_tol_mps: 0.05
+constraints:
+  glide_apex_I_m: [0.0, -100.0, 50.0]   # landing pad
+  glide_slope_deg: 30.0
+  v_max_mps: 15.0
+cost:
+  lambda1: 1.0e-3
+  lambda2: 10.0
+  kind: min_fuel
+time:
+  tf_min_s: 5.0
+  tf_max_s: 120.0
+solver:
+  nodes: 30
+  deadline_s: 0.5

@@ -1,0 +1,44 @@
+# Figure 9a of the reference: 3D nominal mission of the single-engine DTV.
+# Climb to 100 m over the takeoff pad, then fly to and land on the pad at [Up, East, North] = [0, -100, 50].
+name: fig9a_nominal_3d
+description: Vertical takeoff, optimal ascent to 100 m, optimal descent to the landing pad 112 m away, vertical landing
+expected_outcome: lands on the landing pad within 1 m at 0.5 +/- 0.1 m/s, upright, with two optimal plans (ascent, descent)
+vehicle: ../vehicles/dtv_single.yaml
+duration_s: 120.0
+seed: 1
+gnc_rate_hz: 100
+integrator: {method: adams, rel_tol: 1.0e-6, abs_tol: 1.0e-6}
+pads:
+  - {name: takeoff, r_I_m: [0.0, 0.0, 0.0]}
+  - {name: landing, r_I_m: [0.0, -100.0, 50.0]}
+environment:
+  gravity_mps2: 9.80665
+  wind: {steady_I_mps: [0.0, 0.0, 0.0]}
+sensors:
+  position_noise_m: 0.02
+  velocity_noise_mps: 0.01
+  attitude_noise_deg: 0.05
+  rate_noise_degps: 0.05
+  mass_noise_kg: 0.02
+  thrust_noise_N: 1.0
+flight_sw:
+  engine_start_time_s: 1.0
+  startup_timeout_s: 10.0
+  idle_time_s: 3.0
+  targets:
+    takeoff_pad: takeoff
+    ascent: {r_I_m: [100.0, 0.0, 0.0], v_I_mps: [0.0, 0.0, 0.0]}
+    landing_pad: landing
+    abort_pads: [{pad: takeoff}]
+  guidance:
+    deadline_s: 30.0   # FES/lockstep: far above any solve time, so the wall clock never changes the flight
+pass_criteria:
+  expect: landing
+  landing_pad: landing
+  landing_error_max_m: 1.0
+  touchdown_vz_mps: 0.5
+  touchdown_vz_tol_mps: 0.1
+  tilt_max_deg: 5.0
+  rate_norm_max_dps: 10.0
+  min_plans_applied: 2
+  required_plan_reasons: [first_plan, phase_change]

@@ -1,0 +1,117 @@
+#pragma once
+// Flight-software parameters: the `flight_sw:` section of a mission file (plus the top-level
+// `gnc_rate_hz` and `pads:` it refers to). Strict: unknown keys rejected, errors "file:line:col: key:
+// reason" (fsvf::ConfigError). The `control:` sub-section is parsed by control::ParseControlParams.
+// Example and key reference: docs/flight_sw.md.
+#include <string>
+#include <vector>
+
+#include "common/config/config_node.hpp"
+#include "common/math/types.hpp"
+#include "common/time/time.hpp"
+#include "flight_sw/control/control_params.hpp"
+#include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+
+namespace fsvf::fsw {
+
+/// A named pad from the mission's top-level `pads:` list (inertial UEN, origin at the takeoff pad).
+struct Pad {
+  std::string name;
+  Vec3 r_I_m = Vec3::Zero();
+};
+
+/// "Fly to `pad_index` from mission time t_ns on."
+struct RetargetCommand {
+  TimeNs t_ns = 0;
+  int pad_index = 0;
+};
+
+struct TargetParams {
+  std::vector<Pad> pads;
+  int takeoff_pad = 0;          ///< index into pads
+  bool has_ascent = false;      ///< false: the first plan goes straight to the landing pad
+  Vec3 ascent_r_I_m = Vec3::Zero();
+  Vec3 ascent_v_I_mps = Vec3::Zero();
+  int landing_pad = 0;
+  std::vector<int> abort_pads;  ///< candidates for an emergency landing (closest one is chosen)
+  std::vector<RetargetCommand> retargets;  ///< increasing t_ns
+};
+
+struct ReplanParams {
+  double planning_lead_s = 0.5;         ///< t_apply = now + lead (solver time budget)
+  double tracking_error_r_m = 3.0;      ///< replan (same target) when |r - r_ref| exceeds this
+  double tracking_error_v_mps = 2.0;    ///< ... or |v - v_ref|
+  double min_interval_s = 2.0;          ///< no tracking-error replan within this of the last plan
+  double min_remaining_s = 3.0;         ///< no tracking/fault replan when the plan ends sooner
+  double thrust_change_fraction = 0.02; ///< propulsion fault: relative change of an engine limit
+  double late_plan_max_s = 1.0;         ///< a plan arriving later than t_apply + this is discarded
+  int first_plan_retries = 3;           ///< failed first plans re-requested during warm-up
+};
+
+struct GuidanceParams {
+  guidance::SolverOptions solver;
+  double lambda1 = 1e-4;                ///< eq. 19 weight of |Tdot|^2 [s^2/N]
+  double lambda2 = 10.0;                ///< eq. 19 weight of eta^2
+  double glide_slope_rad = 30.0 * kDegToRad;
+  double v_max_mps = 25.0;
+  double r_tol_m = 0.1;
+  double v_tol_mps = 0.05;
+  double tilt_max_rad = 25.0 * kDegToRad;
+  double tf_min_s = 3.0;
+  double tf_max_s = 120.0;
+  double descent_final_altitude_m = 4.0;   ///< descent plan ends this high above the pad ...
+  double descent_final_speed_mps = 0.5;    ///< ... descending at this speed (landing takes over)
+  bool enable_glide_slope = true;          ///< in descent plans (never in ascent plans)
+  bool enable_max_speed = true;
+  bool enable_thrust_rate = true;
+  bool enable_altitude_thrust = true;
+};
+
+struct TakeoffConfig {
+  double climb_rate_mps = 3.0;
+  double end_altitude_m = 4.5;
+};
+
+struct LandingConfig {
+  double descent_rate_mps = 0.5;
+  double start_altitude_m = 4.0;
+  /// Emergency landing (from mode 2, no plan): descend at this rate while above start_altitude_m,
+  /// then at descent_rate_mps (0.5 m/s from 100 m would take more than 3 minutes).
+  double emergency_descent_rate_mps = 2.0;
+};
+
+struct FlightSwParams {
+  double gnc_rate_hz = 100.0;
+  TimeNs period_ns = 10'000'000;
+  TimeNs engine_start_time_ns = 0;       ///< mission time of the start command
+  TimeNs startup_timeout_ns = 10 * kNsPerSecond;  ///< no flyable first plan by then -> idle
+  TimeNs idle_time_ns = 5 * kNsPerSecond;         ///< idle -> shutdown
+  bool has_shutdown_command = false;
+  TimeNs shutdown_command_ns = 0;        ///< optional mission-time shutdown command
+  TakeoffConfig takeoff;
+  LandingConfig landing;
+  TargetParams targets;
+  ReplanParams replan;
+  GuidanceParams guidance;
+  control::ControlParams control;
+  bool inject_solver_failure = false;    ///< test missions: from this time on every solve "fails"
+  TimeNs inject_solver_failure_ns = 0;
+};
+
+/// Reads the pads list `pads: [{name, r_I_m}, ...]` of a mission root (names unique). Absent or
+/// empty: one pad "takeoff" at the origin (as the simulator's mission loader).
+[[nodiscard]] std::vector<Pad> ParsePads(ConfigNode& mission_root);
+
+/// Reads `flight_sw:` (calls Finish on it and its children). `pads` from ParsePads, rate from the
+/// top-level `gnc_rate_hz`. Throws ConfigError.
+[[nodiscard]] FlightSwParams ParseFlightSwParams(ConfigNode& flight_sw, std::vector<Pad> pads,
+                                                 double gnc_rate_hz);
+
+/// Convenience for a whole mission root: reads `gnc_rate_hz` (default 100), `pads` and `flight_sw`.
+/// Does not Finish the root (other sections belong to the simulator).
+[[nodiscard]] FlightSwParams ParseMissionFlightSw(ConfigNode& mission_root);
+
+/// Index of the pad called `name`, or -1.
+[[nodiscard]] int FindPad(const std::vector<Pad>& pads, const std::string& name);
+
+}  // namespace fsvf::fsw

@@ -1,0 +1,81 @@
+#include "flight_sw/control/control_params.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace fsvf::control {
+
+namespace {
+
+PositionLqrScales ParsePosition(ConfigNode& parent, const std::string& key,
+                                const PositionLqrScales& d) {
+  PositionLqrScales s = d;
+  if (auto n = parent.OptionalChild(key)) {
+    s.r_scale_m = n->Number("r_scale_m", d.r_scale_m, Range::Positive());
+    s.v_scale_mps = n->Number("v_scale_mps", d.v_scale_mps, Range::Positive());
+    s.a_scale_mps2 = n->Number("a_scale_mps2", d.a_scale_mps2, Range::Positive());
+    n->Finish();
+  }
+  return s;
+}
+
+AttitudeLqrScales ParseAttitude(ConfigNode& parent, const std::string& key,
+                                const AttitudeLqrScales& d) {
+  AttitudeLqrScales s = d;
+  if (auto n = parent.OptionalChild(key)) {
+    s.angle_scale_rad =
+        n->Number("angle_scale_deg", d.angle_scale_rad * kRadToDeg, Range::Positive()) * kDegToRad;
+    s.rate_scale_radps =
+        n->Number("rate_scale_dps", d.rate_scale_radps * kRadToDeg, Range::Positive()) * kDegToRad;
+    s.torque_scale_Nm = n->Number("torque_scale_Nm", d.torque_scale_Nm, Range::Positive());
+    n->Finish();
+  }
+  return s;
+}
+
+}  // namespace
+
+ControlParams ParseControlParams(ConfigNode& node) {
+  ControlParams p;
+  p.horizontal = ParsePosition(node, "position_horizontal", p.horizontal);
+  p.vertical = ParsePosition(node, "position_vertical", p.vertical);
+  p.tilt = ParseAttitude(node, "attitude_tilt", p.tilt);
+  p.roll = ParseAttitude(node, "attitude_roll", p.roll);
+  p.tilt_max_rad =
+      node.Number("tilt_max_deg", p.tilt_max_rad * kRadToDeg, Range{0.0, 80.0, true, false}) *
+      kDegToRad;
+  p.horizontal_closing_speed_max_mps = node.Number(
+      "horizontal_closing_speed_max_mps", p.horizontal_closing_speed_max_mps, Range::Positive());
+  p.vertical_closing_speed_max_mps = node.Number(
+      "vertical_closing_speed_max_mps", p.vertical_closing_speed_max_mps, Range::Positive());
+  p.drag_feedforward = node.Bool("drag_feedforward", p.drag_feedforward);
+  p.aero_moment_feedforward = node.Bool("aero_moment_feedforward", p.aero_moment_feedforward);
+  p.air_density_kgpm3 = node.Number("air_density_kgpm3", p.air_density_kgpm3, Range::NonNegative());
+  p.gravity_mps2 = node.Number("gravity_mps2", p.gravity_mps2, Range::Positive());
+  node.Finish();
+  return p;
+}
+
+void ValidateControlParams(const ControlParams& p) {
+  auto pos = [](double x) { return std::isfinite(x) && x > 0.0; };
+  auto fail = [](const std::string& what) { throw ConfigError("control: " + what); };
+  if (!pos(p.period_s)) fail("period_s must be > 0");
+  for (const PositionLqrScales* s : {&p.horizontal, &p.vertical}) {
+    if (!pos(s->r_scale_m) || !pos(s->v_scale_mps) || !pos(s->a_scale_mps2)) {
+      fail("position LQR scales must be > 0");
+    }
+  }
+  for (const AttitudeLqrScales* s : {&p.tilt, &p.roll}) {
+    if (!pos(s->angle_scale_rad) || !pos(s->rate_scale_radps) || !pos(s->torque_scale_Nm)) {
+      fail("attitude LQR scales must be > 0");
+    }
+  }
+  if (!(p.tilt_max_rad > 0.0 && p.tilt_max_rad < 80.0 * kDegToRad)) fail("tilt_max in (0, 80) deg");
+  if (!pos(p.horizontal_closing_speed_max_mps) || !pos(p.vertical_closing_speed_max_mps)) {
+    fail("closing speed limits must be > 0");
+  }
+  if (!(std::isfinite(p.air_density_kgpm3) && p.air_density_kgpm3 >= 0.0)) fail("air density < 0");
+  if (!pos(p.gravity_mps2)) fail("gravity_mps2 must be > 0");
+}
+
+}  // namespace fsvf::control

@@ -1,0 +1,51 @@
+#pragma once
+// Control parameters: the `control:` sub-section of `flight_sw:` in the mission file.
+//
+// LQR weights are given as Bryson scales (the largest acceptable excursion of each state and input),
+// so every weight carries a unit: Q = diag(1/r_scale^2, 1/v_scale^2), R = 1/u_scale^2. The gains are
+// then computed from the design model by solving the discrete Riccati equation at the G&C period.
+#include "common/config/config_node.hpp"
+#include "common/math/types.hpp"
+
+namespace fsvf::control {
+
+/// Bryson scales of one translational axis (double integrator, input = acceleration).
+struct PositionLqrScales {
+  double r_scale_m = 1.0;
+  double v_scale_mps = 1.0;
+  double a_scale_mps2 = 1.0;
+};
+
+/// Bryson scales of one rotational axis (double integrator, input = torque through the inertia).
+struct AttitudeLqrScales {
+  double angle_scale_rad = 5.0 * kDegToRad;
+  double rate_scale_radps = 30.0 * kDegToRad;
+  double torque_scale_Nm = 40.0;
+};
+
+struct ControlParams {
+  double period_s = 0.01;   ///< G&C period (set by the caller from the top-level gnc_rate_hz)
+  PositionLqrScales horizontal{1.0, 1.0, 1.0};   ///< East and North axes
+  PositionLqrScales vertical{1.0, 1.0, 1.5};     ///< Up axis
+  AttitudeLqrScales tilt{5.0 * kDegToRad, 30.0 * kDegToRad, 40.0};  ///< body y and z (pitch, yaw)
+  AttitudeLqrScales roll{5.0 * kDegToRad, 30.0 * kDegToRad, 5.0};   ///< body x (about the thrust axis)
+  double tilt_max_rad = 25.0 * kDegToRad;        ///< desired-force cone half-angle about Up
+  /// Bound on the velocity correction (k_r / k_v) e_r that a position error asks for, horizontal
+  /// (norm) and vertical: a large error is closed at this speed instead of overshooting. In the
+  /// linear region the law is exactly the LQR one.
+  double horizontal_closing_speed_max_mps = 8.0;
+  double vertical_closing_speed_max_mps = 4.0;
+  bool drag_feedforward = true;                  ///< compensate predicted aero + ram drag
+  bool aero_moment_feedforward = true;           ///< compensate the drag moment about the CoM (l_P)
+  double air_density_kgpm3 = 1.225;              ///< for the drag prediction
+  double gravity_mps2 = 9.80665;                 ///< g acts along -Up
+};
+
+/// Reads the `control:` mapping (every key optional, defaults above); calls Finish() on it.
+/// Throws ConfigError "file:line:col: key: reason". period_s is not read here (gnc_rate_hz).
+[[nodiscard]] ControlParams ParseControlParams(ConfigNode& node);
+
+/// Throws ConfigError (without location) if a parameter is out of range.
+void ValidateControlParams(const ControlParams& params);
+
+}  // namespace fsvf::control

@@ -1,0 +1,86 @@
+#include "flight_sw/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/math/rotation.hpp"
+#include "flight_sw/control/drag_model.hpp"
+
+namespace fsvf::control {
+
+Controller::Controller(const VehicleParams& design_model, const ControlParams& params)
+    : vehicle_(design_model),
+      params_(params),
+      position_(design_model, params),
+      attitude_(design_model, params) {
+  if (!(vehicle_.engine.lever_thrust_m > 0.0)) throw ConfigError("control: lever_thrust_m <= 0");
+  if (!(vehicle_.vanes.roll_gain_m > 0.0)) throw ConfigError("control: roll_gain_m <= 0");
+}
+
+namespace {
+bool Finite(const PositionReference& ref, const NavState& nav, const EngineLimits& l,
+            const Vec3& wind) {
+  return ref.r_I_m.allFinite() && ref.v_I_mps.allFinite() && ref.a_I_mps2.allFinite() &&
+         nav.r_I_m.allFinite() && nav.v_I_mps.allFinite() && nav.q_BI.allFinite() &&
+         nav.q_BI.squaredNorm() > 0.5 && nav.w_B_radps.allFinite() && std::isfinite(nav.mass_kg) &&
+         std::isfinite(nav.thrust_N) && std::isfinite(l.thrust_min_N) &&
+         std::isfinite(l.thrust_max_N) && std::isfinite(l.vane_max_rad) && wind.allFinite();
+}
+}  // namespace
+
+ControlOutput Controller::Step(const PositionReference& ref, const NavState& nav,
+                               const EngineLimits& limits, const Vec3& wind_est_I_mps) const {
+  ControlOutput out;
+  if (!Finite(ref, nav, limits, wind_est_I_mps)) {
+    // Cyclic path: no exception; a status flag and a command that cannot be NaN.
+    const double lo = std::isfinite(limits.thrust_min_N) ? limits.thrust_min_N : 0.0;
+    const double hi = std::isfinite(limits.thrust_max_N) ? std::max(limits.thrust_max_N, lo) : lo;
+    out.thrust_cmd_N = std::clamp(vehicle_.mass.mass_wet_kg * params_.gravity_mps2, lo, hi);
+    out.force_des_I_N = Vec3(out.thrust_cmd_N, 0.0, 0.0);
+    out.invalid_input = true;
+    out.saturated = true;
+    return out;
+  }
+  // Maximum thrust falls with altitude, T_max(h) = T_max (1 - beta h) (eq. 18); the engine status
+  // reports the sea-level range.
+  EngineLimits lim = limits;
+  lim.thrust_max_N *= std::max(0.0, 1.0 - vehicle_.engine.beta_per_m * std::max(nav.r_I_m.x(), 0.0));
+  lim.thrust_max_N = std::max(lim.thrust_max_N, lim.thrust_min_N);
+  const PositionOutput pos = position_.Step(ref, nav, lim, wind_est_I_mps);
+  out.force_des_I_N = pos.force_des_I_N;
+  out.drag_pred_I_N = pos.drag_pred_I_N;
+  out.tilt_limited = pos.tilt_limited;
+  out.thrust_limited = pos.thrust_limited;
+  const double f_norm = pos.force_des_I_N.norm();
+  out.tilt_cmd_rad = std::acos(std::clamp(pos.force_des_I_N.x() / f_norm, -1.0, 1.0));
+
+  Vec3 moment_ff = Vec3::Zero();
+  if (params_.aero_moment_feedforward) {
+    const double thrust_N = nav.thrust_N > 0.0 ? nav.thrust_N : f_norm;
+    moment_ff = PredictDrag(vehicle_.aero, params_.air_density_kgpm3, DcmBodyToInertial(nav.q_BI),
+                            nav.v_I_mps - wind_est_I_mps, thrust_N)
+                    .moment_B_Nm;
+  }
+  Quat q_target = ThrustAxisAttitude(pos.force_des_I_N);
+  if (moment_ff.squaredNorm() > 0.0) {
+    // Holding the moment feed-forward needs a steady vane deflection, which turns the jet away from
+    // x_B: aim the deflected jet, not x_B, along the desired force (else a side force remains).
+    const AllocationOutput trim = Allocate(vehicle_, f_norm, -moment_ff, nav.thrust_N, lim);
+    const Vec3 d_trim_B = ThrustDirection_B(trim.vane_pitch_rad, trim.vane_yaw_rad);
+    q_target = QuatMultiply(q_target, QuatConjugate(ThrustAxisAttitude(d_trim_B)));
+  }
+  out.torque_des_B_Nm = attitude_.Step(q_target, nav, moment_ff);
+
+  const AllocationOutput alloc =
+      Allocate(vehicle_, f_norm, out.torque_des_B_Nm, nav.thrust_N, lim);
+  out.thrust_cmd_N = alloc.thrust_cmd_N;
+  out.vane_pitch_rad = alloc.vane_pitch_rad;
+  out.vane_yaw_rad = alloc.vane_yaw_rad;
+  out.vane_roll_rad = alloc.vane_roll_rad;
+  out.vanes_limited = alloc.vanes_limited;
+  out.thrust_limited = out.thrust_limited || alloc.thrust_limited;
+  out.saturated = out.tilt_limited || out.thrust_limited || out.vanes_limited;
+  return out;
+}
+
+}  // namespace fsvf::control

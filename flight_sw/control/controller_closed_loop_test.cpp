@@ -1,0 +1,333 @@
+// Closed-loop tests of the full control chain on the independent 6-DoF of control_test_sim.hpp
+// (RK4 at 1 ms, controller at 100 Hz, engine and vane lags with rate limits unless stated).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include "common/math/rotation.hpp"
+#include "flight_sw/control/control_test_sim.hpp"
+#include "flight_sw/control/controller.hpp"
+#include "flight_sw/control/lqr.hpp"
+
+using namespace fsvf;
+using namespace fsvf::control;
+using testsim::RunClosedLoop;
+using testsim::SimOptions;
+
+namespace {
+PositionReference Hold(const Vec3& r) {
+  PositionReference ref;
+  ref.r_I_m = r;
+  return ref;
+}
+const Vec3 kStart(10.0, 0.0, 0.0);
+}  // namespace
+
+TEST_CASE("hover at trim holds position within 1 mm for 20 s", "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 20.0,
+                                 [](double, const NavState&) { return Hold(kStart); });
+  double max_err = 0.0, max_tilt = 0.0;
+  for (const auto& smp : log) {
+    max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
+    max_tilt = std::max(max_tilt, testsim::Tilt(smp.s.q_BI));
+  }
+  INFO("max error " << max_err << " m (fuel burn: mass and thrust ramp through the spool lag)");
+  CHECK(max_err < 1e-3);
+  CHECK(max_tilt < 1e-6);
+  CHECK(log.back().s.mass_kg < p.mass.mass_wet_kg - 0.4);  // fuel was burnt, mass tracked
+}
+
+TEST_CASE("hover holds position after a thrust and rate disturbance", "[control][closed_loop]") {
+  // Tolerance: within 0.4 m throughout (a 20 % thrust deficit through the 0.35 s spool lag and the
+  // 600 N/s rate limit), 1 cm and 0.1 deg after 12 s.
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  testsim::SimState s0 = testsim::HoverState(p, kStart);
+  s0.thrust_N *= 0.8;                      // engine 20 % below hover
+  s0.w_B_radps = Vec3(0.1, 0.1, -0.1);     // body rates
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 12.0, [](double, const NavState&) { return Hold(kStart); });
+  double max_err = 0.0;
+  for (const auto& smp : log) max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
+  const auto& end = log.back();
+  INFO("max error " << max_err << " m, final " << (end.s.r_I_m - kStart).norm() << " m");
+  CHECK(max_err < 0.4);
+  CHECK(max_err > 1e-3);  // the disturbance did move it (the test can fail)
+  CHECK((end.s.r_I_m - kStart).norm() < 0.01);
+  CHECK(testsim::Tilt(end.s.q_BI) < 0.1 * kDegToRad);
+  CHECK(end.s.w_B_radps.norm() < 1e-3);
+}
+
+TEST_CASE("10 m lateral step settles without exceeding the tilt limit", "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  const ControlParams cp;
+  const Controller ctrl(p, cp);
+  const Vec3 target = kStart + Vec3(0.0, 10.0, 0.0);
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 15.0,
+                                 [&](double, const NavState&) { return Hold(target); });
+  double max_tilt = 0, max_tilt_cmd = 0, overshoot = 0, max_alt_dev = 0;
+  bool saw_tilt_limit = false;
+  for (const auto& smp : log) {
+    max_tilt = std::max(max_tilt, testsim::Tilt(smp.s.q_BI));
+    max_tilt_cmd = std::max(max_tilt_cmd, smp.u.tilt_cmd_rad);
+    overshoot = std::max(overshoot, smp.s.r_I_m.y() - target.y());
+    max_alt_dev = std::max(max_alt_dev, std::abs(smp.s.r_I_m.x() - target.x()));
+    saw_tilt_limit = saw_tilt_limit || smp.u.tilt_limited;
+  }
+  INFO("max tilt " << max_tilt * kRadToDeg << " deg, overshoot " << overshoot << " m, altitude "
+                   << max_alt_dev << " m");
+  CHECK(saw_tilt_limit);
+  CHECK(max_tilt_cmd <= cp.tilt_max_rad + 1e-12);
+  CHECK(max_tilt <= cp.tilt_max_rad);
+  CHECK(overshoot < 0.05);
+  CHECK(max_alt_dev < 0.05);
+  // Settled: within 5 cm from 8 s on, 1 cm at the end.
+  for (const auto& smp : log) {
+    if (smp.t_s >= 8.0) CHECK((smp.s.r_I_m - target).norm() < 0.05);
+  }
+  CHECK((log.back().s.r_I_m - target).norm() < 0.01);
+}
+
+TEST_CASE("a 60 m lateral error is closed at the closing-speed limit without overshoot",
+          "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  const ControlParams cp;
+  const Controller ctrl(p, cp);
+  const Vec3 target = kStart + Vec3(0.0, 60.0, 0.0);
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 25.0,
+                                 [&](double, const NavState&) { return Hold(target); });
+  double overshoot = 0, v_max = 0, max_tilt = 0;
+  for (const auto& smp : log) {
+    overshoot = std::max(overshoot, smp.s.r_I_m.y() - target.y());
+    v_max = std::max(v_max, smp.s.v_I_mps.y());
+    max_tilt = std::max(max_tilt, testsim::Tilt(smp.s.q_BI));
+  }
+  INFO("overshoot " << overshoot << " m, max speed " << v_max << " m/s, max tilt "
+                    << max_tilt * kRadToDeg << " deg");
+  CHECK(overshoot < 0.05);
+  CHECK(v_max > 0.95 * cp.horizontal_closing_speed_max_mps);
+  CHECK(v_max < 1.05 * cp.horizontal_closing_speed_max_mps);
+  CHECK(max_tilt < cp.tilt_max_rad + 0.5 * kDegToRad);  // attitude transients beyond the cone
+  CHECK((log.back().s.r_I_m - target).norm() < 0.05);
+}
+
+namespace {
+// Linear model of the cascade, independent of the nonlinear chain: lateral error e, velocity v,
+// tilt theta towards the axis, tilt rate w. v' = g theta (thrust = m g), J w' = k_a (theta_c - theta)
+// - k_w w, theta_c = a_c / g with a_c = -(k_r e + k_v v) sampled and held every dt; RK4 at 1 ms.
+// With an ideal attitude loop (inner = false) it is the double integrator the LQR was designed on.
+std::vector<double> LinearCascade(const Eigen::RowVector2d& K, double k_a, double k_w, double J,
+                                  double e0, int n, bool inner) {
+  const double g = 9.80665, h = 1e-3;  // controller period 10 ms = 10 RK4 steps
+  Eigen::Vector4d x(e0, 0.0, 0.0, 0.0);
+  std::vector<double> e;
+  for (int k = 0; k <= n; ++k) {
+    e.push_back(x(0));
+    const double a_c = -(K(0) * x(0) + K(1) * x(1));
+    auto f = [&](const Eigen::Vector4d& y) {
+      Eigen::Vector4d d;
+      if (inner) {
+        d << y(1), g * y(2), y(3), (k_a * (a_c / g - y(2)) - k_w * y(3)) / J;
+      } else {
+        d << y(1), a_c, 0.0, 0.0;
+      }
+      return d;
+    };
+    for (int i = 0; i < 10; ++i) {
+      const Eigen::Vector4d k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
+                            k4 = f(x + h * k3);
+      x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  return e;
+}
+}  // namespace
+
+TEST_CASE("small lateral step follows the LQR closed-loop prediction of the linear model",
+          "[control][closed_loop]") {
+  // Reference 1: the ZOH double integrator with the controller's gain, x+ = (A - B K) x (the LQR
+  // design model; the attitude loop, bandwidth ~7 rad/s, makes the 6-DoF lag it by ~0.15 s).
+  // Reference 2: the linear cascade with the attitude loop (LinearCascade), which must match closely.
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  const Eigen::RowVector2d K = ctrl.Position().GainHorizontal();
+  const double k_a = ctrl.Attitude().Gains()(1, 0), k_w = ctrl.Attitude().Gains()(1, 1);
+  const auto di = DiscretizeDoubleIntegrator(0.01, 1.0);
+  const Eigen::Matrix2d Acl = di.A - di.B * K;
+  const double step_m = 1.0;
+  const int n = 1000;
+  const std::vector<double> cascade = LinearCascade(K, k_a, k_w, 8.0, -step_m, n, true);
+  const std::vector<double> cascade_lo = LinearCascade(0.8 * K, k_a, k_w, 8.0, -step_m, n, true);
+  const std::vector<double> cascade_hi = LinearCascade(1.25 * K, k_a, k_w, 8.0, -step_m, n, true);
+  const std::vector<double> di_rk4 = LinearCascade(K, k_a, k_w, 8.0, -step_m, n, false);
+  for (const bool lags : {false, true}) {
+    SimOptions o;
+    o.actuator_lags = lags;
+    const Vec3 target = kStart + Vec3(0.0, 0.0, step_m);
+    const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), n * 0.01,
+                                   [&](double, const NavState&) { return Hold(target); });
+    REQUIRE(log.size() == cascade.size());
+    Eigen::Vector2d x(-step_m, 0.0);  // error coordinates: position - target
+    double dev_di = 0, dev_cascade = 0, dev_lo = 0, dev_hi = 0, dev_di_rk4 = 0, max_move = 0;
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      const double e_sim = log[k].s.r_I_m.z() - target.z();
+      dev_di = std::max(dev_di, std::abs(e_sim - x(0)));
+      dev_di_rk4 = std::max(dev_di_rk4, std::abs(di_rk4[k] - x(0)));
+      dev_cascade = std::max(dev_cascade, std::abs(e_sim - cascade[k]));
+      dev_lo = std::max(dev_lo, std::abs(e_sim - cascade_lo[k]));
+      dev_hi = std::max(dev_hi, std::abs(e_sim - cascade_hi[k]));
+      max_move = std::max(max_move, std::abs(x(0) + step_m));
+      REQUIRE_FALSE(log[k].u.tilt_limited);
+      x = Acl * x;
+    }
+    INFO("actuator lags " << lags << ": max deviation from the DI/LQR prediction " << dev_di
+                          << " m, from the linear cascade " << dev_cascade << " m (0.8 K: "
+                          << dev_lo << ", 1.25 K: " << dev_hi << ")");
+    CHECK(max_move > 0.99 * step_m);
+    CHECK(dev_di_rk4 < 1e-9);             // the two linear integrations agree
+    CHECK(dev_di < 0.08 * step_m);
+    CHECK(dev_cascade < 0.02 * step_m);
+    // The comparison discriminates: a 20 % gain error would be caught.
+    CHECK(dev_lo > 0.03 * step_m);
+    CHECK(dev_hi > 0.03 * step_m);
+  }
+}
+
+TEST_CASE("attitude recovers from a 10 deg initial tilt", "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  testsim::SimState s0 = testsim::HoverState(p, kStart);
+  s0.q_BI = QuatFromAxisAngle(Vec3(0.0, 1.0, -1.0), 10.0 * kDegToRad);
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 8.0, [](double, const NavState&) { return Hold(kStart); });
+  double max_err = 0.0;
+  for (const auto& smp : log) {
+    max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
+    if (smp.t_s >= 1.5) CHECK(testsim::Tilt(smp.s.q_BI) < 1.5 * kDegToRad);
+    if (smp.t_s >= 4.0) CHECK(testsim::Tilt(smp.s.q_BI) < 0.2 * kDegToRad);
+  }
+  INFO("max position error " << max_err << " m");
+  CHECK(testsim::Tilt(log.front().s.q_BI) == Approx(10.0 * kDegToRad).epsilon(1e-9));
+  CHECK(max_err < 0.5);
+  // Roll (about the thrust axis) also back to zero: body y stays horizontal-consistent.
+  const Vec3 y_I = testsim::BodyToInertial(log.back().s.q_BI, Vec3::UnitY());
+  CHECK(std::abs(y_I.x()) < 0.01);
+  CHECK(std::abs(y_I.z()) < 0.01);
+}
+
+TEST_CASE("drag feed-forward removes the steady-state error in a 5 m/s wind",
+          "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  SimOptions o;
+  o.wind_I_mps = Vec3(0.0, 5.0, 0.0);  // blowing towards East
+  auto steady_error = [&](bool feedforward) -> Vec3 {
+    ControlParams cp;
+    cp.drag_feedforward = feedforward;
+    cp.aero_moment_feedforward = feedforward;
+    const Controller ctrl(p, cp);
+    const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), 20.0,
+                                   [](double, const NavState&) { return Hold(kStart); }, o.wind_I_mps);
+    return log.back().s.r_I_m - kStart;
+  };
+  const Vec3 e_ff = steady_error(true);
+  const Vec3 e_no = steady_error(false);
+  // Without feed-forward the LQR settles where k_r e = D/m. Drag of an upright vehicle in a 5 m/s
+  // cross wind: 1/2 rho CdA_lat v^2 + k T v with T ~ m g.
+  const Controller ctrl(p, ControlParams{});
+  const double T = p.mass.mass_wet_kg * 9.80665;
+  const double drag_N = 0.5 * 1.225 * 0.45 * 25.0 + T / 450.0 * 5.0;
+  // Plus, without the moment feed-forward, the drag moment M = l_P D_aero is held by a vane
+  // deflection (jet side force M / l_T) and a steady attitude error M / k_angle (thrust T M / k_angle).
+  const double moment_Nm = 0.1 * drag_N;  // aero and ram drag act at the CoP
+  const double side_N = moment_Nm / 0.6 + T * moment_Nm / ctrl.Attitude().Gains()(2, 0);
+  const double e_pred =
+      (drag_N + side_N) / (p.mass.mass_wet_kg * ctrl.Position().GainHorizontal()(0));
+  INFO("steady error with ff " << e_ff.transpose() << ", without " << e_no.transpose()
+                               << ", predicted without " << e_pred);
+  CHECK(e_no.y() == Approx(e_pred).epsilon(0.03));
+  CHECK(e_no.y() > 0.1);
+  CHECK(e_ff.norm() < 0.005);
+}
+
+TEST_CASE("commands stay within the engine limits, also after a propulsion fault",
+          "[control][closed_loop]") {
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  NavState nav;
+  nav.r_I_m = kStart;
+  nav.mass_kg = 61.6;
+  nav.thrust_N = 600;
+  const EngineLimits fault{300.0, 700.0, 10.0 * kDegToRad};
+  for (const double dy : {0.0, 5.0, 50.0, -80.0}) {
+    for (const double dup : {-20.0, 0.0, 30.0}) {
+      nav.q_BI = QuatFromAxisAngle(Vec3(0, 1, 0.3), 0.3);
+      nav.w_B_radps = Vec3(0.5, -1.0, 2.0);
+      const ControlOutput u = ctrl.Step(Hold(kStart + Vec3(dup, dy, 0)), nav, fault);
+      CHECK(u.thrust_cmd_N >= 300.0);
+      CHECK(u.thrust_cmd_N <= 700.0);
+      CHECK(std::abs(u.vane_pitch_rad) <= fault.vane_max_rad + 1e-12);
+      CHECK(std::abs(u.vane_yaw_rad) <= fault.vane_max_rad + 1e-12);
+      CHECK(std::abs(u.vane_roll_rad) <= fault.vane_max_rad + 1e-12);
+      CHECK(u.force_des_I_N.norm() <= 700.0 * (1 + 1e-12));
+      CHECK(u.tilt_cmd_rad <= ctrl.Params().tilt_max_rad + 1e-12);
+      CHECK(u.saturated);
+    }
+  }
+}
+
+TEST_CASE("non-finite inputs give a finite safe command and a status flag, never an exception",
+          "[control][robustness]") {
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  const EngineLimits lim{130.0, 900.0, 30.0 * kDegToRad};
+  NavState nav;
+  nav.r_I_m = kStart;
+  nav.mass_kg = 61.6;
+  const double nan = std::nan("");
+  for (int which = 0; which < 4; ++which) {
+    NavState n = nav;
+    PositionReference ref = Hold(kStart);
+    EngineLimits l = lim;
+    if (which == 0) n.r_I_m.y() = nan;
+    if (which == 1) n.q_BI = Quat(nan, 0, 0, 0);
+    if (which == 2) ref.v_I_mps.z() = std::numeric_limits<double>::infinity();
+    if (which == 3) l.vane_max_rad = nan;
+    ControlOutput u;
+    REQUIRE_NOTHROW(u = ctrl.Step(ref, n, l));
+    CHECK(u.invalid_input);
+    CHECK(std::isfinite(u.thrust_cmd_N));
+    CHECK(u.thrust_cmd_N == Approx(61.6 * 9.80665));
+    CHECK(u.vane_pitch_rad == 0.0);
+    CHECK(u.vane_yaw_rad == 0.0);
+    CHECK(u.vane_roll_rad == 0.0);
+  }
+  CHECK_FALSE(ctrl.Step(Hold(kStart), nav, lim).invalid_input);
+}
+
+TEST_CASE("sensor frame conversion keeps every field", "[control]") {
+  msg::SensorFrame f;
+  f.t_ns = 123456789;
+  f.r_I_m[0] = 1; f.r_I_m[1] = 2; f.r_I_m[2] = 3;
+  f.v_I_mps[0] = 4; f.v_I_mps[1] = 5; f.v_I_mps[2] = 6;
+  f.q_BI[0] = 0.5; f.q_BI[1] = 0.5; f.q_BI[2] = -0.5; f.q_BI[3] = 0.5;
+  f.w_B_radps[0] = 7; f.w_B_radps[1] = 8; f.w_B_radps[2] = 9;
+  f.mass_kg = 60.5;
+  f.thrust_N = 612.0;
+  f.thrust_min_N = 300.0;
+  f.thrust_max_N = 700.0;
+  f.vane_max_rad = 0.17;
+  const NavState n = FromSensorFrame(f);
+  CHECK(n.t_ns == 123456789);
+  CHECK(n.r_I_m == Vec3(1, 2, 3));
+  CHECK(n.v_I_mps == Vec3(4, 5, 6));
+  CHECK(n.q_BI == Quat(0.5, 0.5, -0.5, 0.5));
+  CHECK(n.w_B_radps == Vec3(7, 8, 9));
+  CHECK(n.mass_kg == 60.5);
+  CHECK(n.thrust_N == 612.0);
+  const EngineLimits l = LimitsFromSensorFrame(f);
+  CHECK(l.thrust_min_N == 300.0);
+  CHECK(l.thrust_max_N == 700.0);
+  CHECK(l.vane_max_rad == 0.17);
+}

@@ -1,0 +1,17 @@
+# Flight log (row struct, CSV) and the FlightSoftware composition (MVM -> guidance -> control).
+fsvf_add_library(fsvf_flight_log
+  SOURCES flight_log.cpp
+  DEPS fsvf_common)
+
+fsvf_add_library(fsvf_flight_software
+  SOURCES flight_software.cpp
+  DEPS fsvf_flight_log fsvf_mvm fsvf_control fsvf_takeoff_landing fsvf_optimal_guidance)
+
+fsvf_add_test(flight_log_test
+  SOURCES flight_log_test.cpp
+  DEPS fsvf_flight_log)
+
+# alloc_counter.cpp replaces the global operator new of this test executable (allocation count).
+fsvf_add_test(flight_software_test
+  SOURCES flight_software_test.cpp ../executive/alloc_counter.cpp
+  DEPS fsvf_flight_software)

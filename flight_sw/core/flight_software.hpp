@@ -1,0 +1,128 @@
+#pragma once
+// The flight software of one G&C period: MVM (mode selector + target manager) -> guidance (takeoff,
+// optimal plan resampled by guidance::Sample, landing) -> control (LQR + allocation).
+//
+// Pure and deterministic: time comes from the sensor frames, plans come in through OfferPlanResult
+// and are switched in exactly at their t_apply. Step() never blocks, never throws and does not
+// allocate after construction (events are appended to a vector reserved at construction; when it is
+// full further events are counted, not stored). OfferPlanResult() moves the plan's vectors in (no copy);
+// the previous plan's storage is released there, not in Step().
+//
+// Who solves: the executive's solver thread (real time), or the FES/lockstep runner synchronously:
+//   while (fsw.WaitingForPlanAt(frame.t_ns)) { solve fsw.TakePlanRequest() (if any), OfferPlanResult }
+//   cmd = fsw.Step(frame);
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/msg/messages.hpp"
+#include "common/params/vehicle_params.hpp"
+#include "common/time/time.hpp"
+#include "flight_sw/config/flight_sw_params.hpp"
+#include "flight_sw/control/controller.hpp"
+#include "flight_sw/core/flight_log.hpp"
+#include "flight_sw/core/plan_types.hpp"
+#include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+#include "flight_sw/guidance/takeoff_landing/takeoff_landing.hpp"
+#include "flight_sw/mvm/mode_selector.hpp"
+#include "flight_sw/mvm/target_manager.hpp"
+
+namespace fsvf::fsw {
+
+/// Counters of off-nominal events (never exceptions in the cyclic path).
+struct FlightSwCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t plans_requested = 0;
+  std::uint64_t plans_applied = 0;
+  std::uint64_t plans_failed = 0;
+  std::uint64_t plans_discarded = 0;     ///< late, stale id, or after an emergency
+  std::uint64_t requests_overwritten = 0;  ///< a request replaced before anyone took it
+  std::uint64_t events_dropped = 0;      ///< event vector full
+  std::uint64_t non_monotonic_frames = 0;
+};
+
+class FlightSoftware {
+ public:
+  static constexpr std::size_t kEventCapacity = 4096;
+
+  /// Throws ConfigError / std::invalid_argument on bad parameters (start-up only).
+  FlightSoftware(const VehicleParams& design_model, const FlightSwParams& params);
+
+  /// One G&C period; never blocks, never throws; no heap allocation after construction.
+  [[nodiscard]] msg::ActuatorCommand Step(const msg::SensorFrame& frame) noexcept;
+
+  /// At most one outstanding request; the executive (or the FES) takes it, solves it, offers the result.
+  [[nodiscard]] std::optional<PlanRequest> TakePlanRequest();
+  /// Applied at its t_apply_ns (the core switches exactly there). Results for another id are dropped.
+  void OfferPlanResult(PlanResult&& result);
+  /// True if a plan due at/before t is outstanding and no result has been offered for it yet.
+  [[nodiscard]] bool WaitingForPlanAt(TimeNs t_ns) const;
+
+  [[nodiscard]] const FlightLogRow& LastLog() const { return log_; }
+  [[nodiscard]] const std::vector<MvmEvent>& Events() const { return events_; }
+  [[nodiscard]] const FlightSwCounters& Counters() const { return counters_; }
+  [[nodiscard]] mvm::Mode Mode() const { return selector_.Current(); }
+  [[nodiscard]] const mvm::TargetManager& Targets() const { return targets_; }
+  /// The plan being flown (empty trajectory if none) and its start time.
+  [[nodiscard]] const guidance::Trajectory& ActivePlan() const { return active_.result.trajectory; }
+  [[nodiscard]] TimeNs ActivePlanStart() const { return active_.t0_ns; }
+  [[nodiscard]] const FlightSwParams& Params() const { return params_; }
+
+ private:
+  struct Outstanding {
+    bool active = false;
+    std::uint32_t id = 0;
+    TimeNs t_request_ns = 0;
+    mvm::PlanSpec spec;
+  };
+  struct Plan {
+    bool valid = false;
+    std::uint32_t id = 0;
+    TimeNs t0_ns = 0;
+    mvm::PlanSpec spec;
+    guidance::SolveResult result;
+  };
+
+  void Event(const MvmEvent& e);
+  void Issue(const mvm::PlanSpec& spec, TimeNs t_ns);
+  void HandleDueResult(TimeNs t_ns);
+  void Raise(mvm::Signal s, TimeNs t_ns);
+  void Perform(mvm::Action a, TimeNs t_ns);
+  [[nodiscard]] bool Touchdown(const msg::SensorFrame& f) const;
+
+  VehicleParams vehicle_;
+  FlightSwParams params_;
+  control::Controller controller_;
+  mvm::ModeSelector selector_;
+  mvm::TargetManager targets_;
+  guidance::TakeoffParams takeoff_;
+  guidance::LandingParams landing_;
+
+  // Plans: the request not yet taken, the one being solved, the result waiting for t_apply, the plan flown.
+  std::optional<PlanRequest> outbox_;
+  Outstanding outstanding_;
+  bool have_result_ = false;
+  PlanResult result_;
+  Plan active_;
+  Plan retired_;  // previous plan, kept so that its memory is released outside Step()
+  std::uint32_t next_id_ = 0;
+  int first_plan_retries_left_ = 0;
+  bool first_plan_ready_ = false;
+  bool solver_failure_ = false;   // raised this period (failed result or injection)
+  bool injection_done_ = false;
+
+  // Mode bookkeeping.
+  bool start_issued_ = false;
+  bool shutdown_issued_ = false;
+  bool airborne_seen_ = false;
+  msg::EngineRequest engine_request_ = msg::EngineRequest::kNone;
+  control::NavState nav_;
+  control::EngineLimits limits_;
+  TimeNs last_t_ns_ = 0;
+
+  FlightLogRow log_;
+  std::vector<MvmEvent> events_;
+  FlightSwCounters counters_;
+};
+
+}  // namespace fsvf::fsw

@@ -1,0 +1,27 @@
+# Real-time executive: periodic G&C task, solver worker, logger; mailboxes, ring buffer, histograms.
+fsvf_add_library(fsvf_executive
+  SOURCES executive.cpp
+  DEPS fsvf_flight_log Threads::Threads)
+
+# Adapters to the real core (FlightSoftware) and solver (OptimalGuidance).
+fsvf_add_library(fsvf_executive_fsw
+  SOURCES fsw_adapters.cpp
+  DEPS fsvf_executive fsvf_flight_software fsvf_optimal_guidance)
+
+# alloc_counter.cpp replaces the global operator new of the test executables (allocation count).
+fsvf_add_test(executive_test
+  SOURCES
+    alloc_counter.cpp
+    mailbox_test.cpp
+    ring_buffer_test.cpp
+    executive_test.cpp
+  DEPS fsvf_executive)
+
+fsvf_add_test(executive_fsw_test
+  SOURCES alloc_counter.cpp executive_fsw_test.cpp
+  DEPS fsvf_executive_fsw)
+
+# Timing of the flight software + Ipopt on a kinematic vehicle (JSON to stdout).
+fsvf_add_executable(fsw_bench
+  SOURCES fsw_bench.cpp
+  DEPS fsvf_executive_fsw fsvf_params nlohmann_json::nlohmann_json)

@@ -1,0 +1,215 @@
+#include "flight_sw/executive/executive.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+namespace fsvf::exec {
+namespace {
+
+TimeNs MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
+}
+
+void SleepUntil(TimeNs t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerSecond);
+  ts.tv_nsec = static_cast<long>(t_ns % kNsPerSecond);
+  // EINTR: sleep again towards the same absolute time.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
+Executive::Executive(GncCore& core, FrameSource& frames, CommandSink& commands, PlanSolver& solver,
+                     LogSink& log, const ExecutiveParams& params)
+    : core_(core),
+      frames_(frames),
+      commands_(commands),
+      solver_(solver),
+      log_(log),
+      params_(params),
+      ring_(params.log_capacity) {}
+
+Executive::~Executive() { Stop(); }
+
+void Executive::SetPriority(std::thread& t, int priority, const char* name) {
+  if (!params_.realtime) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  const int rc = pthread_setschedparam(t.native_handle(), SCHED_FIFO, &sp);
+  if (rc != 0) {
+    rt_granted_ = false;
+    notes_.push_back(std::string("SCHED_FIFO ") + std::to_string(priority) + " not permitted for the " +
+                     name + " thread (" + std::strerror(rc) + "): running SCHED_OTHER");
+  } else {
+    notes_.push_back(std::string(name) + " thread: SCHED_FIFO " + std::to_string(priority));
+  }
+}
+
+void Executive::Start() {
+  if (started_) return;
+  started_ = true;
+  if (params_.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      memory_locked_ = true;
+      notes_.push_back("mlockall: memory locked");
+    } else {
+      notes_.push_back(std::string("mlockall not permitted (") + std::strerror(errno) +
+                       "): pages may fault in the G&C task");
+    }
+  }
+  rt_granted_ = params_.realtime;
+  if (!params_.realtime) notes_.push_back("realtime scheduling not requested: SCHED_OTHER");
+  logger_ = std::thread([this] { LoggerLoop(); });
+  SetPriority(logger_, params_.logger_priority, "logger");
+  solver_thread_ = std::thread([this] { SolverLoop(); });
+  SetPriority(solver_thread_, params_.solver_priority, "solver");
+  gnc_ = std::thread([this] { GncLoop(); });
+  SetPriority(gnc_, params_.gnc_priority, "G&C");
+}
+
+void Executive::WaitForCycles() {
+  if (params_.max_cycles == 0) return;
+  while (!gnc_done_.load(std::memory_order_acquire)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void Executive::Stop() {
+  if (!started_) return;
+  started_ = false;
+  stop_.store(true, std::memory_order_release);
+  request_signal_.fetch_add(1, std::memory_order_release);
+  request_signal_.notify_all();
+  if (gnc_.joinable()) gnc_.join();
+  if (solver_thread_.joinable()) solver_thread_.join();
+  if (logger_.joinable()) logger_.join();
+  DrainLog();
+  // Rows dropped after the last one the logger saw leave no gap behind them: count them here.
+  const std::uint64_t offered = ring_.Offered();
+  const std::uint64_t seen = seen_any_ ? last_seq_ + 1 : 0;
+  if (offered > seen) log_gaps_.fetch_add(offered - seen, std::memory_order_relaxed);
+  seen_any_ = offered > 0;
+  last_seq_ = offered > 0 ? offered - 1 : 0;
+  if (memory_locked_) {
+    munlockall();
+    memory_locked_ = false;
+  }
+}
+
+void Executive::GncLoop() {
+  const TimeNs period = params_.period_ns;
+  TimeNs release = MonotonicNs() + period;
+  msg::SensorFrame frame;
+  fsw::PlanResult result;
+  std::uint64_t cycles = 0;
+  while (!stop_.load(std::memory_order_acquire) &&
+         (params_.max_cycles == 0 || cycles < params_.max_cycles)) {
+    SleepUntil(release);
+    const TimeNs woke = MonotonicNs();
+    wakeup_latency_.Add(woke - release);
+
+    if (results_.Read(result)) {
+      core_.OfferPlanResult(std::move(result));
+      results_offered_.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (frames_.Poll(frame)) {
+      const msg::ActuatorCommand cmd = core_.Step(frame);
+      commands_.Send(cmd);
+      ring_.Push(core_.LastLog());
+      if (auto req = core_.TakePlanRequest()) {
+        requests_.Write(std::move(*req), frame.t_ns);
+        requests_posted_.fetch_add(1, std::memory_order_relaxed);
+        request_signal_.fetch_add(1, std::memory_order_release);
+        request_signal_.notify_one();
+      }
+      steps_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      frames_missing_.fetch_add(1, std::memory_order_relaxed);
+    }
+
+    const TimeNs done = MonotonicNs();
+    execution_time_.Add(done - woke);
+    ++cycles;
+    cycles_.store(cycles, std::memory_order_relaxed);
+    release += period;
+    if (done > release) {
+      overruns_.fetch_add(1, std::memory_order_relaxed);
+      // Skip the release times already past instead of running a burst of late cycles.
+      const TimeNs missed = (done - release) / period;
+      if (missed > 0) {
+        slips_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+        release += missed * period;
+      }
+    }
+  }
+  gnc_done_.store(true, std::memory_order_release);
+}
+
+void Executive::SolverLoop() {
+  fsw::PlanRequest req;
+  std::uint32_t seen = request_signal_.load(std::memory_order_acquire);
+  while (!stop_.load(std::memory_order_acquire)) {
+    if (!requests_.Read(req)) {
+      request_signal_.wait(seen, std::memory_order_acquire);
+      seen = request_signal_.load(std::memory_order_acquire);
+      continue;
+    }
+    const TimeNs t0 = MonotonicNs();
+    fsw::PlanResult res = solver_.Solve(req);
+    solve_time_.Add(MonotonicNs() - t0);
+    solves_.fetch_add(1, std::memory_order_relaxed);
+    res.id = req.id;
+    res.t_apply_ns = req.t_apply_ns;
+    results_.Write(std::move(res), req.t_apply_ns);
+  }
+}
+
+void Executive::DrainLog() {
+  SpscRing<fsw::FlightLogRow>::Record rec;
+  while (ring_.Pop(rec)) {
+    if (seen_any_ && rec.seq != last_seq_ + 1) {
+      log_gaps_.fetch_add(rec.seq - last_seq_ - 1, std::memory_order_relaxed);
+    } else if (!seen_any_ && rec.seq != 0) {
+      log_gaps_.fetch_add(rec.seq, std::memory_order_relaxed);
+    }
+    seen_any_ = true;
+    last_seq_ = rec.seq;
+    log_.Write(rec.seq, rec.value);
+    log_written_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void Executive::LoggerLoop() {
+  while (!stop_.load(std::memory_order_acquire)) {
+    DrainLog();
+    std::this_thread::sleep_for(std::chrono::nanoseconds(params_.logger_poll_ns));
+  }
+}
+
+ExecutiveStats Executive::Stats() const {
+  ExecutiveStats s;
+  s.cycles = cycles_.load(std::memory_order_relaxed);
+  s.steps = steps_.load(std::memory_order_relaxed);
+  s.frames_missing = frames_missing_.load(std::memory_order_relaxed);
+  s.overruns = overruns_.load(std::memory_order_relaxed);
+  s.slips = slips_.load(std::memory_order_relaxed);
+  s.requests_posted = requests_posted_.load(std::memory_order_relaxed);
+  s.requests_overwritten = requests_.Overwritten();
+  s.results_offered = results_offered_.load(std::memory_order_relaxed);
+  s.solves = solves_.load(std::memory_order_relaxed);
+  s.log_rows_written = log_written_.load(std::memory_order_relaxed);
+  s.log_rows_dropped = ring_.Dropped();
+  s.log_gaps = log_gaps_.load(std::memory_order_relaxed);
+  return s;
+}
+
+}  // namespace fsvf::exec

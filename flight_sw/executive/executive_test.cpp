@@ -1,0 +1,259 @@
+#include "flight_sw/executive/executive.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "flight_sw/executive/alloc_counter.hpp"
+
+using namespace fsvf;
+using exec::test::CountAllocationsOnThisThread;
+using exec::test::CountedAllocations;
+
+namespace {
+
+constexpr TimeNs kPeriod = 10 * kNsPerMs;
+
+// Frame k at t = k * period; counts allocations of the G&C thread from its first poll on.
+class FakeFrames : public exec::FrameSource {
+ public:
+  bool Poll(msg::SensorFrame& out) override {
+    if (!counting_) {
+      CountAllocationsOnThisThread(true);
+      counting_ = true;
+      start_allocs_ = CountedAllocations();
+    }
+    out = msg::SensorFrame{};
+    out.t_ns = static_cast<TimeNs>(k_) * kPeriod;
+    out.step = k_++;
+    return true;
+  }
+  std::uint64_t start_allocs_ = 0;
+
+ private:
+  bool counting_ = false;
+  std::uint32_t k_ = 0;
+};
+
+class FakeSink : public exec::CommandSink {
+ public:
+  void Send(const msg::ActuatorCommand& cmd) override {
+    if (n_ < cmds_.size()) cmds_[n_] = cmd;
+    ++n_;
+  }
+  std::array<msg::ActuatorCommand, 1000> cmds_{};
+  std::size_t n_ = 0;
+};
+
+// Asks for a plan every 10 steps; a result carries the step it was asked at in its plan.
+class FakeCore : public exec::GncCore {
+ public:
+  msg::ActuatorCommand Step(const msg::SensorFrame& f) override {
+    msg::ActuatorCommand c;
+    c.t_ns = f.t_ns;
+    c.step = f.step;
+    c.thrust_cmd_N = 100.0 + f.step;
+    row_.t_ns = f.t_ns;
+    row_.step = f.step;
+    if (f.step % 10 == 0) {
+      fsw::PlanRequest r;
+      r.id = ++next_id_;
+      r.t_request_ns = f.t_ns;
+      r.t_apply_ns = f.t_ns + 5 * kPeriod;
+      r.problem.mass_kg = 60.0;
+      pending_ = r;
+    }
+    return c;
+  }
+  std::optional<fsw::PlanRequest> TakePlanRequest() override {
+    std::optional<fsw::PlanRequest> r;
+    r.swap(pending_);
+    return r;
+  }
+  void OfferPlanResult(fsw::PlanResult&& r) override {
+    ++results_;
+    last_id_ = r.id;
+    if (r.result.trajectory.points.size() != 2 || r.t_apply_ns <= 0) bad_results_++;
+  }
+  [[nodiscard]] const fsw::FlightLogRow& LastLog() const override { return row_; }
+
+  int results_ = 0;
+  int bad_results_ = 0;
+  std::uint32_t last_id_ = 0;
+
+ private:
+  fsw::FlightLogRow row_;
+  std::optional<fsw::PlanRequest> pending_;
+  std::uint32_t next_id_ = 0;
+};
+
+// Takes 3 ms and allocates freely (it is not the G&C thread).
+class FakeSolver : public exec::PlanSolver {
+ public:
+  fsw::PlanResult Solve(const fsw::PlanRequest& req) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    fsw::PlanResult r;
+    r.id = req.id;
+    r.t_apply_ns = req.t_apply_ns;
+    r.result.status = guidance::SolveStatus::kSuccess;
+    r.result.trajectory.points.resize(2);
+    r.result.message = "a message long enough to need the heap, surely more than sso";
+    ++solves_;
+    return r;
+  }
+  std::atomic<int> solves_{0};
+};
+
+class CountingLog : public exec::LogSink {
+ public:
+  void Write(std::uint64_t seq, const fsw::FlightLogRow& row) override {
+    if (rows_ > 0 && (seq != last_seq_ + 1 || row.step != last_step_ + 1)) order_ok_ = false;
+    last_seq_ = seq;
+    last_step_ = row.step;
+    ++rows_;
+  }
+  std::uint64_t rows_ = 0;
+  bool order_ok_ = true;
+
+ private:
+  std::uint64_t last_seq_ = 0;
+  std::uint32_t last_step_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("Executive: a short real-time run steps every period, solves asynchronously, logs every "
+          "row, and the G&C thread never allocates",
+          "[executive][realtime]") {
+  FakeCore core;
+  FakeFrames frames;
+  FakeSink sink;
+  FakeSolver solver;
+  CountingLog log;
+  exec::ExecutiveParams p;
+  p.period_ns = kPeriod;
+  p.max_cycles = 100;  // 1 s
+  p.log_capacity = 256;
+  exec::Executive ex(core, frames, sink, solver, log, p);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ex.Start();
+  ex.WaitForCycles();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // let the last solve finish
+  ex.Stop();
+  const exec::ExecutiveStats s = ex.Stats();
+
+  for (const std::string& n : ex.Notes()) WARN(n);
+  INFO("wake-up latency p50/p99/max [us]: " << ex.WakeupLatency().Quantile(0.5) / 1000 << " / "
+                                            << ex.WakeupLatency().Quantile(0.99) / 1000 << " / "
+                                            << ex.WakeupLatency().Max() / 1000);
+  CHECK(s.cycles == 100);
+  CHECK(s.steps + s.frames_missing == s.cycles);
+  CHECK(sink.n_ == s.steps);
+  for (std::size_t i = 0; i < sink.n_ && i < sink.cmds_.size(); ++i) {
+    CHECK(sink.cmds_[i].step == i);
+  }
+  // Absolute release times: 100 periods take 1 s (+ slack for a loaded CI machine), never less.
+  CHECK(wall_s >= 0.99);
+  CHECK(wall_s < 3.0);
+  CHECK(ex.WakeupLatency().Count() == 100);
+  CHECK(ex.ExecutionTime().Count() == 100);
+  // Requests every 10 steps; the 3 ms solver answers each before the next one.
+  CHECK(s.requests_posted == 10);
+  CHECK(s.solves == 10);
+  CHECK(core.results_ >= 9);
+  CHECK(core.bad_results_ == 0);
+  // Logger: every row arrives in order, with no gap, or the drops are counted.
+  CHECK(log.rows_ + s.log_rows_dropped == s.steps);
+  CHECK(s.log_rows_written == log.rows_);
+  CHECK(log.order_ok_);
+  CHECK(s.log_gaps == s.log_rows_dropped);
+  // The G&C thread did not allocate after its first cycle started.
+  CHECK(CountedAllocations() - frames.start_allocs_ == 0);
+}
+
+TEST_CASE("Executive: a step longer than the period is counted as an overrun and slips",
+          "[executive][realtime]") {
+  struct SlowCore : FakeCore {
+    msg::ActuatorCommand Step(const msg::SensorFrame& f) override {
+      if (f.step == 5) std::this_thread::sleep_for(std::chrono::milliseconds(35));
+      return FakeCore::Step(f);
+    }
+  } core;
+  FakeFrames frames;
+  FakeSink sink;
+  FakeSolver solver;
+  CountingLog log;
+  exec::ExecutiveParams p;
+  p.period_ns = kPeriod;
+  p.max_cycles = 20;
+  exec::Executive ex(core, frames, sink, solver, log, p);
+  ex.Start();
+  ex.WaitForCycles();
+  ex.Stop();
+  const exec::ExecutiveStats s = ex.Stats();
+  CHECK(s.overruns >= 1);
+  CHECK(s.slips >= 2);  // 35 ms in a 10 ms period: at least 2 whole release times skipped
+  CHECK(s.slips <= 10);
+  CHECK(ex.ExecutionTime().Max() >= 35 * kNsPerMs);
+}
+
+TEST_CASE("Executive: a logger that cannot keep up loses rows visibly, never blocking G&C",
+          "[executive][realtime]") {
+  struct SlowLog : CountingLog {
+    void Write(std::uint64_t seq, const fsw::FlightLogRow& row) override {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      CountingLog::Write(seq, row);
+      seqs_.push_back(seq);
+    }
+    std::vector<std::uint64_t> seqs_;
+  } log;
+  FakeCore core;
+  FakeFrames frames;
+  FakeSink sink;
+  FakeSolver solver;
+  exec::ExecutiveParams p;
+  p.period_ns = kPeriod;
+  p.max_cycles = 50;
+  p.log_capacity = 4;
+  p.logger_poll_ns = kNsPerMs;
+  exec::Executive ex(core, frames, sink, solver, log, p);
+  ex.Start();
+  ex.WaitForCycles();
+  ex.Stop();
+  const exec::ExecutiveStats s = ex.Stats();
+  CHECK(s.steps == 50);
+  CHECK(s.log_rows_dropped > 0);
+  CHECK(log.rows_ + s.log_rows_dropped == 50);
+  CHECK(s.log_gaps == s.log_rows_dropped);
+  CHECK(s.overruns == 0);
+}
+
+TEST_CASE("Executive: without real-time scheduling or memory locking it runs and says so",
+          "[executive][realtime]") {
+  FakeCore core;
+  FakeFrames frames;
+  FakeSink sink;
+  FakeSolver solver;
+  CountingLog log;
+  exec::ExecutiveParams p;
+  p.period_ns = kPeriod;
+  p.max_cycles = 5;
+  p.realtime = false;
+  p.lock_memory = false;
+  exec::Executive ex(core, frames, sink, solver, log, p);
+  ex.Start();
+  ex.WaitForCycles();
+  ex.Stop();
+  CHECK_FALSE(ex.RealtimeGranted());
+  CHECK_FALSE(ex.MemoryLocked());
+  REQUIRE(ex.Notes().size() == 1);
+  CHECK_THAT(ex.Notes()[0], Catch::Contains("SCHED_OTHER"));
+  CHECK(ex.Stats().steps == 5);
+  ex.Stop();  // idempotent
+}

@@ -1,0 +1,144 @@
+// fsw_bench: flies a mission's flight software (MVM + guidance with real Ipopt + control) on a
+// kinematic stand-in vehicle that follows the reference exactly, FES-style (plans solved
+// synchronously, applied at t_apply), and prints JSON: step timing, solve timing, mode sequence and
+// the flight-software-only real-time factor. Not a test; a measurement.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/config/config_node.hpp"
+#include "common/params/vehicle_loader.hpp"
+#include "flight_sw/config/flight_sw_params.hpp"
+#include "flight_sw/executive/fsw_adapters.hpp"
+#include "flight_sw/mvm/test_support.hpp"
+
+using namespace fsvf;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Flight-software step and solve timing on a kinematic vehicle (JSON to stdout)"};
+  std::string mission_path;
+  std::string vehicle_path;
+  double duration_s = 120.0;
+  bool version = false;
+  double deadline_s = -1.0;
+  app.add_option("--mission", mission_path, "mission YAML (its flight_sw: section); default: built-in 3-pad mission");
+  app.add_option("--vehicle", vehicle_path, "vehicle YAML; default: built-in DTV numbers");
+  app.add_option("--duration", duration_s, "maximum simulated time [s]");
+  app.add_option("--deadline-s", deadline_s,
+                 "override the solver's wall-clock deadline (a deterministic run needs a large one)");
+  app.add_flag("--version", version, "print version and git revision");
+  CLI11_PARSE(app, argc, argv);
+  if (version) {
+    std::cout << "fsw_bench " << FSVF_VERSION << " (" << FSVF_GIT_REVISION << ")\n";
+    return 0;
+  }
+  try {
+    VehicleParams vehicle = vehicle_path.empty() ? fsw::test::DtvVehicle() : LoadVehicleFile(vehicle_path);
+    fsw::FlightSwParams params = fsw::test::ThreePadParams();
+    if (!mission_path.empty()) {
+      ConfigNode root = ConfigNode::LoadFile(mission_path);
+      params = fsw::ParseMissionFlightSw(root);
+    }
+    if (deadline_s > 0.0) params.guidance.solver.deadline_s = deadline_s;
+    fsw::FlightSoftware fsw(vehicle, params);
+    exec::OptimalPlanSolver solver(params.guidance.solver);
+
+    msg::SensorFrame f;
+    f.mass_kg = vehicle.mass.mass_wet_kg;
+    f.on_ground = 1;
+    TimeNs start_ns = 0;
+    const TimeNs period = params.period_ns;
+    nlohmann::json solves = nlohmann::json::array();
+    std::vector<double> step_us;
+    step_us.reserve(static_cast<std::size_t>(duration_s / NsToSeconds(period)) + 1);
+    double solve_total_s = 0;
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::int64_t k = 0;
+    for (; NsToSeconds(k * period) <= duration_s; ++k) {
+      f.t_ns = k * period;
+      f.step = static_cast<std::uint32_t>(k);
+      while (fsw.WaitingForPlanAt(f.t_ns)) {
+        auto req = fsw.TakePlanRequest();
+        if (!req) break;
+        const std::string reason = req->reason;
+        fsw::PlanResult r = solver.Solve(*req);
+        solve_total_s += r.result.solve_ms * 1e-3;
+        solves.push_back({{"t_request_s", NsToSeconds(req->t_request_ns)},
+                          {"reason", reason},
+                          {"status", guidance::ToString(r.result.status)},
+                          {"kind", guidance::ToString(r.result.kind)},
+                          {"iterations", r.result.iterations},
+                          {"solve_ms", r.result.solve_ms},
+                          {"tf_s", r.result.tf_s},
+                          {"fuel_kg", r.result.fuel_kg}});
+        fsw.OfferPlanResult(std::move(r));
+      }
+      const auto s0 = std::chrono::steady_clock::now();
+      const msg::ActuatorCommand c = fsw.Step(f);
+      step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s0).count());
+      if (c.engine == msg::EngineRequest::kStart && f.engine_state == msg::EngineState::kOff) {
+        f.engine_state = msg::EngineState::kStarting;
+        start_ns = f.t_ns;
+      }
+      if (f.engine_state == msg::EngineState::kStarting &&
+          f.t_ns - start_ns >= SecondsToNs(vehicle.engine.startup_time_s) - period) {
+        f.engine_state = msg::EngineState::kRunning;
+        f.thrust_min_N = vehicle.engine.thrust_min_N;
+        f.thrust_max_N = vehicle.engine.thrust_max_N;
+        f.vane_max_rad = vehicle.vanes.deflection_max_rad;
+      }
+      const fsw::FlightLogRow& log = fsw.LastLog();
+      if (log.mode >= 1 && log.mode <= 3) {
+        Vec3 r = log.r_ref_I_m + log.v_ref_I_mps * NsToSeconds(period);
+        Vec3 v = log.v_ref_I_mps;
+        f.on_ground = 0;
+        if (r.x() <= 0.0 && log.mode == 3) {
+          r.x() = 0.0;
+          v.setZero();
+          f.on_ground = 1;
+          f.touchdown = 1;
+        }
+        for (int i = 0; i < 3; ++i) {
+          f.r_I_m[i] = r[i];
+          f.v_I_mps[i] = v[i];
+        }
+      }
+      if (k > 0 && fsw.Mode() == mvm::Mode::kEngineOff && f.touchdown) break;
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::vector<double> sorted = step_us;
+    std::sort(sorted.begin(), sorted.end());
+    auto q = [&](double p) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))]; };
+    double sum = 0;
+    for (double x : step_us) sum += x;
+    nlohmann::json modes = nlohmann::json::array();
+    for (const fsw::MvmEvent& e : fsw.Events()) {
+      if (e.kind == fsw::MvmEventKind::kTransition) modes.push_back(e.to_mode);
+    }
+    const double sim_s = NsToSeconds(k * period);
+    nlohmann::json out = {
+        {"steps", step_us.size()},
+        {"sim_time_s", sim_s},
+        {"wall_time_s", wall_s},
+        {"solve_time_s", solve_total_s},
+        {"step_us", {{"mean", sum / static_cast<double>(std::max<std::size_t>(1, step_us.size()))},
+                     {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", q(1.0)}}},
+        {"realtime_factor_fsw_only", sim_s / wall_s},
+        {"mode_sequence", modes},
+        {"final_r_I_m", {f.r_I_m[0], f.r_I_m[1], f.r_I_m[2]}},
+        {"solves", solves}};
+    std::cout << out.dump(2) << "\n";
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

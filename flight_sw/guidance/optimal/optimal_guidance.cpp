@@ -1,0 +1,545 @@
+#include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpRegOptions.hpp>
+#include <coin/IpSolveStatistics.hpp>
+
+#include "flight_sw/guidance/optimal/guidance_nlp.hpp"
+
+namespace fsvf::guidance {
+
+const char* ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kSuccess: return "success";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kDeadline: return "deadline";
+    case SolveStatus::kNumericalFailure: return "numerical_failure";
+    case SolveStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+const char* ToString(ProblemKind kind) {
+  return kind == ProblemKind::kMinFuel ? "min_fuel" : "min_landing_error";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool Finite(const Vec3& v) { return v.allFinite(); }
+
+double ElapsedMs(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+bool IsGood(SolveStatus s) { return s == SolveStatus::kSuccess || s == SolveStatus::kAcceptable; }
+
+// Upper thrust bound of eq. 31 (or eq. 28 when eq. 31 is off) at altitude h_up.
+double ThrustUpper(const OptimalProblem& p, double h_up) {
+  if (!p.enable_altitude_thrust) return p.thrust_max_N;
+  return (1.0 - p.nu_D) * p.thrust_max_N * (1.0 - p.beta_per_m * h_up);
+}
+
+// Projects a thrust vector into the magnitude ring and tilt cone (for initial guesses only).
+Vec3 ProjectThrust(const OptimalProblem& p, Vec3 t, double h_up) {
+  const double lo = p.thrust_min_N, hi = std::max(ThrustUpper(p, h_up), lo);
+  if (p.enable_tilt) {
+    t[0] = std::max(t[0], 0.0);
+    const double th = std::hypot(t[1], t[2]);
+    const double lim = std::tan(std::min(p.tilt_max_rad, 0.5 * kPi - 1e-3)) * t[0];
+    if (th > lim && th > 0.0) {
+      t[1] *= lim / th;
+      t[2] *= lim / th;
+    }
+  }
+  double n = t.norm();
+  if (n < 1e-9) {
+    t = Vec3(1.0, 0.0, 0.0);
+    n = 1.0;
+  }
+  return t * (std::clamp(n, lo, hi) / n);
+}
+
+// Fills x from node values (r, v, T, m arrays) and tf; derives eta.
+void FillX(const GuidanceNlp& nlp, const OptimalProblem& p, const std::vector<TrajectoryPoint>& nodes,
+           double tf, std::vector<double>& x) {
+  const int N = nlp.Nodes();
+  x.assign(static_cast<std::size_t>(nlp.N()), 0.0);
+  for (int k = 0; k < N; ++k) {
+    const TrajectoryPoint& pt = nodes[static_cast<std::size_t>(k)];
+    for (int j = 0; j < 3; ++j) {
+      x[static_cast<std::size_t>(nlp.R(k, j))] = pt.r_I_m[j];
+      x[static_cast<std::size_t>(nlp.V(k, j))] = pt.v_I_mps[j];
+      x[static_cast<std::size_t>(nlp.T(k, j))] = pt.thrust_I_N[j];
+    }
+    x[static_cast<std::size_t>(nlp.Mass(k))] = pt.mass_kg;
+    const double over = pt.v_I_mps.norm() - p.v_max_mps;
+    x[static_cast<std::size_t>(nlp.Eta(k))] = (p.enable_max_speed && k > 0) ? std::max(over, 0.0) : 0.0;
+  }
+  x[static_cast<std::size_t>(nlp.Tf())] = tf;
+  // Inside the variable bounds (Ipopt pushes further in).
+  const auto& lo = nlp.XLower();
+  const auto& hi = nlp.XUpper();
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
+}
+
+double ColdTf(const OptimalProblem& p, double tf_lb) {
+  const double L = (p.rf_I_m - p.r0_I_m).norm();
+  const double V = p.enable_max_speed ? p.v_max_mps : std::max(std::sqrt(p.gravity_I_mps2.norm() * L), 1.0);
+  const double guess = 2.0 * L / V + 5.0;
+  return std::clamp(std::max(guess, 1.5 * tf_lb), p.tf_min_s, p.tf_max_s);
+}
+
+// Cubic Hermite from (r0, v0) to (rf, vf), thrust from the required acceleration, mass by trapezoid.
+std::vector<TrajectoryPoint> ColdNodes(const OptimalProblem& p, int N, double tf) {
+  std::vector<TrajectoryPoint> pts(static_cast<std::size_t>(N));
+  const double h = tf / (N - 1);
+  double m = p.mass_kg;
+  for (int k = 0; k < N; ++k) {
+    const double s = static_cast<double>(k) / (N - 1);
+    const double s2 = s * s, s3 = s2 * s;
+    const Vec3 r = (2 * s3 - 3 * s2 + 1) * p.r0_I_m + (s3 - 2 * s2 + s) * tf * p.v0_I_mps +
+                   (-2 * s3 + 3 * s2) * p.rf_I_m + (s3 - s2) * tf * p.vf_I_mps;
+    const Vec3 v = ((6 * s2 - 6 * s) * p.r0_I_m + (3 * s2 - 4 * s + 1) * tf * p.v0_I_mps +
+                    (-6 * s2 + 6 * s) * p.rf_I_m + (3 * s2 - 2 * s) * tf * p.vf_I_mps) / tf;
+    const Vec3 a = ((12 * s - 6) * p.r0_I_m + (6 * s - 4) * tf * p.v0_I_mps + (-12 * s + 6) * p.rf_I_m +
+                    (6 * s - 2) * tf * p.vf_I_mps) / (tf * tf);
+    TrajectoryPoint& pt = pts[static_cast<std::size_t>(k)];
+    pt.t_s = k * h;
+    pt.r_I_m = r;
+    pt.v_I_mps = v;
+    pt.thrust_I_N = k == 0 ? p.thrust0_I_N : ProjectThrust(p, m * (a - p.gravity_I_mps2), r[0]);
+    if (k > 0) {
+      const double dm = p.alpha_s_per_m * h * 0.5 * (pts[static_cast<std::size_t>(k - 1)].thrust_I_N.norm() + pt.thrust_I_N.norm());
+      m = std::max(m - dm, p.mass_dry_kg + 1e-3 * (p.mass_kg - p.mass_dry_kg));
+    }
+    pt.mass_kg = m;
+  }
+  if (pts.empty()) return pts;
+  pts[0].r_I_m = p.r0_I_m;
+  pts[0].v_I_mps = p.v0_I_mps;
+  pts[0].mass_kg = p.mass_kg;
+  return pts;
+}
+
+std::vector<TrajectoryPoint> WarmNodes(const OptimalProblem& p, const Trajectory& w, int N, double& tf) {
+  const double t_last = w.points.back().t_s;
+  tf = std::clamp(t_last, p.tf_min_s, p.tf_max_s);
+  std::vector<TrajectoryPoint> pts(static_cast<std::size_t>(N));
+  for (int k = 0; k < N; ++k) {
+    const double s = static_cast<double>(k) / (N - 1);
+    pts[static_cast<std::size_t>(k)] = Sample(w, s * t_last);
+    pts[static_cast<std::size_t>(k)].t_s = s * tf;
+  }
+  if (pts.empty()) return pts;
+  pts[0].r_I_m = p.r0_I_m;
+  pts[0].v_I_mps = p.v0_I_mps;
+  pts[0].thrust_I_N = p.thrust0_I_N;
+  pts[0].mass_kg = p.mass_kg;
+  for (auto& pt : pts) pt.mass_kg = std::min(pt.mass_kg, p.mass_kg);
+  return pts;
+}
+
+SolveStatus MapStatus(Ipopt::ApplicationReturnStatus s, bool deadline_hit, double violation) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return SolveStatus::kSuccess;
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Feasible_Point_Found: return SolveStatus::kAcceptable;
+    case Ipopt::Infeasible_Problem_Detected: return SolveStatus::kInfeasible;
+    case Ipopt::User_Requested_Stop: return deadline_hit ? SolveStatus::kDeadline : SolveStatus::kNumericalFailure;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return violation < 1e-6 ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
+    case Ipopt::Restoration_Failed:
+      return violation > 1e-3 ? SolveStatus::kInfeasible : SolveStatus::kNumericalFailure;
+    default: return SolveStatus::kNumericalFailure;
+  }
+}
+
+}  // namespace
+
+std::string ValidateProblem(const OptimalProblem& p) {
+  const double nums[] = {p.alpha_s_per_m, p.mass_kg, p.mass_dry_kg, p.r_tol_m, p.v_tol_mps, p.thrust_min_N,
+                         p.thrust_max_N, p.thrust_rate_max_Nps, p.tilt_max_rad, p.beta_per_m, p.nu_D,
+                         p.glide_slope_rad, p.v_max_mps, p.lambda1, p.lambda2, p.tf_min_s, p.tf_max_s};
+  for (double v : nums) {
+    if (!std::isfinite(v)) return "non-finite number";
+  }
+  if (!Finite(p.gravity_I_mps2) || !Finite(p.r0_I_m) || !Finite(p.v0_I_mps) || !Finite(p.thrust0_I_N) ||
+      !Finite(p.rf_I_m) || !Finite(p.vf_I_mps) || !Finite(p.glide_apex_I_m)) {
+    return "non-finite vector";
+  }
+  if (!(p.alpha_s_per_m > 0.0)) return "alpha_s_per_m must be > 0";
+  if (!(p.mass_dry_kg > 0.0)) return "mass_dry_kg must be > 0";
+  if (p.mass_kg < p.mass_dry_kg) return "mass_kg < mass_dry_kg";
+  if (!(p.thrust_max_N > 0.0)) return "thrust_max_N must be > 0";
+  if (p.thrust_min_N < 0.0) return "thrust_min_N must be >= 0";
+  if (p.thrust_min_N > p.thrust_max_N) return "thrust_min_N > thrust_max_N";
+  if (p.enable_thrust_rate && !(p.thrust_rate_max_Nps > 0.0)) return "thrust_rate_max_Nps must be > 0";
+  if (p.enable_tilt && !(p.tilt_max_rad > 0.0 && p.tilt_max_rad <= kPi)) return "tilt_max_rad not in (0, pi]";
+  if (p.enable_glide_slope && !(p.glide_slope_rad >= 0.0 && p.glide_slope_rad < 0.5 * kPi)) {
+    return "glide_slope_rad not in [0, pi/2)";
+  }
+  if (p.enable_max_speed && !(p.v_max_mps > 0.0)) return "v_max_mps must be > 0";
+  if (p.lambda1 < 0.0 || p.lambda2 < 0.0) return "lambda1, lambda2 must be >= 0";
+  if (p.r_tol_m < 0.0 || p.v_tol_mps < 0.0) return "tolerances must be >= 0";
+  if (!(p.tf_min_s > 0.0) || !(p.tf_max_s >= p.tf_min_s)) return "need 0 < tf_min_s <= tf_max_s";
+  if (p.beta_per_m < 0.0 || p.nu_D < 0.0 || p.nu_D >= 1.0) return "need beta_per_m >= 0, 0 <= nu_D < 1";
+  return {};
+}
+
+ReachabilityBound BoundReachability(const OptimalProblem& p) {
+  ReachabilityBound b;
+  // Kinematic: |a| <= T_max/m_dry + |g| overall, |a_h| <= T_max sin(tilt)/m_dry + |g_h| horizontally.
+  const Vec3 dr = p.rf_I_m - p.r0_I_m;
+  const double a_max = p.thrust_max_N / p.mass_dry_kg + p.gravity_I_mps2.norm();
+  auto tmin = [](double dist, double v0, double a) {
+    if (dist <= 0.0) return 0.0;
+    if (a <= 0.0) return v0 > 0.0 ? dist / v0 : std::numeric_limits<double>::infinity();
+    return (-v0 + std::sqrt(v0 * v0 + 2.0 * a * dist)) / a;  // dist = v0 t + a t^2 / 2
+  };
+  double tf_lb = tmin(dr.norm(), p.v0_I_mps.norm(), a_max);
+  if (p.enable_tilt && p.tilt_max_rad < 0.5 * kPi) {
+    const double a_h = p.thrust_max_N * std::sin(p.tilt_max_rad) / p.mass_dry_kg +
+                       std::hypot(p.gravity_I_mps2[1], p.gravity_I_mps2[2]);
+    const double v0_h = std::hypot(p.v0_I_mps[1], p.v0_I_mps[2]);
+    tf_lb = std::max(tf_lb, tmin(std::hypot(dr[1], dr[2]), v0_h, a_h));
+  }
+  b.tf_lower_bound_s = tf_lb;
+  // Fuel: |T| >= T_min and |T| = m |a - g| >= m_dry |a - g|, so
+  // integral |T| >= max(T_min tf, m_dry |dv - g tf|): convex in tf, minimised by ternary search.
+  const Vec3 dv = p.vf_I_mps - p.v0_I_mps;
+  auto lb = [&](double tf) {
+    return p.alpha_s_per_m * std::max(p.thrust_min_N * tf, p.mass_dry_kg * (dv - p.gravity_I_mps2 * tf).norm());
+  };
+  double lo = std::max(p.tf_min_s, tf_lb), hi = std::max(lo, p.tf_max_s);
+  for (int i = 0; i < 100 && hi - lo > 1e-6; ++i) {
+    const double a = lo + (hi - lo) / 3.0, c = hi - (hi - lo) / 3.0;
+    if (lb(a) <= lb(c)) hi = c; else lo = a;
+  }
+  b.fuel_lower_bound_kg = lb(0.5 * (lo + hi));
+  return b;
+}
+
+TrajectoryPoint Sample(const Trajectory& tr, double t_s) {
+  const auto& P = tr.points;
+  if (P.empty()) return {};
+  if (!(t_s > P.front().t_s)) return P.front();  // also NaN
+  if (t_s >= P.back().t_s) return P.back();
+  const auto it = std::upper_bound(P.begin(), P.end(), t_s,
+                                   [](double t, const TrajectoryPoint& q) { return t < q.t_s; });
+  const TrajectoryPoint& b = *it;
+  const TrajectoryPoint& a = *(it - 1);
+  const double dt = b.t_s - a.t_s;
+  const double w = dt > 0.0 ? (t_s - a.t_s) / dt : 0.0;
+  TrajectoryPoint r;
+  r.t_s = t_s;
+  r.r_I_m = a.r_I_m + w * (b.r_I_m - a.r_I_m);
+  r.v_I_mps = a.v_I_mps + w * (b.v_I_mps - a.v_I_mps);
+  r.thrust_I_N = a.thrust_I_N + w * (b.thrust_I_N - a.thrust_I_N);
+  r.mass_kg = a.mass_kg + w * (b.mass_kg - a.mass_kg);
+  return r;
+}
+
+Trajectory Shifted(const Trajectory& tr, double dt_s, int nodes) {
+  Trajectory out;
+  if (tr.points.empty() || nodes < 2) return out;
+  const double t0 = std::clamp(dt_s, tr.points.front().t_s, tr.points.back().t_s);
+  const double span = tr.points.back().t_s - t0;
+  out.points.resize(static_cast<std::size_t>(nodes));
+  for (int k = 0; k < nodes; ++k) {
+    const double t = t0 + span * k / (nodes - 1);
+    TrajectoryPoint p = Sample(tr, t);
+    p.t_s = t - t0;
+    out.points[static_cast<std::size_t>(k)] = p;
+  }
+  return out;
+}
+
+struct OptimalGuidance::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<GuidanceNlp> nlp;
+  // Multipliers of the last successful solve, reusable when the structure is the same.
+  bool has_mult = false;
+  NlpSignature mult_sig{};
+  std::vector<double> z_l, z_u, lambda;
+  double cold_mu_init = 0.1;  // Ipopt's default unless overridden
+
+  struct Run {
+    SolveStatus status = SolveStatus::kNumericalFailure;
+    int iterations = 0;
+    bool restoration = false;
+    double violation = 0.0;
+    Trajectory trajectory;
+    double tf_s = 0.0, fuel_kg = 0.0, landing_error_m = 0.0;
+    std::string message;
+  };
+
+  Run RunOnce(const OptimalProblem& p, ProblemKind kind, const SolverOptions& o, const Trajectory* warm,
+              Clock::time_point deadline) {
+    Run run;
+    nlp->Setup(p, kind, o.nodes, o.min_error_fuel_weight);
+    const ReachabilityBound rb = BoundReachability(p);
+    std::vector<TrajectoryPoint> nodes;
+    double tf = 0.0;
+    if (warm != nullptr && warm->points.size() >= 2) {
+      nodes = WarmNodes(p, *warm, o.nodes, tf);
+    } else {
+      tf = ColdTf(p, rb.tf_lower_bound_s);
+      nodes = ColdNodes(p, o.nodes, tf);
+    }
+    FillX(*nlp, p, nodes, tf, nlp->x_start);
+    const bool use_mult = warm != nullptr && o.warm_start_multipliers && has_mult && mult_sig == nlp->Signature();
+    if (use_mult) {
+      nlp->z_l_start = z_l;
+      nlp->z_u_start = z_u;
+      nlp->lambda_start = lambda;
+    }
+    app->Options()->SetStringValue("warm_start_init_point", use_mult ? "yes" : "no");
+    app->Options()->SetNumericValue("mu_init", use_mult ? o.warm_start_mu_init : cold_mu_init);
+    app->Options()->SetStringValue("mu_strategy", use_mult && o.warm_start_monotone_mu ? "monotone" : "adaptive");
+    nlp->deadline = deadline;
+    nlp->use_deadline = true;
+    nlp->deadline_hit = false;
+    nlp->restoration = false;
+    nlp->solver_return = Ipopt::UNASSIGNED;
+    nlp->x_sol.clear();
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+    run.iterations = IsValid(stats) ? stats->IterationCount() : 0;
+    run.restoration = nlp->restoration;
+    if (static_cast<int>(nlp->x_sol.size()) != nlp->N()) {
+      run.status = SolveStatus::kNumericalFailure;
+      run.message = "ipopt returned status " + std::to_string(static_cast<int>(st)) + " without a point";
+      return run;
+    }
+    run.violation = nlp->MaxScaledViolation(nlp->x_sol.data(), nlp->g_sol.data());
+    run.status = MapStatus(st, nlp->deadline_hit, run.violation);
+    run.message = "ipopt status " + std::to_string(static_cast<int>(st));
+    const std::vector<double>& x = nlp->x_sol;
+    const int N = o.nodes;
+    run.tf_s = x[static_cast<std::size_t>(nlp->Tf())];
+    run.trajectory.points.resize(static_cast<std::size_t>(N));
+    for (int k = 0; k < N; ++k) {
+      TrajectoryPoint& pt = run.trajectory.points[static_cast<std::size_t>(k)];
+      pt.t_s = run.tf_s * k / (N - 1);
+      for (int j = 0; j < 3; ++j) {
+        pt.r_I_m[j] = x[static_cast<std::size_t>(nlp->R(k, j))];
+        pt.v_I_mps[j] = x[static_cast<std::size_t>(nlp->V(k, j))];
+        pt.thrust_I_N[j] = x[static_cast<std::size_t>(nlp->T(k, j))];
+      }
+      pt.mass_kg = x[static_cast<std::size_t>(nlp->Mass(k))];
+    }
+    const TrajectoryPoint& last = run.trajectory.points.back();
+    run.fuel_kg = p.mass_kg - last.mass_kg;
+    run.landing_error_m = std::hypot(last.r_I_m[1] - p.rf_I_m[1], last.r_I_m[2] - p.rf_I_m[2]);
+    if (IsGood(run.status)) {
+      has_mult = true;
+      mult_sig = nlp->Signature();
+      z_l = nlp->z_l_sol;
+      z_u = nlp->z_u_sol;
+      lambda = nlp->lambda_sol;
+    }
+    return run;
+  }
+};
+
+OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(std::make_unique<Impl>()) {
+  if (o.nodes < 3 || o.nodes > 400) throw std::invalid_argument("SolverOptions.nodes must be in [3, 400]");
+  if (!(o.deadline_s > 0.0)) throw std::invalid_argument("SolverOptions.deadline_s must be > 0");
+  if (o.max_iterations < 1) throw std::invalid_argument("SolverOptions.max_iterations must be >= 1");
+  if (!(o.tol > 0.0) || !(o.acceptable_tol >= o.tol)) {
+    throw std::invalid_argument("SolverOptions: need 0 < tol <= acceptable_tol");
+  }
+  if (!(o.min_error_fuel_weight >= 0.0)) throw std::invalid_argument("SolverOptions.min_error_fuel_weight < 0");
+  impl_->app = IpoptApplicationFactory();
+  impl_->nlp = new GuidanceNlp();
+  auto opts = impl_->app->Options();
+  opts->SetIntegerValue("print_level", std::clamp(o.print_level, 0, 12));
+  opts->SetStringValue("sb", "yes");
+  opts->SetNumericValue("tol", o.tol);
+  opts->SetNumericValue("acceptable_tol", o.acceptable_tol);
+  opts->SetIntegerValue("max_iter", o.max_iterations);
+  opts->SetStringValue("mu_strategy", "adaptive");
+  opts->SetStringValue("nlp_scaling_method", "user-scaling");
+  opts->SetStringValue("hessian_approximation", "exact");
+  opts->SetStringValue("linear_solver", "mumps");
+  opts->SetNumericValue("warm_start_bound_push", 1e-6);
+  // Measured here (guidance_bench): MUMPS's default 1000 % workspace over-allocation costs ~25 % of a
+  // solve at this size, and the forced refinement step ~10 % (Ipopt still refines when residuals ask).
+  opts->SetIntegerValue("mumps_mem_percent", 10);
+  opts->SetIntegerValue("min_refinement_steps", 0);
+  opts->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+  for (const auto& [name, value] : o.ipopt_options) {
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = impl_->app->RegOptions()->GetOption(name);
+    bool ok = IsValid(reg);
+    if (ok) {
+      char* end = nullptr;
+      switch (reg->Type()) {
+        case Ipopt::OT_Number: {
+          const double v = std::strtod(value.c_str(), &end);
+          ok = end != value.c_str() && *end == '\0' && opts->SetNumericValue(name, v);
+          break;
+        }
+        case Ipopt::OT_Integer: {
+          const long v = std::strtol(value.c_str(), &end, 10);
+          ok = end != value.c_str() && *end == '\0' && opts->SetIntegerValue(name, static_cast<int>(v));
+          break;
+        }
+        default: ok = opts->SetStringValue(name, value); break;
+      }
+    }
+    if (!ok) throw std::invalid_argument("bad Ipopt option " + name + "=" + value);
+  }
+  if (!opts->GetNumericValue("mu_init", impl_->cold_mu_init, "")) impl_->cold_mu_init = 0.1;
+  if (!(o.warm_start_mu_init > 0.0)) throw std::invalid_argument("SolverOptions.warm_start_mu_init must be > 0");
+  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
+    throw std::invalid_argument("Ipopt initialisation failed");
+  }
+}
+
+OptimalGuidance::~OptimalGuidance() = default;
+
+SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajectory* warm_start) {
+  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.deadline_s));
+  SolveResult res;
+  res.kind = problem.kind;
+  const std::string invalid = ValidateProblem(problem);
+  if (!invalid.empty()) {
+    res.status = SolveStatus::kInvalidInput;
+    res.message = invalid;
+    res.solve_ms = ElapsedMs(t0);
+    return res;
+  }
+  const OptimalProblem& p = problem;
+  // Structural infeasibility, decided without Ipopt.
+  if (p.thrust_min_N > ThrustUpper(p, std::max(p.rf_I_m[0], p.r0_I_m[0]))) {
+    res.status = SolveStatus::kInfeasible;
+    res.message = "thrust_min_N above the altitude-derated maximum thrust";
+    res.solve_ms = ElapsedMs(t0);
+    return res;
+  }
+  if (p.enable_glide_slope && p.rf_I_m[0] + p.r_tol_m < p.glide_apex_I_m[0]) {
+    res.status = SolveStatus::kInfeasible;
+    res.message = "target below the glide-slope apex";
+    res.solve_ms = ElapsedMs(t0);
+    return res;
+  }
+  const ReachabilityBound rb = BoundReachability(p);
+  const double fuel_avail = p.mass_kg - p.mass_dry_kg;
+  const bool unreachable = rb.fuel_lower_bound_kg > fuel_avail || rb.tf_lower_bound_s > p.tf_max_s;
+  const bool marginal = rb.fuel_lower_bound_kg > 0.5 * fuel_avail;
+
+  auto finish = [&](const Impl::Run& r, ProblemKind kind) {
+    res.status = r.status;
+    res.kind = kind;
+    res.trajectory = r.trajectory;
+    res.tf_s = r.tf_s;
+    res.fuel_kg = r.fuel_kg;
+    res.max_violation = r.violation;
+    res.restoration_phase = res.restoration_phase || r.restoration;
+    res.landing_error_m = r.landing_error_m;
+    res.message = r.message;
+  };
+  auto run = [&](ProblemKind kind, const Trajectory* warm) {
+    Impl::Run r = impl_->RunOnce(p, kind, options_, warm, deadline);
+    res.iterations += r.iterations;
+    res.solves += 1;
+    return r;
+  };
+
+  if (p.kind == ProblemKind::kMinLandingError) {
+    finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);
+  } else if (unreachable) {
+    if (!options_.auto_min_error) {
+      res.status = SolveStatus::kInfeasible;
+      res.message = "target out of reach (fuel or time lower bound)";
+    } else {
+      finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);
+    }
+  } else if (marginal && options_.auto_min_error) {
+    // Min-error first: feasible by construction; if it reaches the target, refine to min-fuel from it.
+    Impl::Run e = run(ProblemKind::kMinLandingError, warm_start);
+    if (IsGood(e.status) && e.landing_error_m <= 1.5 * p.r_tol_m + 1e-6) {
+      Impl::Run f = run(ProblemKind::kMinFuel, &e.trajectory);
+      if (IsGood(f.status)) {
+        finish(f, ProblemKind::kMinFuel);
+      } else {
+        finish(e, ProblemKind::kMinLandingError);
+      }
+    } else {
+      finish(e, ProblemKind::kMinLandingError);
+    }
+  } else {
+    Impl::Run f = run(ProblemKind::kMinFuel, warm_start);
+    if (warm_start != nullptr && !IsGood(f.status) && f.status != SolveStatus::kDeadline &&
+        Clock::now() < deadline) {
+      f = run(ProblemKind::kMinFuel, nullptr);  // a poor warm start: retry from the cold guess
+    }
+    if (f.status == SolveStatus::kInfeasible && options_.auto_min_error && Clock::now() < deadline) {
+      finish(run(ProblemKind::kMinLandingError, nullptr), ProblemKind::kMinLandingError);
+    } else {
+      finish(f, ProblemKind::kMinFuel);
+    }
+  }
+  res.solve_ms = ElapsedMs(t0);
+  return res;
+}
+
+DerivativeCheckReport OptimalGuidance::CheckDerivatives(const OptimalProblem& p, ProblemKind kind,
+                                                        const Trajectory* at, bool second_order,
+                                                        double perturbation) {
+  DerivativeCheckReport rep;
+  if (!ValidateProblem(p).empty()) return rep;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  std::ostringstream log;
+  Ipopt::SmartPtr<Ipopt::Journal> j = app->Jnlst()->GetJournal("console");
+  if (IsValid(j)) j->SetAllPrintLevels(Ipopt::J_NONE);
+  auto* sj = new Ipopt::StreamJournal("capture", Ipopt::J_WARNING);
+  sj->SetOutputStream(&log);
+  app->Jnlst()->AddJournal(Ipopt::SmartPtr<Ipopt::Journal>(sj));
+  auto opts = app->Options();
+  opts->SetIntegerValue("print_level", 0);
+  opts->SetStringValue("sb", "yes");
+  opts->SetStringValue("derivative_test", second_order ? "second-order" : "first-order");
+  opts->SetNumericValue("derivative_test_perturbation", perturbation);
+  opts->SetNumericValue("derivative_test_tol", 1e-4);
+  opts->SetIntegerValue("max_iter", 0);
+  opts->SetStringValue("nlp_scaling_method", "user-scaling");
+  if (app->Initialize() != Ipopt::Solve_Succeeded) return rep;
+  Ipopt::SmartPtr<GuidanceNlp> nlp = new GuidanceNlp();
+  nlp->Setup(p, kind, options_.nodes, options_.min_error_fuel_weight);
+  std::vector<TrajectoryPoint> nodes;
+  double tf = 0.0;
+  if (at != nullptr && at->points.size() >= 2) {
+    nodes = WarmNodes(p, *at, options_.nodes, tf);
+  } else {
+    tf = ColdTf(p, BoundReachability(p).tf_lower_bound_s);
+    nodes = ColdNodes(p, options_.nodes, tf);
+  }
+  FillX(*nlp, p, nodes, tf, nlp->x_start);
+  nlp->use_deadline = false;
+  app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  rep.ran = true;
+  rep.log = log.str();
+  const auto pos = rep.log.find("Derivative checker detected");
+  if (rep.log.find("No errors detected by derivative checker") != std::string::npos) {
+    rep.errors = 0;
+  } else if (pos != std::string::npos) {
+    rep.errors = std::atoi(rep.log.c_str() + pos + std::string("Derivative checker detected").size());
+  }
+  return rep;
+}
+
+}  // namespace fsvf::guidance

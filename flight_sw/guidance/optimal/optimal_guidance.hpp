@@ -1,0 +1,150 @@
+#pragma once
+// Optimal guidance: the 3-DoF free-final-time minimum-fuel problem (reference Problem 1, eq. 19-31) and
+// its minimum-landing-error variant (eq. 32), transcribed with explicit RK4 defects and solved by Ipopt.
+//
+// Frames and units: everything SI, inertial Up-East-North (x = Up). Thrust is a state, its rate the
+// control. One solve at a time per process (MUMPS in Ipopt 3.11 is not thread-safe). Solve never throws:
+// every outcome is a SolveStatus. See docs/guidance.md.
+#include <memory>
+#include <string>
+#include <utility>
+#include <utility>
+#include <vector>
+
+#include "common/math/types.hpp"
+
+namespace fsvf::guidance {
+
+enum class SolveStatus { kSuccess, kAcceptable, kInfeasible, kDeadline, kNumericalFailure, kInvalidInput };
+enum class ProblemKind { kMinFuel, kMinLandingError };  // eq. 19-31 / eq. 32
+
+const char* ToString(SolveStatus status);  // "success", "acceptable", "infeasible", ...
+const char* ToString(ProblemKind kind);    // "min_fuel", "min_landing_error"
+
+struct OptimalProblem {
+  Vec3 gravity_I_mps2{-9.80665, 0.0, 0.0};
+  double alpha_s_per_m = 0.0;        ///< m_dot = -alpha |T| (eq. 23)
+  double mass_kg = 0.0;              ///< m0, current mass
+  double mass_dry_kg = 0.0;          ///< m >= m_dry (eq. 10)
+  Vec3 r0_I_m = Vec3::Zero();
+  Vec3 v0_I_mps = Vec3::Zero();
+  Vec3 thrust0_I_N = Vec3::Zero();   ///< current thrust vector (a state)
+  Vec3 rf_I_m = Vec3::Zero();        ///< target position
+  Vec3 vf_I_mps = Vec3::Zero();      ///< target velocity
+  double r_tol_m = 0.1;              ///< final position tolerance, per axis (eq. 20-22)
+  double v_tol_mps = 0.05;           ///< final velocity tolerance, per axis
+  double thrust_min_N = 0.0;         ///< eq. 28
+  double thrust_max_N = 0.0;
+  double thrust_rate_max_Nps = 0.0;  ///< eq. 29, on |dT/dt|
+  double tilt_max_rad = 0.0;         ///< eq. 30, angle of T from Up
+  double beta_per_m = 0.0;           ///< eq. 31: |T| <= (1 - nu_D) T_max (1 - beta h_up)
+  double nu_D = 0.0;
+  Vec3 glide_apex_I_m = Vec3::Zero();  ///< eq. 25: the pad the cone starts from
+  double glide_slope_rad = 0.0;        ///< half-angle from the horizontal
+  double v_max_mps = 0.0;              ///< eq. 26-27 (soft): |v| <= v_max + eta, eta >= 0
+  double lambda1 = 0.0;                ///< weight of |Tdot|^2 in eq. 19 [s^2/N]
+  double lambda2 = 0.0;                ///< weight of eta^2 in eq. 19 [N s^2/m^2]
+  double tf_min_s = 5.0;
+  double tf_max_s = 120.0;
+  bool enable_glide_slope = true;
+  bool enable_max_speed = true;
+  bool enable_tilt = true;
+  bool enable_thrust_rate = true;
+  bool enable_altitude_thrust = true;
+  ProblemKind kind = ProblemKind::kMinFuel;  ///< requested; the solver may switch (auto_min_error)
+};
+
+struct SolverOptions {
+  int nodes = 30;               ///< grid nodes (>= 3); intervals = nodes - 1
+  double deadline_s = 0.5;      ///< wall-clock limit of one Solve (checked once per Ipopt iteration)
+  int max_iterations = 200;
+  double tol = 1e-6;            ///< Ipopt tol (scaled problem)
+  double acceptable_tol = 1e-4;
+  bool auto_min_error = true;   ///< switch to kMinLandingError when the target is out of reach
+  int print_level = 0;          ///< Ipopt print level (0 = silent)
+  bool warm_start_multipliers = true;  ///< reuse the previous solve's multipliers when warm-starting
+  double warm_start_mu_init = 1e-8;    ///< initial barrier parameter of a warm start with multipliers
+  bool warm_start_monotone_mu = true;  ///< warm starts with multipliers use the monotone mu strategy
+  double min_error_fuel_weight = 1e-3;  ///< fuel term kept in the eq. 32 cost (relative) for uniqueness
+  /// Expert overrides of Ipopt options, applied last ("name", "value"): the value's type is taken from
+  /// Ipopt's option registry (e.g. {"mu_oracle", "probing"}, {"mu_init", "1e-3"}).
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
+};
+
+struct TrajectoryPoint {
+  double t_s = 0.0;  ///< since plan start
+  Vec3 r_I_m = Vec3::Zero();
+  Vec3 v_I_mps = Vec3::Zero();
+  Vec3 thrust_I_N = Vec3::Zero();
+  double mass_kg = 0.0;
+};
+/// Node values, increasing t_s, first at 0. Between nodes the thrust is linear (constant rate).
+struct Trajectory {
+  std::vector<TrajectoryPoint> points;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kInvalidInput;
+  ProblemKind kind = ProblemKind::kMinFuel;  ///< kind actually solved
+  Trajectory trajectory;                     ///< empty unless a solve ran
+  double tf_s = 0.0;
+  double fuel_kg = 0.0;                      ///< m0 - m(tf)
+  int iterations = 0;                        ///< Ipopt iterations, all solves of this call
+  double solve_ms = 0.0;                     ///< wall time of the whole call
+  double max_violation = 0.0;                ///< largest scaled constraint/bound violation (dimensionless)
+  bool restoration_phase = false;            ///< Ipopt entered restoration (a symptom to log)
+  int solves = 0;                            ///< Ipopt solves run (0: decided by pre-checks)
+  double landing_error_m = 0.0;              ///< horizontal distance of r(tf) to the target
+  std::string message;                       ///< short reason (pre-check, Ipopt status)
+};
+
+/// Result of Ipopt's finite-difference derivative checker at a given point.
+struct DerivativeCheckReport {
+  bool ran = false;
+  int errors = -1;    ///< number of entries flagged by the checker
+  std::string log;    ///< the checker's output
+};
+
+class GuidanceNlp;  // Ipopt TNLP (internal)
+
+class OptimalGuidance {
+ public:
+  explicit OptimalGuidance(const SolverOptions& options);  // throws std::invalid_argument
+  ~OptimalGuidance();
+  OptimalGuidance(const OptimalGuidance&) = delete;
+  OptimalGuidance& operator=(const OptimalGuidance&) = delete;
+
+  /// Plans from the problem's initial state. warm_start: a previous plan, already shifted to start now.
+  [[nodiscard]] SolveResult Solve(const OptimalProblem& problem, const Trajectory* warm_start = nullptr);
+
+  /// Runs Ipopt's derivative checker (first and, if asked, second order) at the start point built from
+  /// `at` (or the cold initial guess). For tests.
+  [[nodiscard]] DerivativeCheckReport CheckDerivatives(const OptimalProblem& problem, ProblemKind kind,
+                                                       const Trajectory* at, bool second_order,
+                                                       double perturbation = 1e-6);
+
+  [[nodiscard]] const SolverOptions& Options() const { return options_; }
+
+ private:
+  struct Impl;
+  SolverOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Lower bound on the fuel [kg] needed to reach the target (any time in [tf_min, tf_max]), and the
+/// kinematic lower bound on the flight time; cheap (no NLP). Used to decide reachability.
+struct ReachabilityBound {
+  double fuel_lower_bound_kg = 0.0;
+  double tf_lower_bound_s = 0.0;
+};
+[[nodiscard]] ReachabilityBound BoundReachability(const OptimalProblem& problem);
+
+/// Empty string if the problem is valid, else the reason.
+[[nodiscard]] std::string ValidateProblem(const OptimalProblem& problem);
+
+/// Linear interpolation of a trajectory at t_s since plan start (clamped to the ends).
+[[nodiscard]] TrajectoryPoint Sample(const Trajectory& trajectory, double t_s);
+/// A previous plan shifted by dt_s (elapsed part dropped), re-gridded to `nodes` uniform nodes.
+[[nodiscard]] Trajectory Shifted(const Trajectory& trajectory, double dt_s, int nodes);
+
+}  // namespace fsvf::guidance

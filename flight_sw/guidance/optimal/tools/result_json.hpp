@@ -1,0 +1,35 @@
+#pragma once
+// JSON form of a SolveResult (guidance_plan --json, guidance_bench).
+#include <nlohmann/json.hpp>
+
+#include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+
+namespace fsvf::guidance {
+
+inline nlohmann::json ToJson(const SolveResult& r) {
+  nlohmann::json j;
+  j["status"] = ToString(r.status);
+  j["kind"] = ToString(r.kind);
+  j["tf_s"] = r.tf_s;
+  j["fuel_kg"] = r.fuel_kg;
+  j["iterations"] = r.iterations;
+  j["solves"] = r.solves;
+  j["solve_ms"] = r.solve_ms;
+  j["max_violation"] = r.max_violation;
+  j["restoration_phase"] = r.restoration_phase;
+  j["landing_error_m"] = r.landing_error_m;
+  j["message"] = r.message;
+  nlohmann::json t = nlohmann::json::array(), rr = nlohmann::json::array(), vv = nlohmann::json::array(),
+                 tt = nlohmann::json::array(), mm = nlohmann::json::array();
+  for (const TrajectoryPoint& p : r.trajectory.points) {
+    t.push_back(p.t_s);
+    rr.push_back({p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]});
+    vv.push_back({p.v_I_mps[0], p.v_I_mps[1], p.v_I_mps[2]});
+    tt.push_back({p.thrust_I_N[0], p.thrust_I_N[1], p.thrust_I_N[2]});
+    mm.push_back(p.mass_kg);
+  }
+  j["trajectory"] = {{"t_s", t}, {"r_I_m", rr}, {"v_I_mps", vv}, {"thrust_I_N", tt}, {"mass_kg", mm}};
+  return j;
+}
+
+}  // namespace fsvf::guidance

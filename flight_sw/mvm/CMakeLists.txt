@@ -1,0 +1,16 @@
+# Mission and vehicle management: flight mode selector, target manager.
+fsvf_add_library(fsvf_mode_selector
+  SOURCES mode_selector.cpp
+  DEPS fsvf_common)
+
+fsvf_add_library(fsvf_mvm
+  SOURCES target_manager.cpp
+  DEPS fsvf_mode_selector fsvf_fsw_config fsvf_control fsvf_optimal_guidance)
+
+fsvf_add_test(mode_selector_test
+  SOURCES mode_selector_test.cpp
+  DEPS fsvf_mode_selector)
+
+fsvf_add_test(target_manager_test
+  SOURCES target_manager_test.cpp
+  DEPS fsvf_mvm)

@@ -1,0 +1,238 @@
+#include "flight_sw/mvm/target_manager.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace fsvf::mvm {
+
+const char* ReasonName(ReplanReason r) {
+  switch (r) {
+    case ReplanReason::kFirstPlan: return "first_plan";
+    case ReplanReason::kPhaseChange: return "phase_change";
+    case ReplanReason::kTrackingError: return "tracking_error";
+    case ReplanReason::kPropulsionFault: return "propulsion_fault";
+    case ReplanReason::kRetarget: return "retarget";
+    case ReplanReason::kRetry: return "retry";
+  }
+  return "?";
+}
+
+const char* PhaseName(Phase p) { return p == Phase::kAscent ? "ascent" : "descent"; }
+
+TargetManager::TargetManager(const VehicleParams& design_model, const fsw::FlightSwParams& params)
+    : vehicle_(design_model), params_(params), landing_pad_(params.targets.landing_pad) {
+  phase_ = params_.targets.has_ascent ? Phase::kAscent : Phase::kDescent;
+}
+
+const Vec3& TargetManager::LandingPad_I_m() const {
+  return params_.targets.pads[static_cast<std::size_t>(landing_pad_)].r_I_m;
+}
+
+const Vec3& TargetManager::TakeoffPad_I_m() const {
+  return params_.targets.pads[static_cast<std::size_t>(params_.targets.takeoff_pad)].r_I_m;
+}
+
+control::EngineLimits TargetManager::Effective(const control::EngineLimits& l) const {
+  // Before the engine reports its ranges (engine off, starting) plan with the design model's.
+  if (l.thrust_max_N > 0.0 && l.thrust_max_N > l.thrust_min_N) return l;
+  return {vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N, vehicle_.vanes.deflection_max_rad};
+}
+
+bool TargetManager::LimitsChanged(const control::EngineLimits& a,
+                                  const control::EngineLimits& b) const {
+  const double f = params_.replan.thrust_change_fraction;
+  auto differs = [f](double x, double y) {
+    return std::fabs(x - y) > f * std::max(std::fabs(x), std::fabs(y));
+  };
+  return differs(a.thrust_min_N, b.thrust_min_N) || differs(a.thrust_max_N, b.thrust_max_N) ||
+         differs(a.vane_max_rad, b.vane_max_rad);
+}
+
+guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0_I_m,
+                                                     const Vec3& v0_I_mps, const Vec3& thrust0_I_N,
+                                                     double mass_kg,
+                                                     const control::EngineLimits& limits) const {
+  const fsw::GuidanceParams& g = params_.guidance;
+  const control::EngineLimits lim = Effective(limits);
+  guidance::OptimalProblem p;
+  p.gravity_I_mps2 = Vec3(-params_.control.gravity_mps2, 0.0, 0.0);
+  p.alpha_s_per_m = vehicle_.engine.alpha_s_per_m;
+  p.mass_kg = mass_kg;
+  p.mass_dry_kg = vehicle_.mass.mass_dry_kg;
+  p.r0_I_m = r0_I_m;
+  p.v0_I_mps = v0_I_mps;
+  p.thrust0_I_N = thrust0_I_N;
+  if (phase == Phase::kAscent) {
+    p.rf_I_m = params_.targets.ascent_r_I_m;
+    p.vf_I_mps = params_.targets.ascent_v_I_mps;
+  } else {
+    p.rf_I_m = LandingPad_I_m() + Vec3(g.descent_final_altitude_m, 0.0, 0.0);
+    p.vf_I_mps = Vec3(-g.descent_final_speed_mps, 0.0, 0.0);
+  }
+  p.r_tol_m = g.r_tol_m;
+  p.v_tol_mps = g.v_tol_mps;
+  p.thrust_min_N = lim.thrust_min_N;
+  p.thrust_max_N = lim.thrust_max_N;
+  p.thrust_rate_max_Nps = vehicle_.engine.thrust_rate_max_Nps;
+  p.tilt_max_rad = g.tilt_max_rad;
+  p.beta_per_m = vehicle_.engine.beta_per_m;
+  p.nu_D = vehicle_.engine.nu_D;
+  p.glide_apex_I_m = LandingPad_I_m();
+  p.glide_slope_rad = g.glide_slope_rad;
+  p.v_max_mps = g.v_max_mps;
+  p.lambda1 = g.lambda1;
+  p.lambda2 = g.lambda2;
+  p.tf_min_s = g.tf_min_s;
+  p.tf_max_s = g.tf_max_s;
+  // The cone is anchored at the landing pad: it only constrains the way down.
+  p.enable_glide_slope = g.enable_glide_slope && phase == Phase::kDescent;
+  p.enable_max_speed = g.enable_max_speed;
+  p.enable_tilt = true;
+  p.enable_thrust_rate = g.enable_thrust_rate;
+  p.enable_altitude_thrust = g.enable_altitude_thrust;
+  p.kind = guidance::ProblemKind::kMinFuel;
+  return p;
+}
+
+TargetManager::Predicted TargetManager::Predict(const guidance::Trajectory& plan, TimeNs plan_t0_ns,
+                                                TimeNs now_ns, TimeNs t_apply_ns,
+                                                const Vec3& r_I_m, const Vec3& v_I_mps,
+                                                double mass_kg) {
+  const guidance::TrajectoryPoint now = guidance::Sample(plan, NsToSeconds(now_ns - plan_t0_ns));
+  const guidance::TrajectoryPoint at = guidance::Sample(plan, NsToSeconds(t_apply_ns - plan_t0_ns));
+  const double lead_s = NsToSeconds(t_apply_ns - now_ns);
+  const Vec3 e_r = r_I_m - now.r_I_m;
+  const Vec3 e_v = v_I_mps - now.v_I_mps;
+  Predicted p;
+  p.r_I_m = at.r_I_m + e_r + e_v * lead_s;
+  p.v_I_mps = at.v_I_mps + e_v;
+  p.thrust_I_N = at.thrust_I_N;
+  // Measured mass minus what the plan burns until t_apply.
+  p.mass_kg = mass_kg - (now.mass_kg - at.mass_kg);
+  return p;
+}
+
+PlanSpec TargetManager::FirstPlan(TimeNs now_ns, double mass_kg,
+                                  const control::EngineLimits& limits) {
+  const fsw::TakeoffConfig& to = params_.takeoff;
+  const double g0 = params_.control.gravity_mps2;
+  // Takeoff guidance ends over the pad at end altitude, climbing at the climb rate, near hover.
+  const Vec3 r0 = TakeoffPad_I_m() + Vec3(to.end_altitude_m, 0.0, 0.0);
+  const Vec3 v0(to.climb_rate_mps, 0.0, 0.0);
+  const double t_takeoff_s = to.end_altitude_m / to.climb_rate_mps;
+  const double m0 = mass_kg > 0.0 ? mass_kg : vehicle_.mass.mass_wet_kg;
+  const double m_end = m0 - vehicle_.engine.alpha_s_per_m * m0 * g0 * t_takeoff_s;
+  const Vec3 t0(m_end * g0, 0.0, 0.0);
+  PlanSpec s;
+  s.reason = ReplanReason::kFirstPlan;
+  s.phase = params_.targets.has_ascent ? Phase::kAscent : Phase::kDescent;
+  // Due when the engine reaches idle: the takeoff decision waits for it (lockstep determinism).
+  s.t_apply_ns = now_ns + SecondsToNs(vehicle_.engine.startup_time_s);
+  s.limits = Effective(limits);
+  s.problem = BuildProblem(s.phase, r0, v0, t0, m_end, limits);
+  return s;
+}
+
+PlanSpec TargetManager::Make(ReplanReason reason, Phase phase, TimeNs t_apply_ns,
+                             const TargetManagerInput& in) {
+  const Predicted pr =
+      Predict(*in.plan, in.plan_t0_ns, in.t_ns, t_apply_ns, in.r_I_m, in.v_I_mps, in.mass_kg);
+  PlanSpec s;
+  s.reason = reason;
+  s.phase = phase;
+  s.t_apply_ns = t_apply_ns;
+  s.limits = Effective(in.limits);
+  s.problem = BuildProblem(phase, pr.r_I_m, pr.v_I_mps, pr.thrust_I_N, pr.mass_kg, in.limits);
+  return s;
+}
+
+std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
+  // Retarget commands are consumed at their time even while a request is out; the replan waits.
+  const auto& rts = params_.targets.retargets;
+  while (next_retarget_ < static_cast<int>(rts.size()) &&
+         in.t_ns >= rts[static_cast<std::size_t>(next_retarget_)].t_ns) {
+    if (!emergency_) {
+      landing_pad_ = rts[static_cast<std::size_t>(next_retarget_)].pad_index;
+      pad_reachable_ = true;
+      // In ascent the descent plan will simply use the new pad.
+      retarget_replan_pending_ = phase_ == Phase::kDescent;
+    }
+    ++next_retarget_;
+  }
+  if (emergency_ || in.request_outstanding || in.plan == nullptr || !have_plan_) return std::nullopt;
+
+  const TimeNs lead_ns = SecondsToNs(params_.replan.planning_lead_s);
+  const TimeNs t_apply = in.t_ns + lead_ns;
+  const TimeNs remaining_ns = plan_end_ns_ - in.t_ns;
+  const bool room = remaining_ns > SecondsToNs(params_.replan.min_remaining_s);
+
+  if (retarget_replan_pending_) {
+    retarget_replan_pending_ = false;
+    return Make(ReplanReason::kRetarget, Phase::kDescent, t_apply, in);
+  }
+  if (phase_ == Phase::kAscent && t_apply >= plan_end_ns_) {
+    return Make(ReplanReason::kPhaseChange, Phase::kDescent, t_apply, in);
+  }
+  if (room && LimitsChanged(Effective(in.limits), plan_limits_)) {
+    return Make(ReplanReason::kPropulsionFault, phase_, t_apply, in);
+  }
+  if (room && in.t_ns - plan_applied_ns_ >= SecondsToNs(params_.replan.min_interval_s)) {
+    const guidance::TrajectoryPoint ref =
+        guidance::Sample(*in.plan, NsToSeconds(in.t_ns - in.plan_t0_ns));
+    const double e_r = (in.r_I_m - ref.r_I_m).norm();
+    const double e_v = (in.v_I_mps - ref.v_I_mps).norm();
+    if (e_r > params_.replan.tracking_error_r_m || e_v > params_.replan.tracking_error_v_mps) {
+      return Make(ReplanReason::kTrackingError, phase_, t_apply, in);
+    }
+  }
+  return std::nullopt;
+}
+
+void TargetManager::OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result,
+                                  TimeNs t0_ns) {
+  phase_ = spec.phase;
+  plan_limits_ = spec.limits;
+  have_plan_ = true;
+  plan_applied_ns_ = t0_ns;
+  const double tf_s = result.trajectory.points.empty() ? result.tf_s
+                                                       : result.trajectory.points.back().t_s;
+  plan_end_ns_ = t0_ns + SecondsToNs(tf_s);
+  pad_reachable_ = !(spec.phase == Phase::kDescent &&
+                     result.kind == guidance::ProblemKind::kMinLandingError);
+}
+
+void TargetManager::OnPlanRejected(const PlanSpec& spec) {
+  // Phase change, tracking error and propulsion fault re-trigger by themselves; a retarget does not.
+  if (spec.reason == ReplanReason::kRetarget && !emergency_) retarget_replan_pending_ = true;
+}
+
+int TargetManager::ClosestAbortPad(const Vec3& r_I_m) const {
+  const auto& pads = params_.targets.pads;
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  auto consider = [&](int i) {
+    const Vec3 d = pads[static_cast<std::size_t>(i)].r_I_m - r_I_m;
+    const double h = std::hypot(d.y(), d.z());  // horizontal (East, North) distance
+    if (h < best_d) {
+      best_d = h;
+      best = i;
+    }
+  };
+  if (params_.targets.abort_pads.empty()) {
+    for (std::size_t i = 0; i < pads.size(); ++i) consider(static_cast<int>(i));
+  } else {
+    for (int i : params_.targets.abort_pads) consider(i);
+  }
+  return best;
+}
+
+int TargetManager::BeginEmergency(const Vec3& r_I_m) {
+  emergency_ = true;
+  retarget_replan_pending_ = false;
+  landing_pad_ = ClosestAbortPad(r_I_m);
+  phase_ = Phase::kDescent;
+  pad_reachable_ = true;
+  return landing_pad_;
+}
+
+}  // namespace fsvf::mvm

@@ -1,0 +1,121 @@
+#pragma once
+// Target manager: the mission's target list and the replanning policy (reference, target manager).
+//
+// It decides when a new plan is needed and builds the guidance::OptimalProblem for it:
+//   - first plan (during engine warm-up) from the state at the end of takeoff guidance,
+//   - phase change (ascent target reached -> descent to the landing pad),
+//   - tracking error beyond a threshold (same target),
+//   - propulsion fault (the engine limits of the sensor frame differ from those of the plan),
+//   - retarget command at a mission time (new landing pad).
+// Every plan starts from the state predicted at t_apply = now + planning lead, along the current plan
+// with the current deviation carried forward. Pure core: no clocks, no threads, no allocation in
+// Update().
+#include <cstdint>
+#include <optional>
+
+#include "common/math/types.hpp"
+#include "common/params/vehicle_params.hpp"
+#include "common/time/time.hpp"
+#include "flight_sw/config/flight_sw_params.hpp"
+#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+
+namespace fsvf::mvm {
+
+enum class Phase : std::uint8_t { kAscent, kDescent };
+
+enum class ReplanReason : std::uint8_t {
+  kFirstPlan,
+  kPhaseChange,
+  kTrackingError,
+  kPropulsionFault,
+  kRetarget,
+  kRetry,
+};
+[[nodiscard]] const char* ReasonName(ReplanReason r);
+[[nodiscard]] const char* PhaseName(Phase p);
+
+/// What the flight software should ask the solver for.
+struct PlanSpec {
+  ReplanReason reason = ReplanReason::kFirstPlan;
+  Phase phase = Phase::kAscent;
+  TimeNs t_apply_ns = 0;
+  control::EngineLimits limits;   ///< engine ranges the problem was built with
+  guidance::OptimalProblem problem;
+};
+
+/// Inputs of one G&C period in optimal guidance.
+struct TargetManagerInput {
+  TimeNs t_ns = 0;
+  Vec3 r_I_m = Vec3::Zero();
+  Vec3 v_I_mps = Vec3::Zero();
+  double mass_kg = 0;
+  control::EngineLimits limits;
+  bool request_outstanding = false;        ///< a plan was requested and is not resolved yet
+  const guidance::Trajectory* plan = nullptr;  ///< the plan being flown
+  TimeNs plan_t0_ns = 0;                   ///< its start time (t_s = 0)
+};
+
+class TargetManager {
+ public:
+  TargetManager(const VehicleParams& design_model, const fsw::FlightSwParams& params);
+
+  /// The first plan, requested at the engine start: from the end of takeoff guidance over the pad.
+  [[nodiscard]] PlanSpec FirstPlan(TimeNs now_ns, double mass_kg, const control::EngineLimits& limits);
+  /// One period of optimal guidance: a plan request, or nothing. Never allocates.
+  [[nodiscard]] std::optional<PlanSpec> Update(const TargetManagerInput& in);
+
+  /// The flight software applied the plan it asked for with `spec` (at t0_ns).
+  void OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result, TimeNs t0_ns);
+
+  /// The plan asked for with `spec` was not flown (late, discarded): re-arm its trigger.
+  void OnPlanRejected(const PlanSpec& spec);
+
+  /// Emergency: land at the closest abort pad (horizontal distance); returns its index.
+  int BeginEmergency(const Vec3& r_I_m);
+  [[nodiscard]] int ClosestAbortPad(const Vec3& r_I_m) const;
+
+  [[nodiscard]] Phase CurrentPhase() const { return phase_; }
+  [[nodiscard]] int LandingPadIndex() const { return landing_pad_; }
+  [[nodiscard]] const Vec3& LandingPad_I_m() const;
+  [[nodiscard]] const Vec3& TakeoffPad_I_m() const;
+  /// False once a plan came back as minimum landing error (fuel cannot reach the pad).
+  [[nodiscard]] bool PadReachable() const { return pad_reachable_; }
+  [[nodiscard]] bool Emergency() const { return emergency_; }
+  [[nodiscard]] int RetargetsApplied() const { return next_retarget_; }
+
+  /// The problem for a plan of `phase` from the given initial state (exposed for tests and the FES).
+  [[nodiscard]] guidance::OptimalProblem BuildProblem(Phase phase, const Vec3& r0_I_m,
+                                                      const Vec3& v0_I_mps, const Vec3& thrust0_I_N,
+                                                      double mass_kg,
+                                                      const control::EngineLimits& limits) const;
+
+  /// The state predicted at t_apply: along the plan, plus the deviation (e_r + e_v * dt, e_v).
+  struct Predicted {
+    Vec3 r_I_m, v_I_mps, thrust_I_N;
+    double mass_kg;
+  };
+  [[nodiscard]] static Predicted Predict(const guidance::Trajectory& plan, TimeNs plan_t0_ns,
+                                         TimeNs now_ns, TimeNs t_apply_ns, const Vec3& r_I_m,
+                                         const Vec3& v_I_mps, double mass_kg);
+
+ private:
+  [[nodiscard]] bool LimitsChanged(const control::EngineLimits& a, const control::EngineLimits& b) const;
+  [[nodiscard]] control::EngineLimits Effective(const control::EngineLimits& l) const;
+  PlanSpec Make(ReplanReason reason, Phase phase, TimeNs t_apply_ns, const TargetManagerInput& in);
+
+  VehicleParams vehicle_;
+  fsw::FlightSwParams params_;
+  Phase phase_ = Phase::kAscent;
+  int landing_pad_ = 0;
+  int next_retarget_ = 0;
+  bool pad_reachable_ = true;
+  bool emergency_ = false;
+  bool retarget_replan_pending_ = false;
+  control::EngineLimits plan_limits_{};   // limits the flown plan was computed with
+  TimeNs plan_applied_ns_ = 0;
+  TimeNs plan_end_ns_ = 0;
+  bool have_plan_ = false;
+};
+
+}  // namespace fsvf::mvm

@@ -1,0 +1,230 @@
+#include "flight_sw/mvm/target_manager.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "flight_sw/mvm/test_support.hpp"
+
+using namespace fsvf;
+using namespace fsvf::mvm;
+using fsw::test::DtvVehicle;
+using fsw::test::ThreePadParams;
+
+namespace {
+
+const control::EngineLimits kNominal{130.0, 900.0, 30.0 * kDegToRad};
+
+// Analytic straight-line plan: r(t) = r0 + v t, constant v, hover thrust, mass burning at 0.1 kg/s.
+guidance::Trajectory Line(const Vec3& r0, const Vec3& v, double tf_s) {
+  guidance::Trajectory tr;
+  for (int i = 0; i <= 10; ++i) {
+    const double t = tf_s * i / 10.0;
+    guidance::TrajectoryPoint p;
+    p.t_s = t;
+    p.r_I_m = r0 + v * t;
+    p.v_I_mps = v;
+    p.thrust_I_N = Vec3(600.0, 0.0, 0.0);
+    p.mass_kg = 60.0 - 0.1 * t;
+    tr.points.push_back(p);
+  }
+  return tr;
+}
+
+guidance::SolveResult ResultOf(const guidance::Trajectory& tr,
+                               guidance::ProblemKind kind = guidance::ProblemKind::kMinFuel) {
+  guidance::SolveResult r;
+  r.status = guidance::SolveStatus::kSuccess;
+  r.kind = kind;
+  r.trajectory = tr;
+  r.tf_s = tr.points.back().t_s;
+  return r;
+}
+
+struct Flying {
+  TargetManager tm;
+  guidance::Trajectory plan;
+  TimeNs t0 = 10 * kNsPerSecond;
+
+  explicit Flying(const fsw::FlightSwParams& p, Phase phase = Phase::kAscent)
+      : tm(DtvVehicle(), p), plan(Line(Vec3(10, 0, 0), Vec3(2, 0, 0), 20.0)) {
+    PlanSpec s;
+    s.reason = ReplanReason::kFirstPlan;
+    s.phase = phase;
+    s.limits = kNominal;
+    tm.OnPlanApplied(s, ResultOf(plan), t0);
+  }
+  // On-plan state at t (seconds after t0), with optional deviations.
+  TargetManagerInput At(double t_s, const Vec3& dr = Vec3::Zero(), const Vec3& dv = Vec3::Zero()) {
+    TargetManagerInput in;
+    in.t_ns = t0 + SecondsToNs(t_s);
+    in.r_I_m = Vec3(10 + 2 * t_s, 0, 0) + dr;
+    in.v_I_mps = Vec3(2, 0, 0) + dv;
+    in.mass_kg = 60.0 - 0.1 * t_s;
+    in.limits = kNominal;
+    in.plan = &plan;
+    in.plan_t0_ns = t0;
+    return in;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("First plan starts over the pad at the takeoff end state and goes to the ascent target",
+          "[mvm][target_manager]") {
+  const fsw::FlightSwParams p = ThreePadParams();
+  TargetManager tm(DtvVehicle(), p);
+  // Engine still off: the frame reports no ranges; the design model's are used.
+  const PlanSpec s = tm.FirstPlan(kNsPerSecond, 61.6, control::EngineLimits{0, 0, 0});
+  CHECK(s.reason == ReplanReason::kFirstPlan);
+  CHECK(s.phase == Phase::kAscent);
+  CHECK(s.t_apply_ns == kNsPerSecond + 3 * kNsPerSecond);  // + engine startup time
+  const guidance::OptimalProblem& q = s.problem;
+  CHECK(q.r0_I_m.isApprox(Vec3(4.5, 0, 0)));
+  CHECK(q.v0_I_mps.isApprox(Vec3(3.0, 0, 0)));
+  // Hover thrust of the mass left after 1.5 s of takeoff at ~m g: 61.6 (1 - 4e-5 g 1.5).
+  const double m_end = 61.6 * (1.0 - 4e-5 * 9.80665 * 1.5);
+  CHECK(q.mass_kg == Approx(m_end));
+  CHECK(q.thrust0_I_N.x() == Approx(m_end * 9.80665));
+  CHECK(q.thrust0_I_N.tail<2>().norm() == 0.0);
+  CHECK(q.rf_I_m.isApprox(Vec3(100, -50, 25)));
+  CHECK(q.vf_I_mps.norm() == 0.0);
+  CHECK(q.thrust_min_N == 130.0);
+  CHECK(q.thrust_max_N == 900.0);
+  CHECK(q.mass_dry_kg == 52.0);
+  CHECK(q.alpha_s_per_m == 4e-5);
+  CHECK_FALSE(q.enable_glide_slope);  // the cone is for the way down
+  CHECK(q.gravity_I_mps2.isApprox(Vec3(-9.80665, 0, 0)));
+}
+
+TEST_CASE("Phase change: the descent plan is requested so that it starts where the ascent ends",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams());
+  // Before end - lead: nothing to do (on the plan).
+  CHECK_FALSE(f.tm.Update(f.At(19.0)).has_value());
+  const auto s = f.tm.Update(f.At(19.5));  // 19.5 + 0.5 lead = plan end
+  REQUIRE(s.has_value());
+  CHECK(s->reason == ReplanReason::kPhaseChange);
+  CHECK(s->phase == Phase::kDescent);
+  CHECK(s->t_apply_ns == f.t0 + SecondsToNs(20.0));
+  CHECK(s->problem.r0_I_m.isApprox(Vec3(50, 0, 0)));  // the ascent plan's end point
+  CHECK(s->problem.rf_I_m.isApprox(Vec3(4.0, -100, 50)));  // over the landing pad
+  CHECK(s->problem.vf_I_mps.isApprox(Vec3(-0.5, 0, 0)));
+  CHECK(s->problem.glide_apex_I_m.isApprox(Vec3(0, -100, 50)));
+  CHECK(s->problem.enable_glide_slope);
+  CHECK(s->problem.mass_kg == Approx(60.0 - 0.1 * 19.5 - 0.1 * 0.5));
+  // While that request is outstanding nothing else is asked for.
+  auto in = f.At(19.6);
+  in.request_outstanding = true;
+  CHECK_FALSE(f.tm.Update(in).has_value());
+}
+
+TEST_CASE("Tracking error beyond the threshold replans to the same target from the predicted state",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams());
+  // Within the threshold (3 m, 2 m/s): no replan.
+  CHECK_FALSE(f.tm.Update(f.At(5.0, Vec3(0, 2.9, 0), Vec3(0, 1.9, 0))).has_value());
+  // Too soon after the plan started (min_interval 2 s): no replan even with a large error.
+  CHECK_FALSE(f.tm.Update(f.At(1.0, Vec3(0, 4, 0))).has_value());
+  const auto s = f.tm.Update(f.At(5.0, Vec3(0, 4, 0), Vec3(0, 1, 0)));
+  REQUIRE(s.has_value());
+  CHECK(s->reason == ReplanReason::kTrackingError);
+  CHECK(s->phase == Phase::kAscent);
+  CHECK(s->t_apply_ns == f.t0 + SecondsToNs(5.5));
+  // Analytic prediction: plan at 5.5 s = [21, 0, 0], plus 4 m east and 1 m/s east for 0.5 s.
+  CHECK(s->problem.r0_I_m.isApprox(Vec3(21.0, 4.5, 0.0)));
+  CHECK(s->problem.v0_I_mps.isApprox(Vec3(2.0, 1.0, 0.0)));
+  CHECK(s->problem.rf_I_m.isApprox(Vec3(100, -50, 25)));  // same target
+  // A velocity error alone also triggers.
+  CHECK(f.tm.Update(f.At(6.0, Vec3::Zero(), Vec3(0, 0, -2.5))).has_value());
+  // Close to the plan's end (min_remaining 3 s) it does not.
+  CHECK_FALSE(f.tm.Update(f.At(17.5, Vec3(0, 5, 0))).has_value());
+}
+
+TEST_CASE("A propulsion fault (changed engine ranges in the frame) replans with the new limits",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams());
+  auto in = f.At(8.0);
+  in.limits = control::EngineLimits{130.0, 895.0, 30.0 * kDegToRad};  // 0.6 %: not a fault
+  CHECK_FALSE(f.tm.Update(in).has_value());
+  in.limits = control::EngineLimits{300.0, 700.0, 10.0 * kDegToRad};
+  const auto s = f.tm.Update(in);
+  REQUIRE(s.has_value());
+  CHECK(s->reason == ReplanReason::kPropulsionFault);
+  CHECK(s->problem.thrust_min_N == 300.0);
+  CHECK(s->problem.thrust_max_N == 700.0);
+  CHECK(s->limits.vane_max_rad == Approx(10.0 * kDegToRad));
+  // Once a plan with the new limits is flown, the same limits are no fault.
+  f.tm.OnPlanApplied(*s, ResultOf(f.plan), in.t_ns);
+  in.t_ns += SecondsToNs(0.5);
+  CHECK_FALSE(f.tm.Update(in).has_value());
+  // A vane-only change is a fault too.
+  in.limits.vane_max_rad = 20.0 * kDegToRad;
+  CHECK(f.tm.Update(in).has_value());
+}
+
+TEST_CASE("Retarget: in descent a new plan to the new pad; in ascent the descent uses the new pad",
+          "[mvm][target_manager]") {
+  fsw::FlightSwParams p = ThreePadParams();
+  p.targets.retargets = {{SecondsToNs(15.0), 2}};
+  SECTION("descent") {
+    Flying f(p, Phase::kDescent);
+    CHECK_FALSE(f.tm.Update(f.At(4.0)).has_value());  // t = 14 s
+    const auto s = f.tm.Update(f.At(5.0));            // t = 15 s
+    REQUIRE(s.has_value());
+    CHECK(s->reason == ReplanReason::kRetarget);
+    CHECK(s->problem.rf_I_m.isApprox(Vec3(4.0, -40, -40)));
+    CHECK(s->problem.glide_apex_I_m.isApprox(Vec3(0, -40, -40)));
+    CHECK(f.tm.LandingPadIndex() == 2);
+    CHECK_FALSE(f.tm.Update(f.At(5.1)).has_value());  // consumed once
+  }
+  SECTION("descent, while another request is outstanding: the retarget replan waits for it") {
+    Flying f(p, Phase::kDescent);
+    auto in = f.At(5.0);
+    in.request_outstanding = true;
+    CHECK_FALSE(f.tm.Update(in).has_value());
+    CHECK(f.tm.LandingPadIndex() == 2);
+    const auto s = f.tm.Update(f.At(5.2));
+    REQUIRE(s.has_value());
+    CHECK(s->reason == ReplanReason::kRetarget);
+  }
+  SECTION("ascent") {
+    Flying f(p, Phase::kAscent);
+    CHECK_FALSE(f.tm.Update(f.At(5.0)).has_value());
+    CHECK(f.tm.LandingPadIndex() == 2);
+    const auto s = f.tm.Update(f.At(19.5));
+    REQUIRE(s.has_value());
+    CHECK(s->reason == ReplanReason::kPhaseChange);
+    CHECK(s->problem.rf_I_m.isApprox(Vec3(4.0, -40, -40)));
+  }
+}
+
+TEST_CASE("A fuel-starved descent plan (min landing error) marks the pad unreachable",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams(), Phase::kDescent);
+  CHECK(f.tm.PadReachable());
+  PlanSpec s;
+  s.reason = ReplanReason::kTrackingError;
+  s.phase = Phase::kDescent;
+  s.limits = kNominal;
+  f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinLandingError), f.t0);
+  CHECK_FALSE(f.tm.PadReachable());
+  f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinFuel), f.t0);
+  CHECK(f.tm.PadReachable());
+}
+
+TEST_CASE("Emergency landing picks the horizontally closest abort pad and stops replanning",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams());
+  // Abort pads 0 [0,0], 2 [-40,-40], 3 [30,0] (East, North). Brute-force distances by hand:
+  // at [*, 20, 0]: 20, 72.1, 10 -> pad 3; at [*, -30, -25]: 39.1, 18.0, 66.7 -> pad 2;
+  // at [*, -100, 50] (over the landing pad, not an abort pad): 111.8, 108.2, 141.4 -> pad 2.
+  CHECK(f.tm.ClosestAbortPad(Vec3(80, 20, 0)) == 3);
+  CHECK(f.tm.ClosestAbortPad(Vec3(5, -30, -25)) == 2);
+  CHECK(f.tm.ClosestAbortPad(Vec3(50, -100, 50)) == 2);
+  CHECK(f.tm.ClosestAbortPad(Vec3(300, 1, 1)) == 0);  // altitude does not count
+  CHECK(f.tm.BeginEmergency(Vec3(80, 20, 0)) == 3);
+  CHECK(f.tm.Emergency());
+  CHECK(f.tm.LandingPadIndex() == 3);
+  CHECK(f.tm.LandingPad_I_m().isApprox(Vec3(0, 30, 0)));
+  CHECK_FALSE(f.tm.Update(f.At(5.0, Vec3(0, 10, 0))).has_value());
+  CHECK_FALSE(f.tm.Update(f.At(19.9)).has_value());
+}

@@ -1,0 +1,193 @@
+#include "link/link_endpoint.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "link/link_spec.hpp"
+
+namespace fsvf::link {
+
+const char* PollStatusName(PollStatus s) {
+  switch (s) {
+    case PollStatus::kMessage: return "message";
+    case PollStatus::kTimeout: return "timeout";
+    case PollStatus::kPeerLost: return "peer_lost";
+    case PollStatus::kPeerClosed: return "peer_closed";
+    case PollStatus::kError: return "error";
+  }
+  return "?";
+}
+
+TimeNs LinkEndpoint::NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+LinkEndpoint::LinkEndpoint(std::unique_ptr<Transport> transport, const EndpointParams& params)
+    : transport_(std::move(transport)),
+      params_(params),
+      decoder_(std::make_unique<FrameDecoder>(MessageIdTable())),
+      monitor_(params.peer_timeout_ns) {}
+
+LinkEndpoint LinkEndpoint::Open(const std::string& spec, const EndpointParams& params) {
+  const LinkSpec s = ParseLinkSpec(spec, params.role);
+  std::string slave;
+  LinkEndpoint ep(OpenTransport(s, &slave, params.queue_capacity), params);
+  ep.pty_slave_path_ = slave;
+  return ep;
+}
+
+template <class Msg>
+WriteStatus LinkEndpoint::SendAny(const Msg& m) {
+  const std::size_t n = EncodeMessage(m, seq_, tx_);
+  ++seq_;  // also on a drop: the peer then sees the gap
+  const WriteStatus st = transport_->Write({tx_.data(), n});
+  if (st == WriteStatus::kSent || st == WriteStatus::kQueued) ++frames_out_;
+  return st;
+}
+
+WriteStatus LinkEndpoint::Send(const msg::SensorFrame& m) { return SendAny(m); }
+WriteStatus LinkEndpoint::Send(const msg::ActuatorCommand& m) { return SendAny(m); }
+WriteStatus LinkEndpoint::Send(const msg::Handshake& m) { return SendAny(m); }
+
+PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
+  PollResult r;
+  const TimeNs deadline = NowNs() + std::max<TimeNs>(timeout_ns, 0);
+  bool looked = false;
+  for (;;) {
+    // 1. Everything already buffered.
+    Frame f;
+    DecodeStatus ds = DecodeStatus::kNeedMore;
+    while ((ds = decoder_->Next(f)) != DecodeStatus::kNeedMore) {
+      if (ds != DecodeStatus::kFrame) continue;  // counted by the decoder
+      AnyMessage m;
+      if (DecodeMessage(f, m) != MessageStatus::kOk) {
+        ++bad_value_;
+        continue;
+      }
+      monitor_.OnValidFrame(NowNs());
+      ++frames_in_;
+      if (agreed_) {
+        if (const auto* hs = std::get_if<msg::Handshake>(&m)) {
+          if (hs->reserved[0] == 0) {  // the peer has not got ours yet
+            msg::Handshake h = local_hs_;
+            h.t_ns = NowNs();
+            h.reserved[0] = 1;
+            Send(h);
+          }
+          continue;
+        }
+      }
+      r.status = PollStatus::kMessage;
+      r.message = m;
+      return r;
+    }
+    // 2. Bytes read earlier that did not fit the decoder yet.
+    if (rx_pos_ < rx_len_) {
+      rx_pos_ += decoder_->Feed({rx_.data() + rx_pos_, rx_len_ - rx_pos_});
+      continue;
+    }
+    const TimeNs now = NowNs();
+    const PeerState before = monitor_.State();
+    const PeerState ps = monitor_.Check(now);
+    if (ps == PeerState::kLost && before == PeerState::kAlive) {
+      r.status = PollStatus::kPeerLost;  // the transition, reported once at the moment it happens
+      return r;
+    }
+    const TimeNs left = deadline - now;
+    if (left <= 0 && looked) {
+      r.status = ps == PeerState::kLost ? PollStatus::kPeerLost : PollStatus::kTimeout;
+      return r;
+    }
+    // 3. Read (with the remaining time; at least one non-blocking look). While the peer is alive,
+    //    wake up when its valid-frame deadline passes so that the loss is reported on time.
+    looked = true;
+    TimeNs wait = std::max<TimeNs>(left, 0);
+    if (ps == PeerState::kAlive) {
+      wait = std::min(wait, std::max<TimeNs>(monitor_.LastValidNs() + monitor_.TimeoutNs() - now + 1, 0));
+    }
+    const ReadResult rr = transport_->Read(rx_, wait);
+    switch (rr.status) {
+      case IoStatus::kOk:
+        rx_pos_ = 0;
+        rx_len_ = rr.bytes;
+        break;
+      case IoStatus::kTimeout:
+        break;
+      case IoStatus::kPeerClosed:
+        ++peer_closed_events_;
+        r.status = PollStatus::kPeerClosed;
+        return r;
+      case IoStatus::kError:
+        r.status = PollStatus::kError;
+        return r;
+    }
+  }
+}
+
+HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params) {
+  return Handshake(params, MakeHandshake(params, 0));
+}
+
+HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const msg::Handshake& local) {
+  HandshakeMachine hm(params, local);
+  local_hs_ = local;
+  agreed_ = false;
+  const TimeNs slice = std::max<TimeNs>(params.resend_interval_ns / 4, kNsPerMs);
+  msg::Handshake out;
+  while (!hm.Done()) {
+    if (hm.Step(NowNs(), out)) Send(out);
+    if (hm.Done()) break;
+    const PollResult r = Poll(slice);
+    if (r.status == PollStatus::kMessage) {
+      if (const auto* hs = std::get_if<msg::Handshake>(&r.message)) {
+        hm.OnPeer(*hs, NowNs());
+      }  // anything else before the agreement is a leftover of an earlier run: dropped
+    } else if (r.status == PollStatus::kPeerClosed) {
+      // A pty whose peer has not opened (or reopened) the slave yet: wait, do not spin.
+      std::this_thread::sleep_for(std::chrono::nanoseconds(slice));
+    }
+  }
+  if (hm.Step(NowNs(), out)) Send(out);  // the peer may still need ours to reach its verdict
+  transport_->Flush();
+  HandshakeOutcome o;
+  o.state = hm.State();
+  o.reason = hm.Reason();
+  o.peer = hm.Peer();
+  agreed_ = o.Ok();
+  if (agreed_) decoder_->ResetSequence();
+  return o;
+}
+
+LinkStats LinkEndpoint::Stats() const {
+  const DecoderCounters& d = decoder_->Counters();
+  const TransportStats& t = transport_->Stats();
+  LinkStats s;
+  s.frames_in = frames_in_;
+  s.frames_out = frames_out_;
+  s.bytes_in = t.bytes_in;
+  s.bytes_out = t.bytes_out;
+  s.crc_errors = d.crc_failures;
+  s.bad_length = d.bad_length;
+  s.bad_version = d.bad_version;
+  s.unknown_id = d.unknown_id;
+  s.bad_value = bad_value_;
+  s.resyncs = d.resyncs;
+  s.bytes_discarded = d.bytes_discarded;
+  s.sequence_gaps = d.sequence_gaps;
+  s.frames_lost = d.frames_lost;
+  s.sequence_resets = d.sequence_resets;
+  s.frames_dropped_out = t.frames_dropped;
+  s.write_errors = t.write_errors;
+  s.read_errors = t.read_errors;
+  s.foreign_datagrams = t.foreign_datagrams;
+  s.peer_loss_events = monitor_.LossEvents();
+  s.peer_closed_events = peer_closed_events_;
+  s.max_interarrival_ns = monitor_.MaxInterarrivalNs();
+  s.max_queued_bytes = t.max_queued_bytes;
+  return s;
+}
+
+}  // namespace fsvf::link

@@ -1,0 +1,296 @@
+#include "vehicle_sim/fes/fes_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "flight_sw/core/flight_software.hpp"
+#include "flight_sw/executive/fsw_adapters.hpp"
+#include "vehicle_sim/run_folder.hpp"
+#include "vehicle_sim/sim_log.hpp"
+#include "vehicle_sim/vehicle_simulator.hpp"
+
+namespace fsvf::fes {
+namespace {
+
+// FNV-1a over the command fields (not the struct bytes: padding is not part of the stream).
+class Digest {
+ public:
+  template <typename T>
+  void Add(const T& v) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    for (unsigned char c : b) h_ = (h_ ^ c) * 0x100000001b3ULL;
+  }
+  void Add(const msg::ActuatorCommand& c) {
+    Add(c.t_ns);
+    Add(c.thrust_cmd_N);
+    Add(c.vane_pitch_rad);
+    Add(c.vane_yaw_rad);
+    Add(c.vane_roll_rad);
+    Add(static_cast<std::uint8_t>(c.engine));
+    Add(c.mode);
+    Add(c.step);
+  }
+  [[nodiscard]] std::string Hex() const { return fmt::format("{:016x}", h_); }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+int ClosestPad(const std::vector<fsw::Pad>& pads, const Vec3& r_I_m) {
+  int best = -1;
+  double best_d = 0;
+  for (std::size_t i = 0; i < pads.size(); ++i) {
+    const double d = (pads[i].r_I_m - r_I_m).tail<2>().norm();
+    if (best < 0 || d < best_d) {
+      best = static_cast<int>(i);
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+nlohmann::json PlansJson(const FesMission& m, const std::vector<SolveRecord>& solves) {
+  nlohmann::json pads = nlohmann::json::array();
+  const auto& t = m.fsw.targets;
+  for (std::size_t i = 0; i < t.pads.size(); ++i) {
+    const auto& p = t.pads[i];
+    const bool is_takeoff = static_cast<int>(i) == t.takeoff_pad;
+    const bool is_landing = static_cast<int>(i) == t.landing_pad;
+    bool is_retarget = false;
+    for (const auto& rt : t.retargets) is_retarget |= rt.pad_index == static_cast<int>(i);
+    const std::string role = is_takeoff ? "takeoff" : (is_landing || is_retarget) ? "landing" : "abort";
+    pads.push_back({{"name", role == p.name ? p.name : role},
+                    {"pad", p.name},
+                    {"r_I_m", {p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]}},
+                    {"cone", !is_takeoff}});
+  }
+  nlohmann::json plans = nlohmann::json::array();
+  for (const auto& s : solves) {
+    plans.push_back({{"id", s.id}, {"reason", s.reason}, {"status", s.status}, {"kind", s.kind},
+                     {"t_apply_s", s.t_apply_s}, {"applied", s.applied}, {"r_I_m", s.r_I_m}});
+  }
+  return {{"title", m.sim.mission.name},
+          {"glide_slope_deg", m.fsw.guidance.glide_slope_rad * kRadToDeg},
+          {"pads", pads},
+          {"plans", plans}};
+}
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+}  // namespace
+
+FesMission LoadFesMission(const std::string& mission_path, const std::string& vehicle_override) {
+  FesMission m;
+  m.path = mission_path;
+  m.sim = LoadSimMission(mission_path, vehicle_override);
+  m.fsw = fsw::ParseMissionFlightSw(m.sim.mission_root);
+  if (m.sim.mission_root.Has("pass_criteria")) {
+    ConfigNode c = m.sim.mission_root.Child("pass_criteria");
+    m.criteria = ParsePassCriteria(c);
+  } else {
+    m.sim.mission_root.Fail("pass_criteria", "missing required key (every mission states its expected outcome)");
+  }
+  if (fsw::FindPad(m.fsw.targets.pads, m.criteria.landing_pad) < 0) {
+    ConfigNode c = m.sim.mission_root.Child("pass_criteria");
+    c.Fail("landing_pad", "no pad named '" + m.criteria.landing_pad + "' in pads");
+  }
+  return m;
+}
+
+FesResult RunFes(const FesMission& m, const FesOptions& opt) {
+  namespace fs = std::filesystem;
+  FesResult res;
+  vsim::VehicleSimulator sim(m.sim.vehicle, m.sim.mission);
+  fsw::FlightSoftware fsw(m.sim.vehicle, m.fsw);
+  exec::OptimalPlanSolver solver(m.fsw.guidance.solver);
+
+  std::unique_ptr<vsim::SimLog> sim_log;
+  std::ofstream flight_log;
+  std::string row;
+  if (!opt.out_dir.empty()) {
+    fs::create_directories(opt.out_dir);
+    sim_log = std::make_unique<vsim::SimLog>((fs::path(opt.out_dir) / "log.csv").string());
+    flight_log.open(fs::path(opt.out_dir) / "flight_log.csv");
+    if (!flight_log) throw std::runtime_error(opt.out_dir + "/flight_log.csv: cannot open for writing");
+    flight_log << fsw::CsvHeader() << '\n';
+  }
+
+  const TimeNs dt_ns = m.fsw.period_ns;
+  const TimeNs t_end_ns = SecondsToNs(m.sim.mission.duration_s);
+  const TimeNs stop_after_ns = SecondsToNs(opt.stop_after_shutdown_s);
+  std::map<std::uint32_t, std::size_t> solve_index;
+  Digest digest;
+  FlightFacts& f = res.facts;
+  TimeNs engine_off_since_ns = -1;
+  bool engine_ever_on = false;
+  int last_mode = static_cast<int>(fsw.Mode());
+  res.mode_sequence.push_back(last_mode);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::uint32_t step = 0;
+  while (sim.Now() < t_end_ns) {
+    msg::SensorFrame frame = sim.Sense();
+    frame.step = step;
+    const msg::ActuatorCommand cmd = fsw.Step(frame);
+    digest.Add(cmd);
+    // Synchronous solver: the plan is ready before the next period, applied at its t_apply.
+    if (auto req = fsw.TakePlanRequest()) {
+      fsw::PlanResult result = solver.Solve(*req);
+      SolveRecord s;
+      s.id = req->id;
+      s.reason = req->reason;
+      s.t_request_s = NsToSeconds(req->t_request_ns);
+      s.t_apply_s = NsToSeconds(req->t_apply_ns);
+      s.status = guidance::ToString(result.result.status);
+      s.kind = guidance::ToString(result.result.kind);
+      s.solve_ms = result.result.solve_ms;
+      s.tf_s = result.result.tf_s;
+      s.fuel_kg = result.result.fuel_kg;
+      s.max_violation = result.result.max_violation;
+      s.iterations = result.result.iterations;
+      for (const auto& p : result.result.trajectory.points) {
+        s.r_I_m.push_back({p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]});
+      }
+      solve_index[s.id] = res.solves.size();
+      res.solves.push_back(std::move(s));
+      fsw.OfferPlanResult(std::move(result));
+    }
+    if (sim_log) {
+      sim_log->Write(sim.Truth(), cmd);
+      row.clear();
+      fsw::AppendCsvRow(fsw.LastLog(), row);
+      flight_log << row;
+    }
+    const int mode = static_cast<int>(fsw.Mode());
+    if (mode != last_mode) {
+      res.mode_sequence.push_back(mode);
+      last_mode = mode;
+    }
+    sim.Advance(sim.Now() + dt_ns, cmd);
+    ++step;
+
+    const vsim::TruthState& truth = sim.Truth();
+    f.max_altitude_m = std::max(f.max_altitude_m, truth.r_I_m[0]);
+    f.ever_airborne |= !truth.on_ground;
+    const bool engine_on = truth.engine_state != msg::EngineState::kOff;
+    engine_ever_on |= engine_on;
+    // The flight is over once the engine is off again after having run (shutdown after idle).
+    if (engine_ever_on && !engine_on && mode == -1) {
+      if (engine_off_since_ns < 0) engine_off_since_ns = sim.Now();
+      if (sim.Now() - engine_off_since_ns >= stop_after_ns) break;
+    } else {
+      engine_off_since_ns = -1;
+    }
+  }
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.sim_time_s = NsToSeconds(sim.Now());
+  res.realtime_factor = res.wall_time_s > 0 ? res.sim_time_s / res.wall_time_s : 0.0;
+  res.command_digest = digest.Hex();
+
+  // Facts from the simulator's touchdown record and the flight software's events.
+  const auto& pads = m.fsw.targets.pads;
+  if (const auto& td = sim.Touchdown()) {
+    f.touched_down = true;
+    const int closest = ClosestPad(pads, td->r_I_m);
+    f.touchdown_pad = closest >= 0 ? pads[static_cast<std::size_t>(closest)].name : "";
+    const int crit = fsw::FindPad(pads, m.criteria.landing_pad);
+    f.landing_error_m = (td->r_I_m - pads[static_cast<std::size_t>(crit)].r_I_m).tail<2>().norm();
+    f.touchdown_vz_mps = -td->vertical_speed_mps;
+    f.tilt_deg = td->tilt_rad * kRadToDeg;
+    f.rate_norm_dps = td->rate_norm_radps * kRadToDeg;
+  }
+  for (const auto& e : fsw.Events()) {
+    if (e.kind == fsw::MvmEventKind::kPlanApplied) {
+      ++f.plans_applied;
+      f.plan_reasons.emplace_back(e.detail);
+      f.min_error_used |=
+          std::strcmp(e.what, guidance::ToString(guidance::ProblemKind::kMinLandingError)) == 0;
+      if (auto it = solve_index.find(e.plan_id); it != solve_index.end()) {
+        res.solves[it->second].applied = true;
+      }
+    }
+    f.emergency |= e.kind == fsw::MvmEventKind::kEmergency;
+  }
+  f.final_mode = static_cast<int>(fsw.Mode());
+  res.verdict = Evaluate(m.criteria, f);
+
+  // summary.json
+  nlohmann::json solves = nlohmann::json::array();
+  std::vector<double> solve_ms;
+  for (const auto& s : res.solves) {
+    solves.push_back({{"id", s.id}, {"reason", s.reason}, {"t_request_s", s.t_request_s},
+                      {"t_apply_s", s.t_apply_s}, {"status", s.status}, {"kind", s.kind},
+                      {"solve_ms", s.solve_ms}, {"iterations", s.iterations}, {"tf_s", s.tf_s},
+                      {"fuel_kg", s.fuel_kg}, {"max_violation", s.max_violation},
+                      {"applied", s.applied}});
+  }
+  const auto& c = fsw.Counters();
+  nlohmann::json& j = res.summary;
+  j["mission"] = m.sim.mission.name;
+  j["expected_outcome"] = m.sim.mission.expected_outcome;
+  j["pass"] = res.verdict.pass;
+  j["failures"] = res.verdict.failures;
+  j["criteria"] = ToJson(m.criteria);
+  j["touched_down"] = f.touched_down;
+  j["touchdown_pad"] = f.touchdown_pad;
+  j["landing_error_m"] = f.landing_error_m;
+  j["touchdown_vz_mps"] = f.touchdown_vz_mps;
+  j["tilt_deg"] = f.tilt_deg;
+  j["rate_norm_dps"] = f.rate_norm_dps;
+  j["fuel_used_kg"] = sim.Touchdown() ? sim.Touchdown()->fuel_used_kg : sim.Truth().fuel_used_kg;
+  j["max_altitude_m"] = f.max_altitude_m;
+  j["mode_sequence"] = res.mode_sequence;
+  j["emergency"] = f.emergency;
+  j["min_error_used"] = f.min_error_used;
+  j["plans_applied"] = f.plans_applied;
+  j["solves"] = solves;
+  j["sim_time_s"] = res.sim_time_s;
+  j["wall_time_s"] = res.wall_time_s;
+  j["realtime_factor"] = res.realtime_factor;
+  j["command_digest"] = res.command_digest;
+  j["steps"] = step;
+  if (sim.Touchdown()) j["touchdown"] = vsim::ToJson(*sim.Touchdown());
+  j["sim_counters"] = vsim::ToJson(sim.Counters());
+  j["fsw_counters"] = {{"steps", c.steps}, {"plans_requested", c.plans_requested},
+                       {"plans_applied", c.plans_applied}, {"plans_failed", c.plans_failed},
+                       {"plans_discarded", c.plans_discarded},
+                       {"requests_overwritten", c.requests_overwritten},
+                       {"events_dropped", c.events_dropped},
+                       {"non_monotonic_frames", c.non_monotonic_frames}};
+  j["git_revision"] = FSVF_GIT_REVISION;
+  j["seed"] = m.sim.mission.seed;
+
+  if (!opt.out_dir.empty()) {
+    const fs::path out(opt.out_dir);
+    sim_log->Flush();
+    flight_log.flush();
+    std::string events = fsw::EventsCsvHeader() + "\n";
+    for (const auto& e : fsw.Events()) fsw::AppendEventCsv(e, events);
+    WriteText(out / "events.csv", events);
+    WriteText(out / "summary.json", j.dump(2) + "\n");
+    WriteText(out / "plans.json", PlansJson(m, res.solves).dump(1) + "\n");
+    vsim::WriteResolvedConfig((out / "config.resolved.yaml").string(), m.sim, m.path);
+    if (opt.plot) {
+      const std::string cmdline = fmt::format(
+          "/usr/bin/python3 '{}/scripts/plot_trajectory.py' '{}' > /dev/null 2> '{}/plot.err'",
+          FSVF_SOURCE_DIR, out.string(), out.string());
+      if (std::system(cmdline.c_str()) != 0) res.summary["plot_error"] = "see plot.err";
+    }
+  }
+  return res;
+}
+
+}  // namespace fsvf::fes

@@ -1,0 +1,113 @@
+#include "vehicle_sim/fes/pass_criteria.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace fsvf::fes {
+
+const char* ToString(ExpectedOutcome e) {
+  switch (e) {
+    case ExpectedOutcome::kLanding: return "landing";
+    case ExpectedOutcome::kEmergencyLanding: return "emergency_landing";
+    case ExpectedOutcome::kMinErrorLanding: return "min_error_landing";
+    case ExpectedOutcome::kNoTakeoff: return "no_takeoff";
+  }
+  return "?";
+}
+
+PassCriteria ParsePassCriteria(ConfigNode& n) {
+  PassCriteria c;
+  const std::string e =
+      n.Choice("expect", {"landing", "emergency_landing", "min_error_landing", "no_takeoff"});
+  if (e == "landing") c.expect = ExpectedOutcome::kLanding;
+  if (e == "emergency_landing") c.expect = ExpectedOutcome::kEmergencyLanding;
+  if (e == "min_error_landing") c.expect = ExpectedOutcome::kMinErrorLanding;
+  if (e == "no_takeoff") c.expect = ExpectedOutcome::kNoTakeoff;
+  c.landing_pad = n.String("landing_pad", c.landing_pad);
+  c.landing_error_max_m = n.Number("landing_error_max_m", c.landing_error_max_m, Range::Positive());
+  c.touchdown_vz_mps = n.Number("touchdown_vz_mps", c.touchdown_vz_mps, Range::Positive());
+  c.touchdown_vz_tol_mps = n.Number("touchdown_vz_tol_mps", c.touchdown_vz_tol_mps, Range::Positive());
+  c.tilt_max_deg = n.Number("tilt_max_deg", c.tilt_max_deg, Range::Between(0.0, 90.0));
+  c.rate_norm_max_dps = n.Number("rate_norm_max_dps", c.rate_norm_max_dps, Range::Positive());
+  c.min_plans_applied = n.Integer("min_plans_applied", c.min_plans_applied, Range::Between(0, 1000));
+  if (n.Has("required_plan_reasons")) {
+    const std::vector<std::string> known = {"first_plan", "phase_change", "tracking_error",
+                                            "propulsion_fault", "retarget", "retry"};
+    c.required_plan_reasons = n.Strings("required_plan_reasons", known);
+  }
+  c.ground_altitude_max_m =
+      n.Number("ground_altitude_max_m", c.ground_altitude_max_m, Range::Positive());
+  n.Finish();
+  return c;
+}
+
+Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
+  Verdict v;
+  auto fail = [&v](std::string s) { v.failures.push_back(std::move(s)); };
+  if (c.expect == ExpectedOutcome::kNoTakeoff) {
+    if (f.ever_airborne || f.max_altitude_m > c.ground_altitude_max_m) {
+      fail(fmt::format("expected no takeoff, but the vehicle rose to {:.2f} m", f.max_altitude_m));
+    }
+    if (f.final_mode != 4 && f.final_mode != -1) {
+      fail(fmt::format("expected to end idle (4) or engine off (-1), ended in mode {}", f.final_mode));
+    }
+    v.pass = v.failures.empty();
+    return v;
+  }
+  if (!f.touched_down) {
+    fail("no touchdown");
+    v.pass = false;
+    return v;
+  }
+  if (f.landing_error_m > c.landing_error_max_m) {
+    fail(fmt::format("landing error {:.3f} m > {:.3f} m (pad {})", f.landing_error_m,
+                     c.landing_error_max_m, c.landing_pad));
+  }
+  if (std::fabs(f.touchdown_vz_mps - c.touchdown_vz_mps) > c.touchdown_vz_tol_mps) {
+    fail(fmt::format("touchdown vertical speed {:.3f} m/s outside {:.2f} +/- {:.2f} m/s",
+                     f.touchdown_vz_mps, c.touchdown_vz_mps, c.touchdown_vz_tol_mps));
+  }
+  if (f.tilt_deg > c.tilt_max_deg) {
+    fail(fmt::format("tilt at touchdown {:.2f} deg > {:.2f} deg", f.tilt_deg, c.tilt_max_deg));
+  }
+  if (f.rate_norm_dps > c.rate_norm_max_dps) {
+    fail(fmt::format("angular rate norm at touchdown {:.2f} deg/s > {:.2f} deg/s", f.rate_norm_dps,
+                     c.rate_norm_max_dps));
+  }
+  if (f.plans_applied < c.min_plans_applied) {
+    fail(fmt::format("{} plans applied, at least {} required", f.plans_applied, c.min_plans_applied));
+  }
+  for (const auto& r : c.required_plan_reasons) {
+    if (std::find(f.plan_reasons.begin(), f.plan_reasons.end(), r) == f.plan_reasons.end()) {
+      fail("no plan applied for reason " + r);
+    }
+  }
+  if (c.expect == ExpectedOutcome::kEmergencyLanding && !f.emergency) {
+    fail("expected an emergency landing, none was declared");
+  }
+  if (c.expect == ExpectedOutcome::kMinErrorLanding && !f.min_error_used) {
+    fail("expected the min-landing-error guidance, it was not used");
+  }
+  if (c.expect == ExpectedOutcome::kLanding && (f.emergency || f.min_error_used)) {
+    fail(f.emergency ? "unexpected emergency landing" : "unexpected min-landing-error guidance");
+  }
+  v.pass = v.failures.empty();
+  return v;
+}
+
+nlohmann::json ToJson(const PassCriteria& c) {
+  return {{"expect", ToString(c.expect)},
+          {"landing_pad", c.landing_pad},
+          {"landing_error_max_m", c.landing_error_max_m},
+          {"touchdown_vz_mps", c.touchdown_vz_mps},
+          {"touchdown_vz_tol_mps", c.touchdown_vz_tol_mps},
+          {"tilt_max_deg", c.tilt_max_deg},
+          {"rate_norm_max_dps", c.rate_norm_max_dps},
+          {"min_plans_applied", c.min_plans_applied},
+          {"required_plan_reasons", c.required_plan_reasons},
+          {"ground_altitude_max_m", c.ground_altitude_max_m}};
+}
+
+}  // namespace fsvf::fes

@@ -1,0 +1,334 @@
+// Simulator behaviour: faults at their time, ground contact, engine sequence, wind, sensors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "common/math/rotation.hpp"
+#include "vehicle_sim/environment.hpp"
+#include "vehicle_sim/open_loop.hpp"
+#include "vehicle_sim/vehicle_simulator.hpp"
+
+using namespace fsvf;
+using namespace fsvf::vsim;
+
+namespace {
+
+constexpr TimeNs kDt = 10 * kNsPerMs;
+constexpr double kG = 9.80665;
+
+VehicleParams TestVehicle() {
+  VehicleParams v;
+  v.name = "test_dtv";
+  v.mass = {61.6, 52.0, Vec3(1.2, 8.0, 8.0), 1.2};
+  v.engine = {1, 130.0, 900.0, 600.0, 0.35, 4.0e-5, 0.0, 0.05, 5.0, 0.6};
+  v.vanes = {30.0 * kDegToRad, 300.0 * kDegToRad, 0.03, 0.05};
+  v.aero = {0.08, 0.45, 1.0 / 450.0, 0.1};
+  return v;
+}
+
+SimMissionParams Airborne(double thrust_N) {
+  SimMissionParams m;
+  m.pads = {{"takeoff", Vec3::Zero()}};
+  m.touchdown_pad = "takeoff";
+  m.integrator.rel_tol = m.integrator.abs_tol = 1e-10;
+  m.initial.r_I_m = Vec3(1000, 0, 0);
+  m.initial.engine_running = true;
+  m.initial.thrust_N = thrust_N;
+  return m;
+}
+
+msg::ActuatorCommand Cmd(double thrust_N, double dp = 0, double dy = 0, double dr = 0) {
+  msg::ActuatorCommand c;
+  c.thrust_cmd_N = thrust_N;
+  c.vane_pitch_rad = dp;
+  c.vane_yaw_rad = dy;
+  c.vane_roll_rad = dr;
+  return c;
+}
+
+void RunTo(VehicleSimulator& sim, TimeNs t_end, const msg::ActuatorCommand& c) {
+  while (sim.Now() < t_end) REQUIRE(sim.Advance(sim.Now() + kDt, c) == StepStatus::kOk);
+}
+
+FaultParams Fault(FaultType type, double t_s) {
+  FaultParams f;
+  f.type = type;
+  f.t_s = t_s;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("thrust range fault clamps the thrust from its time on, mid-step",
+          "[vehicle_sim][faults]") {
+  SimMissionParams m = Airborne(900.0);
+  FaultParams f = Fault(FaultType::kThrustRange, 1.005);
+  f.thrust_min_N = 300.0;
+  f.thrust_max_N = 700.0;
+  m.faults = {f};
+  VehicleSimulator sim(TestVehicle(), m);
+  RunTo(sim, kNsPerSecond, Cmd(900.0));
+  CHECK(sim.Truth().thrust_gross_N == Approx(900.0).margin(1e-9));
+  CHECK(sim.Sense().thrust_max_N == 900.0);
+  CHECK(sim.Counters().faults_applied == 0);
+  RunTo(sim, kNsPerSecond + kDt, Cmd(900.0));
+  // Lag from 900 towards 700 starting exactly at 1.005 s ((900-700)/0.35 < 600 N/s: no rate limit).
+  CHECK(sim.Truth().thrust_gross_N == Approx(700.0 + 200.0 * std::exp(-0.005 / 0.35)).margin(1e-5));
+  const msg::SensorFrame s = sim.Sense();
+  CHECK(s.thrust_min_N == 300.0);
+  CHECK(s.thrust_max_N == 700.0);
+  CHECK(s.vane_max_rad == 30.0 * kDegToRad);  // nothing else changed
+  CHECK(sim.Truth().efficiency == 1.0);
+  CHECK(sim.Counters().faults_applied == 1);
+  // The new minimum holds too: a 100 N command ends at 300 N.
+  RunTo(sim, 6 * kNsPerSecond, Cmd(100.0));
+  CHECK(sim.Truth().thrust_gross_N == Approx(300.0).margin(1e-3));
+}
+
+TEST_CASE("vane range fault cuts the deflection at its time", "[vehicle_sim][faults]") {
+  SimMissionParams m = Airborne(600.0);
+  FaultParams f = Fault(FaultType::kVaneRange, 1.005);
+  f.vane_max_rad = 10.0 * kDegToRad;
+  m.faults = {f};
+  m.environment.gravity_mps2 = 0.0;
+  VehicleSimulator sim(TestVehicle(), m);
+  const double dp = 25.0 * kDegToRad;
+  RunTo(sim, kNsPerSecond, Cmd(600.0, dp));
+  CHECK(sim.Truth().vane_rad[0] == Approx(dp).margin(1e-9));
+  RunTo(sim, kNsPerSecond + kDt, Cmd(600.0, dp));
+  CHECK(sim.Truth().vane_rad[0] == Approx(10.0 * kDegToRad).margin(1e-12));
+  const Vec3 d = sim.Truth().thrust_B_N.normalized();
+  CHECK((d - Vec3(std::cos(10 * kDegToRad), 0, -std::sin(10 * kDegToRad))).norm() < 1e-9);
+  CHECK(sim.Sense().vane_max_rad == Approx(10.0 * kDegToRad));
+  CHECK(sim.Sense().thrust_max_N == 900.0);
+  CHECK(sim.Truth().thrust_gross_N == Approx(600.0).margin(1e-6));
+}
+
+TEST_CASE("thrust efficiency fault scales produced thrust, not fuel flow, from its time",
+          "[vehicle_sim][faults]") {
+  SimMissionParams m = Airborne(800.0);
+  FaultParams f = Fault(FaultType::kThrustEfficiency, 1.005);
+  f.efficiency = 0.8;
+  m.faults = {f};
+  VehicleParams v = TestVehicle();
+  v.aero.ram_drag_s_per_m = 0.0;
+  VehicleSimulator sim(v, m);
+  RunTo(sim, kNsPerSecond, Cmd(800.0));
+  CHECK(sim.Truth().thrust_N == Approx(800.0).margin(1e-6));
+  const double v_up_1 = sim.Truth().v_I_mps[0];
+  RunTo(sim, kNsPerSecond + kDt, Cmd(800.0));
+  CHECK(sim.Truth().thrust_N == Approx(640.0).margin(1e-6));
+  CHECK(sim.Truth().mass_kg == Approx(61.6 - 4.0e-5 * 800.0 * 1.01).epsilon(1e-12));
+  CHECK(sim.Sense().thrust_N == Approx(640.0).margin(1e-6));
+  CHECK(sim.Sense().thrust_max_N == Approx(720.0));
+  // Acceleration switched exactly at 1.005 s: dv = (800 * 0.005 + 640 * 0.005) / m - g * 0.01
+  // (drag on a 1000 m high vehicle at a few m/s is below 1e-4 m/s over 10 ms).
+  const double dv = (800.0 * 0.005 + 640.0 * 0.005) / 61.6 - kG * 0.01;
+  CHECK(sim.Truth().v_I_mps[0] - v_up_1 == Approx(dv).margin(2e-4));
+}
+
+TEST_CASE("resting on the pad does not sink or drift until thrust exceeds weight",
+          "[vehicle_sim][ground]") {
+  SimMissionParams m = Airborne(300.0);
+  m.initial.r_I_m = Vec3(0.0, 2.0, -1.0);
+  m.environment.wind.steady_I_mps = Vec3(0.0, 5.0, 0.0);
+  VehicleSimulator sim(TestVehicle(), m);
+  CHECK(sim.Truth().on_ground);
+  // 550 N with 10 deg of vane: below the weight (604 N), lateral thrust and wind push sideways.
+  RunTo(sim, 3 * kNsPerSecond, Cmd(550.0, 10.0 * kDegToRad));
+  CHECK(sim.Truth().r_I_m == Vec3(0.0, 2.0, -1.0));
+  CHECK(sim.Truth().v_I_mps == Vec3::Zero());
+  CHECK(sim.Truth().q_BI == Quat(1, 0, 0, 0));
+  CHECK(sim.Truth().w_B_radps == Vec3::Zero());
+  CHECK(sim.Truth().mass_kg < 61.6);
+  CHECK(sim.Truth().on_ground);
+  CHECK(sim.Sense().on_ground == 1);
+  RunTo(sim, 4 * kNsPerSecond, Cmd(800.0));
+  CHECK_FALSE(sim.Truth().on_ground);
+  CHECK(sim.Truth().r_I_m[0] > 0.05);
+  CHECK(sim.Counters().liftoffs == 1);
+  CHECK(sim.Counters().root_events == 1);  // liftoff found as a root of (F_up - m g)
+  CHECK_FALSE(sim.Touchdown().has_value());
+}
+
+TEST_CASE("engine start sequence: starting to idle, then running", "[vehicle_sim][engine]") {
+  SimMissionParams m = Airborne(0.0);
+  m.initial.engine_running = false;
+  m.initial.r_I_m = Vec3::Zero();
+  VehicleSimulator sim(TestVehicle(), m);
+  CHECK(sim.Sense().engine_state == msg::EngineState::kOff);
+  msg::ActuatorCommand start = Cmd(500.0);
+  start.engine = msg::EngineRequest::kStart;
+  sim.Advance(kDt, start);
+  CHECK(sim.Truth().engine_state == msg::EngineState::kStarting);
+  RunTo(sim, 5 * kNsPerSecond - kDt, Cmd(500.0));
+  CHECK(sim.Truth().engine_state == msg::EngineState::kStarting);
+  CHECK(sim.Truth().thrust_gross_N == Approx(130.0).margin(1e-3));  // spooled to idle only
+  RunTo(sim, 5 * kNsPerSecond, Cmd(500.0));
+  CHECK(sim.Truth().engine_state == msg::EngineState::kRunning);
+  RunTo(sim, 9 * kNsPerSecond, Cmd(500.0));
+  CHECK(sim.Truth().thrust_gross_N == Approx(500.0).margin(1e-2));
+  msg::ActuatorCommand stop = Cmd(500.0);
+  stop.engine = msg::EngineRequest::kShutdown;
+  sim.Advance(sim.Now() + kDt, stop);
+  RunTo(sim, 12 * kNsPerSecond, Cmd(500.0));
+  CHECK(sim.Truth().engine_state == msg::EngineState::kOff);
+  CHECK(sim.Truth().thrust_gross_N == 0.0);
+}
+
+TEST_CASE("discrete gusts: 14 m/s towards the West from 2 s for 2 s", "[vehicle_sim][wind]") {
+  WindParams w;
+  GustParams g;
+  g.start_s = 2.0;
+  g.duration_s = 2.0;
+  g.speed_mps = 14.0;
+  g.towards_I = Vec3(0, -1, 0);
+  w.gusts = {g};
+  CHECK(GustVelocity(w, 1.99) == Vec3::Zero());
+  CHECK(GustVelocity(w, 2.0) == Vec3(0, -14, 0));
+  CHECK(GustVelocity(w, 3.99) == Vec3(0, -14, 0));
+  CHECK(GustVelocity(w, 4.0) == Vec3::Zero());
+  w.gusts[0].shape = GustShape::kOneMinusCos;
+  w.gusts[0].ramp_s = 0.5;
+  CHECK(GustVelocity(w, 2.25)[1] == Approx(-7.0));
+  CHECK(GustVelocity(w, 3.0)[1] == Approx(-14.0));
+  CHECK(GustVelocity(w, 3.75)[1] == Approx(-7.0));
+
+  SimMissionParams m = Airborne(600.0);
+  w.gusts[0].shape = GustShape::kStep;
+  m.environment.wind = w;
+  VehicleSimulator sim(TestVehicle(), m);
+  RunTo(sim, 2 * kNsPerSecond, Cmd(600.0));
+  CHECK(sim.Truth().wind_I_mps == Vec3::Zero());  // wind of the step [1.99, 2.00)
+  sim.Advance(sim.Now() + kDt, Cmd(600.0));
+  CHECK(sim.Truth().wind_I_mps == Vec3(0, -14, 0));
+  RunTo(sim, 3 * kNsPerSecond, Cmd(600.0));
+  CHECK(sim.Truth().v_I_mps[1] < -0.1);  // drag pushes the vehicle West
+}
+
+TEST_CASE("Dryden turbulence has the MIL-F-8785C low-altitude sigma and correlation",
+          "[vehicle_sim][wind]") {
+  WindParams w;
+  w.turbulence.enabled = true;
+  w.turbulence.wind_speed_20ft_mps = 10.0;
+  w.turbulence.airspeed_min_mps = 5.0;
+  WindModel model(w, 123);
+  // 50 m/s of airspeed keeps the correlation times short (~1.3 s) so 1e4 s give tight statistics.
+  const double h_m = 10.0, h_ft = h_m / 0.3048, airspeed = 50.0;
+  const double sigma_w = 1.0;
+  const double sigma_u = sigma_w / std::pow(0.177 + 0.000823 * h_ft, 0.4);
+  const double l_u_m = h_ft / std::pow(0.177 + 0.000823 * h_ft, 1.2) * 0.3048;
+  const int n = 1000000;
+  double s_u = 0, s_uu = 0, s_ww = 0, s_u1 = 0, prev_u = 0;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 t = model.Step(k * kDt, kDt, h_m, Vec3(0.0, 0.0, airspeed));
+    const double u = t[2], wz = t[0];  // calm: u along North, w Up
+    s_u += u;
+    s_uu += u * u;
+    s_ww += wz * wz;
+    if (k > 0) s_u1 += u * prev_u;
+    prev_u = u;
+  }
+  CHECK(std::sqrt(s_uu / n) == Approx(sigma_u).epsilon(0.05));
+  CHECK(std::sqrt(s_ww / n) == Approx(sigma_w).epsilon(0.05));
+  CHECK(s_u1 / s_uu == Approx(std::exp(-airspeed * 0.01 / l_u_m)).epsilon(2e-3));
+  CHECK(std::fabs(s_u / n) < 0.1 * sigma_u);
+}
+
+TEST_CASE("sensor noise has the configured mean and standard deviation",
+          "[vehicle_sim][sensors]") {
+  SimMissionParams m = Airborne(300.0);
+  m.initial.r_I_m = Vec3::Zero();
+  m.sensors.position_noise_m = 0.1;
+  m.sensors.position_bias_m = Vec3(0.05, -0.02, 0.01);
+  m.sensors.velocity_noise_mps = 0.2;
+  m.sensors.attitude_noise_rad = 0.5 * kDegToRad;
+  m.sensors.mass_noise_kg = 0.1;
+  m.sensors.mass_bias_kg = 0.3;
+  m.dispersions.sensor_noise_scale = 2.0;  // doubles every sigma, not the biases
+  VehicleSimulator sim(TestVehicle(), m);
+  const int n = 20000;
+  Vec3 sr = Vec3::Zero(), srr = Vec3::Zero(), sa = Vec3::Zero(), saa = Vec3::Zero();
+  double sv = 0, svv = 0, sm = 0, smm = 0;
+  for (int k = 0; k < n; ++k) {
+    const msg::SensorFrame f = sim.Sense();
+    const Vec3 r(f.r_I_m[0], f.r_I_m[1], f.r_I_m[2]);
+    sr += r;
+    srr += r.cwiseProduct(r);
+    const Vec3 dtheta = 2.0 * Vec3(f.q_BI[1], f.q_BI[2], f.q_BI[3]);  // truth is the identity
+    sa += dtheta;
+    saa += dtheta.cwiseProduct(dtheta);
+    sv += f.v_I_mps[1];
+    svv += f.v_I_mps[1] * f.v_I_mps[1];
+    sm += f.mass_kg;
+    smm += f.mass_kg * f.mass_kg;
+  }
+  const Vec3 mean_r = sr / n;
+  const Vec3 std_r = (srr / n - mean_r.cwiseProduct(mean_r)).cwiseSqrt();
+  for (int i = 0; i < 3; ++i) {
+    CHECK(mean_r[i] == Approx(m.sensors.position_bias_m[i]).margin(4 * 0.2 / std::sqrt(n)));
+    CHECK(std_r[i] == Approx(0.2).epsilon(0.03));
+    CHECK(std::sqrt(saa[i] / n) == Approx(1.0 * kDegToRad).epsilon(0.03));
+    CHECK(std::fabs(sa[i] / n) < 4 * kDegToRad / std::sqrt(n));
+  }
+  CHECK(std::sqrt(svv / n) == Approx(0.4).epsilon(0.03));
+  CHECK(sm / n == Approx(61.6 + 0.3).margin(4 * 0.2 / std::sqrt(n)));
+  CHECK(std::sqrt(smm / n - (sm / n) * (sm / n)) == Approx(0.2).epsilon(0.03));
+}
+
+TEST_CASE("same seed and commands give bit-identical frames; another seed does not",
+          "[vehicle_sim][sensors][determinism]") {
+  auto run = [](std::uint64_t seed) {
+    SimMissionParams m = Airborne(620.0);
+    m.initial.r_I_m = Vec3(10, 0, 0);
+    m.seed = seed;
+    m.sensors.position_noise_m = 0.05;
+    m.sensors.rate_noise_radps = 0.01;
+    m.environment.wind.turbulence.enabled = true;
+    m.environment.wind.turbulence.wind_speed_20ft_mps = 8.0;
+    m.integrator.rel_tol = m.integrator.abs_tol = 1e-6;
+    VehicleSimulator sim(TestVehicle(), m);
+    std::vector<msg::SensorFrame> frames;
+    for (int k = 0; k < 300; ++k) {
+      frames.push_back(sim.Sense());
+      const double t = 0.01 * k;
+      sim.Advance(sim.Now() + kDt, Cmd(620.0 + 30.0 * std::sin(t), 0.01 * std::sin(2 * t)));
+    }
+    frames.push_back(sim.Sense());
+    return frames;
+  };
+  const auto a = run(5), b = run(5), c = run(6);
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(msg::SensorFrame)) == 0);
+  CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(msg::SensorFrame)) != 0);
+  CHECK(a.back().step == 300);
+}
+
+TEST_CASE("bad commands and times are counted, never thrown", "[vehicle_sim][robustness]") {
+  VehicleSimulator sim(TestVehicle(), Airborne(600.0));
+  msg::ActuatorCommand bad = Cmd(std::nan(""));
+  CHECK(sim.Advance(kDt, bad) == StepStatus::kInvalidCommand);
+  CHECK(sim.Advance(kDt, Cmd(600.0)) == StepStatus::kInvalidTime);
+  CHECK(sim.Counters().invalid_commands == 1);
+  CHECK(sim.Counters().invalid_times == 1);
+  CHECK(std::isfinite(sim.Truth().r_I_m[0]));
+}
+
+TEST_CASE("open-loop profile interpolates and sequences the engine", "[vehicle_sim][open_loop]") {
+  OpenLoopParams p;
+  p.present = true;
+  p.engine_start_s = 1.0;
+  p.shutdown_s = 9.0;
+  p.profile = {{0.0, 100.0, 0, 0, 0}, {2.0, 300.0, 0.2, 0, 0}, {4.0, 300.0, 0, 0, 0}};
+  CHECK(OpenLoopCommand(p, 0, msg::EngineState::kOff).engine == msg::EngineRequest::kNone);
+  CHECK(OpenLoopCommand(p, kNsPerSecond, msg::EngineState::kOff).engine == msg::EngineRequest::kStart);
+  CHECK(OpenLoopCommand(p, kNsPerSecond, msg::EngineState::kStarting).engine == msg::EngineRequest::kNone);
+  const auto c = OpenLoopCommand(p, kNsPerSecond, msg::EngineState::kRunning);
+  CHECK(c.thrust_cmd_N == Approx(200.0));
+  CHECK(c.vane_pitch_rad == Approx(0.1));
+  CHECK(OpenLoopCommand(p, 5 * kNsPerSecond, msg::EngineState::kRunning).thrust_cmd_N == 300.0);
+  CHECK(OpenLoopCommand(p, 9 * kNsPerSecond, msg::EngineState::kRunning).engine ==
+        msg::EngineRequest::kShutdown);
+}
