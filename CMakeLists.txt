@@ -17,4 +17,5 @@ add_subdirectory(link)
 add_subdirectory(vehicle_sim)
 add_subdirectory(flight_sw)
 add_subdirectory(vehicle_sim/fes)   # composes vehicle_sim and flight_sw
+add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
 add_subdirectory(tests/integration)

@@ -102,7 +102,7 @@ inline constexpr FieldDesc kSensorFrameFields[] = {
     FSVF_LINK_FIELD(msg::SensorFrame, engine_state, "-", "-", "EngineState: 0 off, 1 starting, 2 running, 3 failed", 0, 3),
     FSVF_LINK_FIELD(msg::SensorFrame, on_ground, "-", "-", "1 while resting on a pad or the ground", 0, 1),
     FSVF_LINK_FIELD(msg::SensorFrame, touchdown, "-", "-", "1 from the touchdown event on", 0, 1),
-    FSVF_LINK_FIELD(msg::SensorFrame, reserved, "-", "-", "reserved, sent as 0 (any value accepted)"),
+    FSVF_LINK_FIELD(msg::SensorFrame, end_of_run, "-", "-", "1: the simulator ends the run (flight_sw closes its logs and exits)", 0, 1),
     FSVF_LINK_FIELD(msg::SensorFrame, step, "-", "-", "G&C step index k (lockstep bookkeeping)"),
 };
 

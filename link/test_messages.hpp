@@ -62,7 +62,7 @@ msg::SensorFrame RandomSensorFrame(Rng& rng) {
   m.engine_state = static_cast<msg::EngineState>(rng() % 4);
   m.on_ground = static_cast<std::uint8_t>(rng() % 2);
   m.touchdown = static_cast<std::uint8_t>(rng() % 2);
-  m.reserved = static_cast<std::uint8_t>(rng());
+  m.end_of_run = static_cast<std::uint8_t>(rng() % 2);
   m.step = static_cast<std::uint32_t>(rng());
   return m;
 }

@@ -11,8 +11,8 @@ fsvf_add_library(fsvf_vehicle_sim
        nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)
 
 fsvf_add_executable(vehicle_sim
-  SOURCES app/main.cpp
-  DEPS fsvf_vehicle_sim nlohmann_json::nlohmann_json)
+  SOURCES app/main.cpp app/svf_loop.cpp
+  DEPS fsvf_vehicle_sim fsvf_link nlohmann_json::nlohmann_json)
 
 fsvf_add_executable(vehicle_sim_bench
   SOURCES bench/main.cpp

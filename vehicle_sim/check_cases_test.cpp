@@ -218,10 +218,6 @@ TEST_CASE("CVODE agrees with a fine fixed-step RK4 on a manoeuvre", "[vehicle_si
   m.initial.engine_running = true;
   m.initial.thrust_N = 620.0;
   m.environment.wind.steady_I_mps = Vec3(0.0, 3.0, -2.0);
-  SECTION("reinitialising CVODE at every command change") {}
-  SECTION("integrating through the command changes") {
-    m.integrator.reinit_on_input_change = false;
-  }
   VehicleSimulator sim(v, m);
   StateVector x = sim.State();
   const ModelParams& p = sim.Model();
@@ -262,7 +258,6 @@ TEST_CASE("CVODE agrees with a fine fixed-step RK4 on a manoeuvre", "[vehicle_si
   CHECK(y[kThrustGross] == Approx(x[kThrustGross]).margin(1e-5));
   CHECK(y[kMass] == Approx(x[kMass]).margin(1e-9));
   CHECK(sim.Truth().tilt_rad > 0.5 * kDegToRad);  // the manoeuvre did rotate the vehicle
-  if (!m.integrator.reinit_on_input_change) CHECK(sim.Counters().reinits_skipped > 250);
 }
 
 TEST_CASE("thrust direction and vane moments follow the documented sign convention",

@@ -380,11 +380,12 @@ StepStatus VehicleSimulator::Advance(TimeNs t_next_ns, const msg::ActuatorComman
     double t_s = NsToSeconds(seg_start_ns);
     LiftoffIfThrustExceedsWeight();
     const ModelInput in = MakeInput();
-    if (need_reinit_ || (!(in == input_) && mission_.integrator.reinit_on_input_change)) {
+    // Reinitialise where the input changes: integrating through the jump (Adams history built
+    // with the old input) gave errors of O(h * jump) that did not shrink with the tolerance.
+    if (need_reinit_ || !(in == input_)) {
       input_ = in;
       ReInit(t_s);
     } else {
-      input_ = in;  // unchanged, or integrated through (reinit_on_input_change: false)
       ++counters_.reinits_skipped;
     }
     for (;;) {

@@ -44,7 +44,7 @@ struct SensorFrame {
   EngineState engine_state = EngineState::kOff;
   std::uint8_t on_ground = 0;  ///< 1 while resting on a pad/ground (weight on legs)
   std::uint8_t touchdown = 0;  ///< 1 from the touchdown event on
-  std::uint8_t reserved = 0;
+  std::uint8_t end_of_run = 0; ///< 1: the simulator ends the run (the flight software closes its logs)
   std::uint32_t step = 0;      ///< G&C step index k (lockstep bookkeeping)
 };
 

@@ -21,7 +21,6 @@ void ParseIntegrator(ConfigNode& n, IntegratorParams& p) {
   p.max_nonlin_iters = n.Integer("max_nonlin_iters", p.max_nonlin_iters, Range::Between(1, 10));
   p.nonlin_conv_coef = n.Number("nonlin_conv_coef", p.nonlin_conv_coef, Range{0.0, 1.0, true, true});
   p.init_step_from_last = n.Bool("init_step_from_last", p.init_step_from_last);
-  p.reinit_on_input_change = n.Bool("reinit_on_input_change", p.reinit_on_input_change);
   if (p.method == "bdf" && p.max_order > 5) n.Fail("max_order", "BDF order is at most 5");
   n.Finish();
 }

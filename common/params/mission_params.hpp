@@ -28,7 +28,6 @@ struct IntegratorParams {
   int max_nonlin_iters = 3;      ///< CVODE corrector iterations per step (CVodeSetMaxNonlinIters)
   double nonlin_conv_coef = 0.1; ///< CVodeSetNonlinConvCoef
   bool init_step_from_last = true;  ///< after a reinit, start from the last step size
-  bool reinit_on_input_change = true;  ///< false: integrate through command/wind changes
 };
 
 /// Optional override of the initial state (default: resting on the takeoff pad, upright, engine off).

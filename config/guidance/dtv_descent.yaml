@@ -35,4 +35,4 @@ time:
   tf_max_s: 120.0
 solver:
   nodes: 30
-  deadline_s: 0.5
+  deadline_s: 2.0   # desktop examples on a shared machine; flight uses the 0.5 s default

@@ -31,7 +31,11 @@ flight_sw:
     landing_pad: landing
     abort_pads: [{pad: takeoff}]
   guidance:
-    deadline_s: 30.0   # FES/lockstep: far above any solve time, so the wall clock never changes the flight
+    deadline_s: 30.0   # FES/lockstep: far above any solve time (the FES also overrides it, docs/missions.md)
+    v_max_mps: 6.0     # a speed the position loop (1 rad/s) tracks within the replan thresholds
+    tilt_max_deg: 15.0 # plan inside the controller's 25 deg cone: margin for feedback
+    tf_min_s: 5.0
+    tf_max_s: 90.0
 pass_criteria:
   expect: landing
   landing_pad: landing

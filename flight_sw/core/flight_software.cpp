@@ -281,6 +281,15 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
     log_.solver_event = SolverEvent::kFailed;
   }
   if (f.engine_state == msg::EngineState::kFailed && m0 != Mode::kEngineOff) {
+    if (!engine_failure_logged_) {
+      engine_failure_logged_ = true;
+      MvmEvent e;
+      e.t_ns = t;
+      e.kind = MvmEventKind::kEngineFailure;
+      e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(m0));
+      e.what = "engine_failed";
+      Event(e);
+    }
     Raise(Signal::kEngineFailure, t);
   }
   if (!start_issued_ && t >= params_.engine_start_time_ns) {

@@ -115,6 +115,7 @@ class FlightSoftware {
   bool start_issued_ = false;
   bool shutdown_issued_ = false;
   bool airborne_seen_ = false;
+  bool engine_failure_logged_ = false;
   msg::EngineRequest engine_request_ = msg::EngineRequest::kNone;
   control::NavState nav_;
   control::EngineLimits limits_;

@@ -358,3 +358,14 @@ TEST_CASE("Fuel-starved descent plan: landing guidance only nulls the lateral ve
   (void)h.Tick();
   CHECK(h.fsw.LastLog().r_ref_I_m.y() == Approx(h.fsw.LastLog().r_I_m.y()));
 }
+
+TEST_CASE("An engine failure during startup shuts down and is logged once", "[flight_software]") {
+  Harness h(fsw::test::ThreePadParams());
+  h.RunUntil(2.0);
+  REQUIRE(h.fsw.Mode() == Mode::kEngineStartup);
+  h.f.engine_state = msg::EngineState::kFailed;
+  h.RunUntil(2.5);
+  CHECK(h.fsw.Mode() == Mode::kEngineOff);
+  CHECK(h.EventsOf(MvmEventKind::kEngineFailure).size() == 1);
+  CHECK(std::string(h.EventsOf(MvmEventKind::kTransition).back().what) == "engine_failure");
+}

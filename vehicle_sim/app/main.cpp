@@ -7,6 +7,8 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+
+#include "vehicle_sim/app/svf_loop.hpp"
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
@@ -80,10 +82,30 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)")->required();
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, config.resolved.yaml)");
   app.add_option("--vehicle", vehicle, "vehicle file overriding the mission's 'vehicle'");
+  // SVF mode (issue 5): with --link the simulator talks to the flight_sw process.
+  fsvf::vsim::SvfVehicleConfig svf;
+  std::string mode = "lockstep";
+  app.add_option("--link", svf.link_spec,
+                 "SVF: udp://HOST:PORT[:REMOTE] | serial:/dev/ttyX@BAUD | pty | pty:/dev/pts/N");
+  app.add_option("--mode", mode, "SVF: lockstep | realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command");
+  app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer");
   app.set_version_flag("--version", std::string("vehicle_sim ") + FSVF_VERSION + " (" +
                                         FSVF_GIT_REVISION + ")");
-  CLI11_PARSE(app, argc, argv);
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // bad option: exit code 2 like every input error
+  }
+  try {
+    if (!svf.link_spec.empty()) {
+      svf.mission_path = mission;
+      svf.vehicle_override = vehicle;
+      svf.out_dir = out;
+      svf.realtime = mode == "realtime";
+      return fsvf::vsim::RunSvfVehicle(svf);
+    }
     return Run(mission, out, vehicle);
   } catch (const fsvf::ConfigError& e) {
     std::cerr << e.what() << "\n";

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   double duration_s = 60.0, rtol = 1e-6, atol = 1e-6;
   int repeats = 3, max_nonlin_iters = 3, max_order = 0;
   double nonlin_conv_coef = 0.1;
-  bool no_init_step = false, no_reinit = false;
+  bool no_init_step = false;
   app.add_option("--out", out, "JSON output file");
   app.add_option("--vehicle", vehicle_path, "vehicle file");
   app.add_option("--duration", duration_s, "simulated seconds");
@@ -78,7 +78,6 @@ int main(int argc, char** argv) {
   app.add_option("--max-nonlin-iters", max_nonlin_iters, "CVODE corrector iterations");
   app.add_option("--nonlin-conv-coef", nonlin_conv_coef, "CVODE nonlinear convergence coefficient");
   app.add_option("--max-order", max_order, "CVODE maximum order (0: default)");
-  app.add_flag("--no-reinit", no_reinit, "integrate through command and wind changes");
   app.add_flag("--no-init-step", no_init_step, "let CVODE estimate the first step after each reinit");
   app.set_version_flag("--version", std::string("vehicle_sim_bench ") + FSVF_VERSION + " (" +
                                         FSVF_GIT_REVISION + ")");
@@ -97,7 +96,6 @@ int main(int argc, char** argv) {
     m.integrator.nonlin_conv_coef = nonlin_conv_coef;
     m.integrator.max_order = max_order;
     m.integrator.init_step_from_last = !no_init_step;
-    m.integrator.reinit_on_input_change = !no_reinit;
     m.pads.push_back({"takeoff", Vec3::Zero()});
     m.touchdown_pad = "takeoff";
     m.initial.r_I_m = Vec3(10.0, 0.0, 0.0);
@@ -154,8 +152,7 @@ int main(int argc, char** argv) {
                          {"max_order", mm.integrator.max_order},
                          {"max_nonlin_iters", mm.integrator.max_nonlin_iters},
                          {"nonlin_conv_coef", mm.integrator.nonlin_conv_coef},
-                         {"init_step_from_last", mm.integrator.init_step_from_last},
-                         {"reinit_on_input_change", mm.integrator.reinit_on_input_change}};
+                         {"init_step_from_last", mm.integrator.init_step_from_last}};
       v["wall_s"] = r.wall_s;
       v["cpu_s"] = r.cpu_s;
       v["realtime_factor"] = duration_s / r.wall_s;
@@ -168,9 +165,8 @@ int main(int argc, char** argv) {
       return v;
     };
     const Result main_res = run(m, repeats);
-    // Variant measured for the report: integrate through command/wind changes, looser tolerance.
+    // Variant for the report: looser tolerance and order limit (same reinit policy).
     fsvf::SimMissionParams m_fast = m;
-    m_fast.integrator.reinit_on_input_change = false;
     m_fast.integrator.rel_tol = m_fast.integrator.abs_tol = 1e-5;
     m_fast.integrator.max_order = 3;
     const Result fast_res = run(m_fast, repeats);
@@ -186,7 +182,7 @@ int main(int argc, char** argv) {
     j["max_position_deviation_m"] = main_res.max_dev_m;
     j["final_tilt_deg"] = main_res.truth.tilt_rad * fsvf::kRadToDeg;
     j["final_r_I_m"] = {main_res.truth.r_I_m[0], main_res.truth.r_I_m[1], main_res.truth.r_I_m[2]};
-    j["variants"] = nlohmann::json::array({describe("no_reinit_tol_1e-5_order_3", m_fast, fast_res)});
+    j["variants"] = nlohmann::json::array({describe("tol_1e-5_order_3", m_fast, fast_res)});
     j["git_revision"] = FSVF_GIT_REVISION;
     const std::filesystem::path p(out);
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());

@@ -6,3 +6,7 @@ fsvf_add_library(fsvf_fes
 fsvf_add_executable(fes
   SOURCES fes_main.cpp
   DEPS fsvf_fes)
+
+fsvf_add_executable(fes_bench
+  SOURCES bench_main.cpp
+  DEPS fsvf_fes)

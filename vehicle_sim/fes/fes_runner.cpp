@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -10,39 +11,16 @@
 
 #include <fmt/format.h>
 
+#include "common/msg/digest.hpp"
 #include "flight_sw/core/flight_software.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
+#include "vehicle_sim/run_end.hpp"
 #include "vehicle_sim/run_folder.hpp"
 #include "vehicle_sim/sim_log.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 namespace fsvf::fes {
 namespace {
-
-// FNV-1a over the command fields (not the struct bytes: padding is not part of the stream).
-class Digest {
- public:
-  template <typename T>
-  void Add(const T& v) {
-    unsigned char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    for (unsigned char c : b) h_ = (h_ ^ c) * 0x100000001b3ULL;
-  }
-  void Add(const msg::ActuatorCommand& c) {
-    Add(c.t_ns);
-    Add(c.thrust_cmd_N);
-    Add(c.vane_pitch_rad);
-    Add(c.vane_yaw_rad);
-    Add(c.vane_roll_rad);
-    Add(static_cast<std::uint8_t>(c.engine));
-    Add(c.mode);
-    Add(c.step);
-  }
-  [[nodiscard]] std::string Hex() const { return fmt::format("{:016x}", h_); }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;
-};
 
 int ClosestPad(const std::vector<fsw::Pad>& pads, const Vec3& r_I_m) {
   int best = -1;
@@ -83,6 +61,15 @@ nlohmann::json PlansJson(const FesMission& m, const std::vector<SolveRecord>& so
           {"plans", plans}};
 }
 
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
 void WriteText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
@@ -115,7 +102,11 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
   FesResult res;
   vsim::VehicleSimulator sim(m.sim.vehicle, m.sim.mission);
   fsw::FlightSoftware fsw(m.sim.vehicle, m.fsw);
-  exec::OptimalPlanSolver solver(m.fsw.guidance.solver);
+  guidance::SolverOptions solver_options = m.fsw.guidance.solver;
+  // The deadline is wall-clock: in the FES it must sit far above any solve time, so that the flight
+  // never depends on machine load (max_iterations still bounds a solve).
+  if (opt.solver_deadline_s > 0.0) solver_options.deadline_s = opt.solver_deadline_s;
+  exec::OptimalPlanSolver solver(solver_options);
 
   std::unique_ptr<vsim::SimLog> sim_log;
   std::ofstream flight_log;
@@ -132,23 +123,31 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
   const TimeNs t_end_ns = SecondsToNs(m.sim.mission.duration_s);
   const TimeNs stop_after_ns = SecondsToNs(opt.stop_after_shutdown_s);
   std::map<std::uint32_t, std::size_t> solve_index;
-  Digest digest;
+  msg::StreamDigest digest;
   FlightFacts& f = res.facts;
-  TimeNs engine_off_since_ns = -1;
-  bool engine_ever_on = false;
+  vsim::RunEndDetector run_end(t_end_ns, stop_after_ns);
   int last_mode = static_cast<int>(fsw.Mode());
   res.mode_sequence.push_back(last_mode);
 
-  const auto wall0 = std::chrono::steady_clock::now();
+  const auto wall0 = Clock::now();
+  const double cpu0 = ThreadCpuSeconds();
+  Clock::duration sim_d{}, fsw_d{}, solver_d{};
   std::uint32_t step = 0;
-  while (sim.Now() < t_end_ns) {
+  for (;;) {
+    const auto c0 = Clock::now();
     msg::SensorFrame frame = sim.Sense();
     frame.step = step;
+    const auto c1 = Clock::now();
     const msg::ActuatorCommand cmd = fsw.Step(frame);
+    const auto c2 = Clock::now();
+    sim_d += c1 - c0;
+    fsw_d += c2 - c1;
     digest.Add(cmd);
     // Synchronous solver: the plan is ready before the next period, applied at its t_apply.
     if (auto req = fsw.TakePlanRequest()) {
+      const auto s0 = Clock::now();
       fsw::PlanResult result = solver.Solve(*req);
+      solver_d += Clock::now() - s0;
       SolveRecord s;
       s.id = req->id;
       s.reason = req->reason;
@@ -179,25 +178,25 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
       res.mode_sequence.push_back(mode);
       last_mode = mode;
     }
+    const auto a0 = Clock::now();
     sim.Advance(sim.Now() + dt_ns, cmd);
+    sim_d += Clock::now() - a0;
     ++step;
 
     const vsim::TruthState& truth = sim.Truth();
     f.max_altitude_m = std::max(f.max_altitude_m, truth.r_I_m[0]);
     f.ever_airborne |= !truth.on_ground;
-    const bool engine_on = truth.engine_state != msg::EngineState::kOff;
-    engine_ever_on |= engine_on;
-    // The flight is over once the engine is off again after having run (shutdown after idle).
-    if (engine_ever_on && !engine_on && mode == -1) {
-      if (engine_off_since_ns < 0) engine_off_since_ns = sim.Now();
-      if (sim.Now() - engine_off_since_ns >= stop_after_ns) break;
-    } else {
-      engine_off_since_ns = -1;
-    }
+    if (run_end.Update(sim.Now(), truth.engine_state, cmd.mode)) break;
   }
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.wall_time_s = Seconds(Clock::now() - wall0);
+  res.cpu_time_s = ThreadCpuSeconds() - cpu0;
   res.sim_time_s = NsToSeconds(sim.Now());
   res.realtime_factor = res.wall_time_s > 0 ? res.sim_time_s / res.wall_time_s : 0.0;
+  res.realtime_factor_cpu = res.cpu_time_s > 0 ? res.sim_time_s / res.cpu_time_s : 0.0;
+  // Wall-clock split (steady_clock is cheap enough to read around every call); the rest is logging.
+  res.sim_wall_s = Seconds(sim_d);
+  res.fsw_wall_s = Seconds(fsw_d);
+  res.solver_wall_s = Seconds(solver_d);
   res.command_digest = digest.Hex();
 
   // Facts from the simulator's touchdown record and the flight software's events.
@@ -260,6 +259,12 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
   j["sim_time_s"] = res.sim_time_s;
   j["wall_time_s"] = res.wall_time_s;
   j["realtime_factor"] = res.realtime_factor;
+  j["cpu_time_s"] = res.cpu_time_s;
+  j["realtime_factor_cpu"] = res.realtime_factor_cpu;
+  j["time_split_s"] = {{"simulator", res.sim_wall_s}, {"flight_software", res.fsw_wall_s},
+                       {"solver", res.solver_wall_s},
+                       {"other", res.wall_time_s - res.sim_wall_s - res.fsw_wall_s - res.solver_wall_s}};
+  j["solver_deadline_s"] = solver_options.deadline_s;
   j["command_digest"] = res.command_digest;
   j["steps"] = step;
   if (sim.Touchdown()) j["touchdown"] = vsim::ToJson(*sim.Touchdown());

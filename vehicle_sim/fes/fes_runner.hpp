@@ -31,6 +31,9 @@ struct FesOptions {
   std::string out_dir;         ///< empty: nothing written (tests, campaigns in memory)
   bool plot = true;            ///< trajectory.png via scripts/plot_trajectory.py (/usr/bin/python3)
   double stop_after_shutdown_s = 0.5;  ///< keep simulating this long after engine off
+  /// The FES overrides the mission's guidance.deadline_s with this (wall-clock deadline): a run must
+  /// not depend on machine load. <= 0 keeps the mission's value (e.g. to study deadline effects).
+  double solver_deadline_s = 60.0;
 };
 
 /// One solve of the run, for summary.json and the plot.
@@ -53,6 +56,11 @@ struct FesResult {
   double sim_time_s = 0;
   double wall_time_s = 0;
   double realtime_factor = 0;
+  /// Thread CPU time of the whole run (robust on a shared machine: waiting to be scheduled is not
+  /// counted) and the wall-time split: sim = Sense + Advance, fsw = Step, solver = synchronous solves.
+  double cpu_time_s = 0;
+  double realtime_factor_cpu = 0;
+  double sim_wall_s = 0, fsw_wall_s = 0, solver_wall_s = 0;
   nlohmann::json summary;       ///< what summary.json holds
   std::string command_digest;   ///< FNV-1a of every command's bytes (equivalence checks)
 };

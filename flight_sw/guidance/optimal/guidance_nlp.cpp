@@ -11,8 +11,7 @@ namespace fsvf::guidance {
 namespace {
 
 constexpr double kInf = 1e19;  // Ipopt's default nlp_{lower,upper}_bound_inf
-constexpr std::size_t kZ = 8;  // per-interval nonlinear inputs: m_k, T_k(3), T_k+1(3), tf
-constexpr int kDyn = 7;        // defect rows per interval: r(3), v(3), m
+constexpr std::size_t kZ = 8;  // per-interval nonlinear inputs: m, T(3), u(3), tf
 
 struct IntervalData {
   double inv_intervals;
@@ -21,16 +20,18 @@ struct IntervalData {
   Vec3 g;
 };
 
-// Nonlinear part of the RK4 step of r' = v, v' = T/m + g, m' = -alpha |T|, T' = u with u constant over
-// the interval, in closed form: T is exactly linear (so u = (T+ - T)/h is eliminated and the stage
-// thrusts are T, (T + T+)/2, T+), the mass stages do not depend on m, r enters linearly.
-//   r+ = r + h v + Q_r,   v+ = v + Q_v,   m+ = m + Q_m.
+// Nonlinear part of the RK4 step of r' = v, v' = T/m + g, m' = -alpha |T|, T' = u (u constant over the
+// interval), in closed form: T is exactly linear, the mass stages do not depend on m, r enters linearly.
+//   r+ = r + h v + Q_r,   v+ = v + Q_v,   m+ = m + Q_m,   T+ = T + Q_T.
 template <class S>
-void IntervalQ(const S& m, const S* T, const S* T1, const S& tf, const IntervalData& d, S* Q) {
+void IntervalQ(const S& m, const S* T, const S* u, const S& tf, const IntervalData& d, S* Q) {
   const S h = d.inv_intervals * tf;
-  S th[3];
-  const S* t1 = T1;
-  for (int j = 0; j < 3; ++j) th[j] = 0.5 * (T[j] + T1[j]);
+  const S hh = 0.5 * h;
+  S th[3], t1[3];
+  for (int j = 0; j < 3; ++j) {
+    th[j] = T[j] + hh * u[j];
+    t1[j] = T[j] + h * u[j];
+  }
   using ad::Inv;
   using ad::Sqrt;
   const S n0 = Sqrt(d.eps2 + (T[0] * T[0] + T[1] * T[1] + T[2] * T[2]));
@@ -49,6 +50,7 @@ void IntervalQ(const S& m, const S* T, const S* T1, const S& tf, const IntervalD
     const S k4 = d.g[j] + t1[j] * i4;
     Q[j] = h2_6 * (k1 + k2 + k3);
     Q[3 + j] = h_6 * (k1 + 2.0 * (k2 + k3) + k4);
+    Q[7 + j] = h * u[j];
   }
   Q[6] = (-d.alpha) * (h_6 * (n0 + 4.0 * nh + n1));
 }
@@ -56,13 +58,13 @@ void IntervalQ(const S& m, const S* T, const S* T1, const S& tf, const IntervalD
 template <class J>
 void IntervalJets(const double* x, const GuidanceNlp& nlp, int k, const IntervalData& d, J* Q) {
   J m = J::Var(x[nlp.Mass(k)], 0);
-  J T[3], T1[3];
+  J T[3], u[3];
   for (int j = 0; j < 3; ++j) {
     T[j] = J::Var(x[nlp.T(k, j)], 1 + static_cast<std::size_t>(j));
-    T1[j] = J::Var(x[nlp.T(k + 1, j)], 4 + static_cast<std::size_t>(j));
+    u[j] = J::Var(x[nlp.U(k, j)], 4 + static_cast<std::size_t>(j));
   }
   J tf = J::Var(x[nlp.Tf()], 7);
-  IntervalQ(m, T, T1, tf, d, Q);
+  IntervalQ(m, T, u, tf, d, Q);
 }
 
 // Collects (row, col) pairs in emission order and merges duplicates into slots.
@@ -116,7 +118,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   nodes_ = nodes;
   const int nk = nodes - 1;
   inv_intervals_ = 1.0 / static_cast<double>(nk);
-  n_ = kNodeVars * nodes + 1;
+  n_ = kNodeVars * nodes + 3 * nk + 1;
   const bool min_err = kind == ProblemKind::kMinLandingError;
   const bool glide = p.enable_glide_slope && !min_err;
   const bool tilt = p.enable_tilt && p.tilt_max_rad < 0.5 * kPi - 1e-6;
@@ -130,7 +132,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   drop_final_glide_ = d_apex.norm() <= std::max(p.r_tol_m, 1e-3);
 
   // Rows: dynamics, then path constraints node by node.
-  n_dyn_rows_ = kDyn * nk;
+  n_dyn_rows_ = 10 * nk;
   path_rows_.clear();
   for (int k = 1; k < nodes; ++k) {
     path_rows_.push_back({RowKind::kThrustLow, k});
@@ -157,7 +159,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   const double Mf = std::max(p.mass_kg - p.mass_dry_kg, 0.01 * p.mass_kg);
   const double F = p.thrust_max_N;
   const double tf_ref = std::max(p.tf_min_s, std::min(p.tf_max_s, 2.0 * Lr / Vr + 5.0));
-  const double dT_ref = (p.enable_thrust_rate ? p.thrust_rate_max_Nps : F / tf_ref) * tf_ref * inv_intervals_;
+  const double Ur = p.enable_thrust_rate ? p.thrust_rate_max_Nps : F / tf_ref;
   const double Tf_scale = p.tf_max_s;
 
   x_l_.assign(static_cast<std::size_t>(n_), -kInf);
@@ -197,6 +199,12 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
     }
     set(V(kf, j), p.vf_I_mps[j] - p.v_tol_mps, p.vf_I_mps[j] + p.v_tol_mps, Vr);
   }
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      const double ub = p.enable_thrust_rate ? p.thrust_rate_max_Nps : kInf;
+      set(U(k, j), -ub, ub, Ur);
+    }
+  }
   set(Tf(), p.tf_min_s, p.tf_max_s, Tf_scale);
 
   g_l_.assign(static_cast<std::size_t>(m_), 0.0);
@@ -204,10 +212,11 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   g_scale_.assign(static_cast<std::size_t>(m_), 1.0);
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < 3; ++j) {
-      g_scale_[static_cast<std::size_t>(kDyn * k + j)] = 1.0 / Lr;
-      g_scale_[static_cast<std::size_t>(kDyn * k + 3 + j)] = 1.0 / Vr;
+      g_scale_[static_cast<std::size_t>(10 * k + j)] = 1.0 / Lr;
+      g_scale_[static_cast<std::size_t>(10 * k + 3 + j)] = 1.0 / Vr;
+      g_scale_[static_cast<std::size_t>(10 * k + 7 + j)] = 1.0 / F;
     }
-    g_scale_[static_cast<std::size_t>(kDyn * k + 6)] = 1.0 / Mf;
+    g_scale_[static_cast<std::size_t>(10 * k + 6)] = 1.0 / Mf;
   }
   for (std::size_t r = 0; r < path_rows_.size(); ++r) {
     const std::size_t row = static_cast<std::size_t>(n_dyn_rows_) + r;
@@ -228,7 +237,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
         g_l_[row] = -kInf, g_u_[row] = 0.0, g_scale_[row] = 1.0 / (Vr * Vr);
         break;
       case RowKind::kRate:
-        g_l_[row] = -kInf, g_u_[row] = 0.0, g_scale_[row] = 1.0 / (dT_ref * dT_ref);
+        g_l_[row] = -kInf, g_u_[row] = 0.0, g_scale_[row] = 1.0 / (Ur * Ur);
         break;
     }
   }
@@ -268,10 +277,10 @@ void GuidanceNlp::WalkJacobian(const double* x, Emit&& emit) const {
   const double tf = x[Tf()];
   const double h = inv_intervals_ * tf;
   for (int k = 0; k < nk; ++k) {
-    ad::Jet1<kZ> Q[kDyn];
+    ad::Jet1<kZ> Q[10];
     IntervalJets(x, *this, k, d, Q);
-    const int zi[kZ] = {Mass(k), T(k, 0), T(k, 1), T(k, 2), T(k + 1, 0), T(k + 1, 1), T(k + 1, 2), Tf()};
-    const int row0 = kDyn * k;
+    const int zi[kZ] = {Mass(k), T(k, 0), T(k, 1), T(k, 2), U(k, 0), U(k, 1), U(k, 2), Tf()};
+    const int row0 = 10 * k;
     for (int j = 0; j < 3; ++j) {
       const int row = row0 + j;  // D_r = r+ - r - h v - Q_r
       emit(row, R(k + 1, j), 1.0);
@@ -291,6 +300,14 @@ void GuidanceNlp::WalkJacobian(const double* x, Emit&& emit) const {
       const int row = row0 + 6;  // D_m = m+ - m - Q_m
       emit(row, Mass(k + 1), 1.0);
       for (std::size_t i = 0; i < kZ; ++i) emit(row, zi[i], -Q[6].g[i] - (i == 0 ? 1.0 : 0.0));
+    }
+    for (int j = 0; j < 3; ++j) {
+      const int row = row0 + 7 + j;  // D_T = T+ - T - h u
+      const std::size_t ju = static_cast<std::size_t>(j);
+      emit(row, T(k + 1, j), 1.0);
+      emit(row, zi[1 + ju], -1.0);
+      emit(row, zi[4 + ju], -Q[7 + ju].g[4 + ju]);
+      emit(row, zi[7], -Q[7 + ju].g[7]);
     }
   }
   for (std::size_t r = 0; r < path_rows_.size(); ++r) {
@@ -321,16 +338,9 @@ void GuidanceNlp::WalkJacobian(const double* x, Emit&& emit) const {
         for (int j = 0; j < 3; ++j) emit(row, V(k, j), 2.0 * x[V(k, j)]);
         emit(row, Eta(k), -2.0 * (p_.v_max_mps + x[Eta(k)]));
         break;
-      case RowKind::kRate: {  // |T+ - T|^2 - (Tdot_max h)^2 <= 0
-        for (int j = 0; j < 3; ++j) {
-          const double dj = x[T(k + 1, j)] - x[T(k, j)];
-          emit(row, T(k + 1, j), 2.0 * dj);
-          emit(row, T(k, j), -2.0 * dj);
-        }
-        const double rc = p_.thrust_rate_max_Nps * inv_intervals_;
-        emit(row, Tf(), -2.0 * rc * rc * x[Tf()]);
+      case RowKind::kRate:
+        for (int j = 0; j < 3; ++j) emit(row, U(k, j), 2.0 * x[U(k, j)]);
         break;
-      }
     }
   }
 }
@@ -343,22 +353,11 @@ void GuidanceNlp::WalkHessian(const double* x, double sigma, const double* lambd
   const double c = inv_intervals_;
   // Objective.
   const double wf = sigma * fuel_weight_;
-  // lambda1 h sum |u|^2 = lambda1 sum |T+ - T|^2 / (c tf)
-  {
-    const double a = wf * p_.lambda1 / (c * tf);
-    double ss = 0.0;
-    for (int k = 0; k < nk; ++k) {
-      for (int j = 0; j < 3; ++j) {
-        const double dj = x[T(k + 1, j)] - x[T(k, j)];
-        ss += dj * dj;
-        emit(T(k + 1, j), T(k + 1, j), 2.0 * a);
-        emit(T(k, j), T(k, j), 2.0 * a);
-        emit(T(k + 1, j), T(k, j), -2.0 * a);
-        emit(Tf(), T(k + 1, j), -2.0 * a * dj / tf);
-        emit(Tf(), T(k, j), 2.0 * a * dj / tf);
-      }
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      emit(U(k, j), U(k, j), wf * 2.0 * p_.lambda1 * c * tf);
+      emit(Tf(), U(k, j), wf * 2.0 * p_.lambda1 * c * x[U(k, j)]);
     }
-    emit(Tf(), Tf(), 2.0 * a * ss / (tf * tf));
   }
   for (int k = 1; k < nodes_; ++k) {
     const double w = (k == nodes_ - 1) ? 0.5 : 1.0;
@@ -370,15 +369,15 @@ void GuidanceNlp::WalkHessian(const double* x, double sigma, const double* lambd
   }
   // Dynamics: L += sum lambda_i D_i, D = linear - Q.
   for (int k = 0; k < nk; ++k) {
-    ad::Jet2<kZ> Q[kDyn];
+    ad::Jet2<kZ> Q[10];
     IntervalJets(x, *this, k, d, Q);
-    const int zi[kZ] = {Mass(k), T(k, 0), T(k, 1), T(k, 2), T(k + 1, 0), T(k + 1, 1), T(k + 1, 2), Tf()};
-    const double* lk = lambda + kDyn * k;
+    const int zi[kZ] = {Mass(k), T(k, 0), T(k, 1), T(k, 2), U(k, 0), U(k, 1), U(k, 2), Tf()};
+    const double* lk = lambda + 10 * k;
     std::size_t t = 0;
     for (std::size_t a = 0; a < kZ; ++a) {
       for (std::size_t b = 0; b <= a; ++b, ++t) {
         double s = 0.0;
-        for (std::size_t i = 0; i < kDyn; ++i) s -= lk[i] * Q[i].h[t];
+        for (std::size_t i = 0; i < 10; ++i) s -= lk[i] * Q[i].h[t];
         emit(zi[a], zi[b], s);
       }
     }
@@ -409,16 +408,9 @@ void GuidanceNlp::WalkHessian(const double* x, double sigma, const double* lambd
         for (int j = 0; j < 3; ++j) emit(V(k, j), V(k, j), 2.0 * l);
         emit(Eta(k), Eta(k), -2.0 * l);
         break;
-      case RowKind::kRate: {
-        for (int j = 0; j < 3; ++j) {
-          emit(T(k + 1, j), T(k + 1, j), 2.0 * l);
-          emit(T(k, j), T(k, j), 2.0 * l);
-          emit(T(k + 1, j), T(k, j), -2.0 * l);
-        }
-        const double rc = p_.thrust_rate_max_Nps * inv_intervals_;
-        emit(Tf(), Tf(), -2.0 * l * rc * rc);
+      case RowKind::kRate:
+        for (int j = 0; j < 3; ++j) emit(U(k, j), U(k, j), 2.0 * l);
         break;
-      }
     }
   }
 }
@@ -429,15 +421,14 @@ double GuidanceNlp::Objective(const double* x) const {
   const double tf = x[Tf()];
   double su = 0.0, se = 0.0;
   for (int k = 0; k < nk; ++k) {
-    for (int j = 0; j < 3; ++j) su += std::pow(x[T(k + 1, j)] - x[T(k, j)], 2);
+    for (int j = 0; j < 3; ++j) su += x[U(k, j)] * x[U(k, j)];
   }
   for (int k = 1; k < nodes_; ++k) {
     const double w = (k == nodes_ - 1) ? 0.5 : 1.0;
     se += w * x[Eta(k)] * x[Eta(k)];
   }
   // integral |T| dt = fuel / alpha exactly under the RK4 mass update (the cost and the mass agree).
-  const double fuel_cost = (x[Mass(0)] - x[Mass(nk)]) / p_.alpha_s_per_m + p_.lambda1 * su / (c * tf) +
-                           c * tf * p_.lambda2 * se;
+  const double fuel_cost = (x[Mass(0)] - x[Mass(nk)]) / p_.alpha_s_per_m + c * tf * (p_.lambda1 * su + p_.lambda2 * se);
   double f = fuel_weight_ * fuel_cost;
   if (err_weight_ != 0.0) {
     for (int j = 1; j < 3; ++j) f += err_weight_ * std::pow(x[R(nk, j)] - p_.rf_I_m[j], 2);
@@ -450,16 +441,17 @@ void GuidanceNlp::EvalConstraints(const double* x, double* g) const {
   const int nk = nodes_ - 1;
   const double h = inv_intervals_ * x[Tf()];
   for (int k = 0; k < nk; ++k) {
-    double T[3], T1[3], Q[kDyn];
+    double T[3], u[3], Q[10];
     for (int j = 0; j < 3; ++j) {
       T[j] = x[this->T(k, j)];
-      T1[j] = x[this->T(k + 1, j)];
+      u[j] = x[U(k, j)];
     }
-    IntervalQ(x[Mass(k)], T, T1, x[Tf()], d, Q);
-    double* gk = g + kDyn * k;
+    IntervalQ(x[Mass(k)], T, u, x[Tf()], d, Q);
+    double* gk = g + 10 * k;
     for (int j = 0; j < 3; ++j) {
       gk[j] = x[R(k + 1, j)] - x[R(k, j)] - h * x[V(k, j)] - Q[j];
       gk[3 + j] = x[V(k + 1, j)] - x[V(k, j)] - Q[3 + j];
+      gk[7 + j] = x[this->T(k + 1, j)] - x[this->T(k, j)] - Q[7 + j];
     }
     gk[6] = x[Mass(k + 1)] - x[Mass(k)] - Q[6];
   }
@@ -491,9 +483,9 @@ void GuidanceNlp::EvalConstraints(const double* x, double* g) const {
         break;
       }
       case RowKind::kRate: {
-        double dd = 0.0;
-        for (int j = 0; j < 3; ++j) dd += std::pow(x[T(k + 1, j)] - x[T(k, j)], 2);
-        out = dd - std::pow(p_.thrust_rate_max_Nps * inv_intervals_ * x[Tf()], 2);
+        double uu = 0.0;
+        for (int j = 0; j < 3; ++j) uu += x[U(k, j)] * x[U(k, j)];
+        out = uu - p_.thrust_rate_max_Nps * p_.thrust_rate_max_Nps;
         break;
       }
     }
@@ -582,13 +574,10 @@ bool GuidanceNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool /*new
   grad_f[Mass(0)] = wf / p_.alpha_s_per_m;
   grad_f[Mass(nk)] = -wf / p_.alpha_s_per_m;
   double su = 0.0, se = 0.0;
-  const double a = wf * p_.lambda1 / (c * tf);
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < 3; ++j) {
-      const double dj = x[T(k + 1, j)] - x[T(k, j)];
-      su += dj * dj;
-      grad_f[T(k + 1, j)] += 2.0 * a * dj;
-      grad_f[T(k, j)] -= 2.0 * a * dj;
+      su += x[U(k, j)] * x[U(k, j)];
+      grad_f[U(k, j)] = wf * 2.0 * p_.lambda1 * c * tf * x[U(k, j)];
     }
   }
   for (int k = 1; k < nodes_; ++k) {
@@ -596,7 +585,7 @@ bool GuidanceNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool /*new
     se += w * x[Eta(k)] * x[Eta(k)];
     grad_f[Eta(k)] = wf * 2.0 * p_.lambda2 * c * tf * w * x[Eta(k)];
   }
-  grad_f[Tf()] = -a * su / tf + wf * c * p_.lambda2 * se;
+  grad_f[Tf()] = wf * c * (p_.lambda1 * su + p_.lambda2 * se);
   if (err_weight_ != 0.0) {
     for (int j = 1; j < 3; ++j) grad_f[R(nk, j)] = 2.0 * err_weight_ * (x[R(nk, j)] - p_.rf_I_m[j]);
   }

@@ -38,7 +38,8 @@ class GuidanceNlp : public Ipopt::TNLP {
   [[nodiscard]] int Mass(int k) const { return kNodeVars * k + 6; }
   [[nodiscard]] int T(int k, int j) const { return kNodeVars * k + 7 + j; }
   [[nodiscard]] int Eta(int k) const { return kNodeVars * k + 10; }
-  [[nodiscard]] int Tf() const { return kNodeVars * nodes_; }
+  [[nodiscard]] int U(int k, int j) const { return kNodeVars * nodes_ + 3 * k + j; }
+  [[nodiscard]] int Tf() const { return kNodeVars * nodes_ + 3 * (nodes_ - 1); }
   [[nodiscard]] int Nodes() const { return nodes_; }
 
   [[nodiscard]] const std::vector<double>& XLower() const { return x_l_; }

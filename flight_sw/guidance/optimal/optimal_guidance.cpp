@@ -70,11 +70,12 @@ Vec3 ProjectThrust(const OptimalProblem& p, Vec3 t, double h_up) {
   return t * (std::clamp(n, lo, hi) / n);
 }
 
-// Fills x from node values (r, v, T, m arrays) and tf; derives eta.
+// Fills x from node values (r, v, T, m arrays) and tf; derives u and eta.
 void FillX(const GuidanceNlp& nlp, const OptimalProblem& p, const std::vector<TrajectoryPoint>& nodes,
            double tf, std::vector<double>& x) {
   const int N = nlp.Nodes();
   x.assign(static_cast<std::size_t>(nlp.N()), 0.0);
+  const double h = tf / (N - 1);
   for (int k = 0; k < N; ++k) {
     const TrajectoryPoint& pt = nodes[static_cast<std::size_t>(k)];
     for (int j = 0; j < 3; ++j) {
@@ -85,6 +86,10 @@ void FillX(const GuidanceNlp& nlp, const OptimalProblem& p, const std::vector<Tr
     x[static_cast<std::size_t>(nlp.Mass(k))] = pt.mass_kg;
     const double over = pt.v_I_mps.norm() - p.v_max_mps;
     x[static_cast<std::size_t>(nlp.Eta(k))] = (p.enable_max_speed && k > 0) ? std::max(over, 0.0) : 0.0;
+  }
+  for (int k = 0; k + 1 < N; ++k) {
+    const Vec3 u = (nodes[static_cast<std::size_t>(k + 1)].thrust_I_N - nodes[static_cast<std::size_t>(k)].thrust_I_N) / h;
+    for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(nlp.U(k, j))] = u[j];
   }
   x[static_cast<std::size_t>(nlp.Tf())] = tf;
   // Inside the variable bounds (Ipopt pushes further in).

@@ -1,0 +1,55 @@
+# Figure 9c of the reference: 9b plus an engine fault at 33 s: thrust range [130, 900] -> [300, 700] N
+# and vanes +-30 -> +-10 deg (simulator faults). The flight software sees the new ranges in the sensor
+# frame's engine status and computes an extra trajectory for the new engine performance.
+name: fig9c_retarget_engine_fault
+description: Figure 9b mission plus an engine fault at 33 s (thrust [300, 700] N, vanes +-10 deg)
+expected_outcome: lands on the retarget pad within 1 m at 0.5 +/- 0.1 m/s, upright, with retarget and propulsion_fault plans applied
+vehicle: ../vehicles/dtv_single.yaml
+duration_s: 120.0
+seed: 3
+gnc_rate_hz: 100
+integrator: {method: adams, rel_tol: 1.0e-6, abs_tol: 1.0e-6}
+pads:
+  - {name: takeoff, r_I_m: [0.0, 0.0, 0.0]}
+  - {name: landing, r_I_m: [0.0, -100.0, 50.0]}
+  - {name: retarget, r_I_m: [0.0, -40.0, -40.0]}
+touchdown_pad: retarget
+environment:
+  gravity_mps2: 9.80665
+  wind: {steady_I_mps: [0.0, 0.0, 0.0]}
+sensors:
+  position_noise_m: 0.02
+  velocity_noise_mps: 0.01
+  attitude_noise_deg: 0.05
+  rate_noise_degps: 0.05
+  mass_noise_kg: 0.02
+  thrust_noise_N: 1.0
+faults:
+  - {type: thrust_range, t_s: 33.0, thrust_min_N: 300.0, thrust_max_N: 700.0}
+  - {type: vane_range, t_s: 33.0, vane_max_deg: 10.0}
+flight_sw:
+  engine_start_time_s: 1.0
+  startup_timeout_s: 10.0
+  idle_time_s: 3.0
+  targets:
+    takeoff_pad: takeoff
+    ascent: {r_I_m: [100.0, 0.0, 0.0], v_I_mps: [0.0, 0.0, 0.0]}
+    landing_pad: landing
+    abort_pads: [{pad: takeoff}]
+    retargets: [{t_s: 25.0, pad: retarget}]
+  guidance:
+    deadline_s: 30.0   # FES/lockstep: far above any solve time (the FES also overrides it, docs/missions.md)
+    v_max_mps: 6.0     # a speed the position loop (1 rad/s) tracks within the replan thresholds
+    tilt_max_deg: 15.0 # plan inside the controller's 25 deg cone: margin for feedback
+    tf_min_s: 5.0
+    tf_max_s: 90.0
+pass_criteria:
+  expect: landing
+  landing_pad: retarget
+  landing_error_max_m: 1.0
+  touchdown_vz_mps: 0.5
+  touchdown_vz_tol_mps: 0.1
+  tilt_max_deg: 5.0
+  rate_norm_max_dps: 10.0
+  min_plans_applied: 4
+  required_plan_reasons: [first_plan, phase_change, retarget, propulsion_fault]

@@ -1,0 +1,46 @@
+// flight_sw: the on-board flight software as its own process, talking to vehicle_sim (or a real
+// simulator box) over an RS232-framed link. Pointed at a real serial port it runs unchanged.
+//   flight_sw --mission config/missions/fig9a_nominal_3d.yaml --link udp://127.0.0.1:47000 
+//   (continued) --mode lockstep --out out/svf/fsw
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "flight_sw/app/topology.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"flight_sw: flight software process of the SVF"};
+  fsvf::app::FlightSwAppConfig cfg;
+  std::string mode = "lockstep";
+  bool version = false;
+  app.add_option("--mission", cfg.mission_path, "mission file (the same one vehicle_sim reads)");
+  app.add_option("--vehicle", cfg.vehicle_override, "vehicle file overriding the mission's");
+  app.add_option("--link", cfg.link_spec,
+                 "udp://HOST:PORT[:REMOTE] | serial:/dev/ttyX@BAUD | pty:/dev/pts/N");
+  app.add_option("--mode", mode, "lockstep | realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--out", cfg.out_dir, "run folder (flight_log.csv, events.csv, summary.json)");
+  app.add_option("--peer-timeout-s", cfg.peer_timeout_s, "link loss after this long without a valid frame");
+  app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
+  app.add_flag("--version", version, "print the version and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (version) {
+    std::printf("flight_sw %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
+    return 0;
+  }
+  if (cfg.mission_path.empty() || cfg.link_spec.empty() || cfg.out_dir.empty()) {
+    std::cerr << "flight_sw: --mission, --link and --out are required (see --help)\n";
+    return 2;
+  }
+  cfg.realtime = mode == "realtime";
+  try {
+    return fsvf::app::RunFlightSwApp(cfg);
+  } catch (const std::exception& e) {
+    std::cerr << "flight_sw: " << e.what() << '\n';
+    return 3;
+  }
+}

@@ -1,0 +1,22 @@
+#pragma once
+// The flight_sw process: wiring of the flight software core, the solver, the link and the logs.
+// One place builds every component and connects outputs to inputs (a data-flow change is one diff).
+#include <string>
+
+namespace fsvf::app {
+
+struct FlightSwAppConfig {
+  std::string mission_path;
+  std::string vehicle_override;
+  std::string link_spec;          ///< udp://..., serial:/dev/ttyX@BAUD, pty:/dev/pts/N
+  bool realtime = false;          ///< false: lockstep (time from the frames, plans awaited)
+  std::string out_dir;
+  double peer_timeout_s = 2.0;    ///< no valid frame for this long: link lost, run invalid
+  double handshake_timeout_s = 20.0;
+};
+
+/// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid
+/// (link lost, peer killed).
+[[nodiscard]] int RunFlightSwApp(const FlightSwAppConfig& config);
+
+}  // namespace fsvf::app

@@ -1,0 +1,225 @@
+#include "vehicle_sim/app/svf_loop.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "common/config/config_node.hpp"
+#include "common/msg/digest.hpp"
+#include "common/params/mission_params.hpp"
+#include "link/link_endpoint.hpp"
+#include "vehicle_sim/run_end.hpp"
+#include "vehicle_sim/run_folder.hpp"
+#include "vehicle_sim/sim_log.hpp"
+#include "vehicle_sim/vehicle_simulator.hpp"
+
+namespace fsvf::vsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+TimeNs MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
+}
+
+void SleepUntil(TimeNs t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerSecond);
+  ts.tv_nsec = static_cast<long>(t_ns % kNsPerSecond);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+/// Pad name and period: both sides read them from the same mission file.
+double GncRateHz(ConfigNode& root) { return root.Number("gnc_rate_hz", 100.0, Range::Positive()); }
+
+}  // namespace
+
+int RunSvfVehicle(const SvfVehicleConfig& cfg) {
+  LoadedMission mission;
+  double rate_hz = 100.0;
+  try {
+    mission = LoadSimMission(cfg.mission_path, cfg.vehicle_override);
+    rate_hz = GncRateHz(mission.mission_root);
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << '\n';
+    return 2;
+  }
+  const TimeNs dt_ns = PeriodNs(rate_hz);
+  const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
+  std::optional<link::LinkEndpoint> ep;
+  try {
+    ep.emplace(link::LinkEndpoint::Open(
+        cfg.link_spec, {.role = link::Role::kVehicleSim, .peer_timeout_ns = peer_timeout_ns}));
+  } catch (const ConfigError& e) {
+    std::cerr << "vehicle_sim: " << e.what() << '\n';
+    return 2;
+  }
+  if (!ep->PtySlavePath().empty()) {
+    std::printf("pty %s\n", ep->PtySlavePath().c_str());  // for a launcher that did not create it
+    std::fflush(stdout);
+  }
+  fs::create_directories(cfg.out_dir);
+  const fs::path out(cfg.out_dir);
+  nlohmann::json summary;
+  summary["mode"] = cfg.realtime ? "realtime" : "lockstep";
+  summary["link"] = ep->Describe();
+  summary["mission"] = mission.mission.name;
+  summary["git_revision"] = FSVF_GIT_REVISION;
+  auto write_summary = [&] {
+    std::ofstream f(out / "summary.json");
+    f << summary.dump(2) << '\n';
+  };
+
+  link::HandshakeParams hp;
+  hp.role = link::Role::kVehicleSim;
+  hp.mode = cfg.realtime ? link::RunMode::kRealtime : link::RunMode::kLockstep;
+  hp.period_ns = static_cast<std::uint32_t>(dt_ns);
+  hp.timeout_ns = SecondsToNs(cfg.handshake_timeout_s);
+  const link::HandshakeOutcome hs = ep->Handshake(hp);
+  if (!hs.Ok()) {
+    std::cerr << "vehicle_sim: link handshake failed: " << hs.reason << '\n';
+    summary["valid"] = false;
+    summary["invalid_reason"] = "handshake: " + hs.reason;
+    write_summary();
+    return hs.state == link::HandshakeState::kRefused ? 2 : 3;
+  }
+  std::fprintf(stderr, "vehicle_sim: link up (%s, %s)\n", ep->Describe().c_str(),
+               cfg.realtime ? "realtime" : "lockstep");
+
+  VehicleSimulator sim(mission.vehicle, mission.mission);
+  SimLog log((out / "log.csv").string());
+  RunEndDetector run_end(SecondsToNs(mission.mission.duration_s), SecondsToNs(cfg.linger_s));
+  msg::StreamDigest digest;
+  msg::ActuatorCommand cmd{};
+  bool valid = true;
+  std::string invalid_reason;
+  std::uint64_t late_commands = 0, resends = 0, slips = 0, stale_commands = 0;
+  TimeNs max_lateness_ns = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
+
+  TimeNs next_ns = MonotonicNs();
+  TimeNs last_valid_ns = next_ns;
+  for (std::uint32_t k = 0;; ++k) {
+    msg::SensorFrame frame = sim.Sense();
+    frame.step = k;
+    (void)ep->Send(frame);
+    if (!cfg.realtime) {
+      // Lockstep: wait for the command answering this frame.
+      bool got = false;
+      TimeNs waited_ns = 0;
+      while (!got) {
+        const link::PollResult r = ep->Poll(resend_ns);
+        if (r.status == link::PollStatus::kMessage) {
+          if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
+            if (c->step == k) {
+              cmd = *c;
+              got = true;
+            } else {
+              ++stale_commands;
+            }
+          }
+          continue;
+        }
+        if (r.status == link::PollStatus::kTimeout) {
+          waited_ns += resend_ns;
+          if (waited_ns >= peer_timeout_ns) {
+            invalid_reason = "link: no command for step " + std::to_string(k);
+            break;
+          }
+          (void)ep->Send(frame);
+          ++resends;
+          continue;
+        }
+        invalid_reason = std::string("link: ") + link::PollStatusName(r.status);
+        break;
+      }
+      if (!got) {
+        valid = false;
+        break;
+      }
+    } else {
+      // Real time: absolute release times; the newest command received by the release wins.
+      next_ns += dt_ns;
+      SleepUntil(next_ns);
+      const TimeNs now = MonotonicNs();
+      const TimeNs late = now - next_ns;
+      max_lateness_ns = std::max(max_lateness_ns, late);
+      if (late > dt_ns) {
+        const TimeNs skipped = late / dt_ns;
+        slips += static_cast<std::uint64_t>(skipped);
+        next_ns += skipped * dt_ns;  // keep the grid; sim time still advances one period
+      }
+      bool fresh = false;
+      for (;;) {
+        const link::PollResult r = ep->Poll(0);
+        if (r.status != link::PollStatus::kMessage) {
+          if (r.status == link::PollStatus::kPeerClosed) invalid_reason = "link: peer closed";
+          break;
+        }
+        if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
+          cmd = *c;
+          fresh = true;
+        }
+      }
+      if (fresh) {
+        last_valid_ns = now;
+      } else {
+        ++late_commands;
+      }
+      if (!invalid_reason.empty() || now - last_valid_ns > peer_timeout_ns) {
+        if (invalid_reason.empty()) invalid_reason = "link: no command for " + std::to_string(cfg.peer_timeout_s) + " s";
+        valid = false;
+        break;
+      }
+    }
+    digest.Add(cmd);
+    log.Write(sim.Truth(), cmd);
+    (void)sim.Advance(sim.Now() + dt_ns, cmd);
+    if (run_end.Update(sim.Now(), sim.Truth().engine_state, cmd.mode)) break;
+  }
+  // Tell the flight software the run is over (several times: UDP may drop one).
+  msg::SensorFrame end = sim.Sense();
+  end.end_of_run = 1;
+  for (int i = 0; i < 3; ++i) (void)ep->Send(end);
+  log.Flush();
+
+  const link::LinkStats ls = ep->Stats();
+  summary["valid"] = valid;
+  if (!valid) summary["invalid_reason"] = invalid_reason;
+  summary["sim_time_s"] = NsToSeconds(sim.Now());
+  summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  summary["command_digest"] = digest.Hex();
+  summary["commands"] = digest.Count();
+  summary["touched_down"] = sim.Touchdown().has_value();
+  if (sim.Touchdown()) summary["touchdown"] = ToJson(*sim.Touchdown());
+  summary["final_truth"] = ToJson(sim.Truth());
+  summary["sim_counters"] = ToJson(sim.Counters());
+  summary["timing"] = {{"late_commands", late_commands}, {"slips", slips},
+                       {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
+                       {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
+  summary["link_stats"] = {{"frames_in", ls.frames_in}, {"frames_out", ls.frames_out},
+                           {"crc_errors", ls.crc_errors}, {"resyncs", ls.resyncs},
+                           {"frames_lost", ls.frames_lost}, {"sequence_gaps", ls.sequence_gaps},
+                           {"frames_dropped_out", ls.frames_dropped_out},
+                           {"peer_loss_events", ls.peer_loss_events},
+                           {"max_interarrival_ms", NsToSeconds(ls.max_interarrival_ns) * 1e3}};
+  write_summary();
+  WriteResolvedConfig((out / "config.resolved.yaml").string(), mission, cfg.mission_path);
+  std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
+               valid ? "run complete" : invalid_reason.c_str(),
+               static_cast<unsigned long long>(digest.Count()), digest.Hex().c_str());
+  return valid ? 0 : 3;
+}
+
+}  // namespace fsvf::vsim

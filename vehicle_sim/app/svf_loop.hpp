@@ -1,0 +1,24 @@
+#pragma once
+// vehicle_sim as the SVF's real-time simulator (the Speedgoat of the reference set-up): sends a
+// SensorFrame per G&C period over the link and applies the flight software's ActuatorCommand.
+//   lockstep: integrates step k -> k+1 only after the command for step k (host speed irrelevant);
+//   realtime: paces sim time to CLOCK_MONOTONIC with absolute clock_nanosleep, latest command wins.
+#include <string>
+
+namespace fsvf::vsim {
+
+struct SvfVehicleConfig {
+  std::string mission_path;
+  std::string vehicle_override;
+  std::string link_spec;
+  bool realtime = false;
+  std::string out_dir;
+  double peer_timeout_s = 2.0;       ///< no valid command for this long: link lost, run invalid
+  double handshake_timeout_s = 20.0;
+  double linger_s = 0.5;             ///< keep simulating after the engine is off (as the FES)
+};
+
+/// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid.
+[[nodiscard]] int RunSvfVehicle(const SvfVehicleConfig& config);
+
+}  // namespace fsvf::vsim
