@@ -19,3 +19,4 @@ add_subdirectory(flight_sw)
 add_subdirectory(vehicle_sim/fes)   # composes vehicle_sim and flight_sw
 add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
 add_subdirectory(tests/integration)
+add_subdirectory(tests/equivalence)  # FES vs SVF

@@ -1,9 +1,9 @@
 # Figure 9d of the reference: the 9a mission with a 14 m/s gust towards the West during the ascent.
-# Liftoff is at ~6 s (start command 1 s + 5 s engine start); the gust blows from 8 s (2 s after liftoff)
+# Liftoff is at 6.98 s (start command 1 s, 5 s engine start, spool-up); the gust blows from 9 s (2 s after liftoff)
 # for 2 s (1-cos ramps of 0.3 s). It pushes the vehicle off the ascent plan beyond the tracking
 # thresholds: one or more corrective (tracking_error) trajectories are computed; the landing is nominal.
 name: fig9d_wind_gust
-description: Figure 9a mission with a 14 m/s westward gust from 8 s for 2 s (during the ascent)
+description: Figure 9a mission with a 14 m/s westward gust from 9 s for 2 s (during the ascent)
 expected_outcome: tracking-error replans after the gust, then lands on the landing pad within 1 m at 0.5 +/- 0.1 m/s, upright
 vehicle: ../vehicles/dtv_single.yaml
 duration_s: 120.0
@@ -18,7 +18,7 @@ environment:
   wind:
     steady_I_mps: [0.0, 0.0, 0.0]
     gusts:
-      - {start_s: 8.0, duration_s: 2.0, speed_mps: 14.0, towards_I: [0.0, -1.0, 0.0],
+      - {start_s: 9.0, duration_s: 2.0, speed_mps: 14.0, towards_I: [0.0, -1.0, 0.0],
          shape: one_minus_cos, ramp_s: 0.3}
 sensors:
   position_noise_m: 0.02

@@ -1,8 +1,8 @@
-# Forced solver failure in mode 2: from 14 s (in the ascent towards [60, -30, -30]) every solve counts
+# Forced solver failure in mode 2: from 16 s (in the ascent towards [60, -30, -30]) every solve counts
 # as failed and solver_failure is raised: emergency landing at the horizontally closest abort pad
-# (abort_west at [0, -40, -40], ~14 m away, against the takeoff pad ~40 m away), no more plans.
+# (abort_west at [0, -40, -40], ~21 m away at 16 s, against ~35 m for the takeoff pad), no more plans.
 name: solver_failure
-description: Ascent towards [60, -30, -30], forced solver failure at 14 s, emergency landing at the closest abort pad
+description: Ascent towards [60, -30, -30], forced solver failure at 16 s, emergency landing at the closest abort pad
 expected_outcome: emergency landing on abort_west within 1 m at 0.5 +/- 0.1 m/s, upright
 vehicle: ../vehicles/dtv_single.yaml
 duration_s: 150.0
@@ -28,7 +28,7 @@ flight_sw:
   engine_start_time_s: 1.0
   startup_timeout_s: 10.0
   idle_time_s: 3.0
-  inject_solver_failure_at_s: 14.0
+  inject_solver_failure_at_s: 16.0
   targets:
     takeoff_pad: takeoff
     ascent: {r_I_m: [60.0, -30.0, -30.0], v_I_mps: [0.0, 0.0, 0.0]}

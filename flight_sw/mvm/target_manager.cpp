@@ -1,5 +1,6 @@
 #include "flight_sw/mvm/target_manager.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -58,7 +59,14 @@ guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0
   p.gravity_I_mps2 = Vec3(-params_.control.gravity_mps2, 0.0, 0.0);
   p.alpha_s_per_m = vehicle_.engine.alpha_s_per_m;
   p.mass_kg = mass_kg;
-  p.mass_dry_kg = vehicle_.mass.mass_dry_kg;
+  // Keep the fuel of the vertical landing out of the plan (landing guidance from the descent end
+  // altitude at the touchdown speed near hover, +50 %): a min-error plan burns down to its dry mass,
+  // and the engine then flames out in mode 3 (fuel-short descent, docs/missions.md).
+  const double landing_s =
+      g.descent_final_altitude_m / std::max(params_.landing.descent_rate_mps, 1e-3);
+  const double reserve_kg = 1.5 * vehicle_.engine.alpha_s_per_m * vehicle_.mass.mass_dry_kg *
+                            params_.control.gravity_mps2 * landing_s;
+  p.mass_dry_kg = vehicle_.mass.mass_dry_kg + reserve_kg;
   p.r0_I_m = r0_I_m;
   p.v0_I_mps = v0_I_mps;
   p.thrust0_I_N = thrust0_I_N;

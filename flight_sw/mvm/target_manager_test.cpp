@@ -89,7 +89,8 @@ TEST_CASE("First plan starts over the pad at the takeoff end state and goes to t
   CHECK(q.vf_I_mps.norm() == 0.0);
   CHECK(q.thrust_min_N == 130.0);
   CHECK(q.thrust_max_N == 900.0);
-  CHECK(q.mass_dry_kg == 52.0);
+  // Dry mass + the landing reserve: 1.5 alpha m_dry g (4 m / 0.5 m/s) = 0.245 kg.
+  CHECK(q.mass_dry_kg == Approx(52.0 + 1.5 * 4e-5 * 52.0 * 9.80665 * 8.0));
   CHECK(q.alpha_s_per_m == 4e-5);
   CHECK_FALSE(q.enable_glide_slope);  // the cone is for the way down
   CHECK(q.gravity_I_mps2.isApprox(Vec3(-9.80665, 0, 0)));

@@ -105,6 +105,8 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   std::string invalid_reason;
   std::uint64_t late_commands = 0, resends = 0, slips = 0, stale_commands = 0;
   TimeNs max_lateness_ns = 0;
+  double max_altitude_m = 0.0;
+  bool ever_airborne = false;
   const auto wall0 = std::chrono::steady_clock::now();
   const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
 
@@ -186,6 +188,8 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
     digest.Add(cmd);
     log.Write(sim.Truth(), cmd);
     (void)sim.Advance(sim.Now() + dt_ns, cmd);
+    max_altitude_m = std::max(max_altitude_m, sim.Truth().r_I_m[0]);
+    ever_airborne |= !sim.Truth().on_ground;
     if (run_end.Update(sim.Now(), sim.Truth().engine_state, cmd.mode)) break;
   }
   // Tell the flight software the run is over (several times: UDP may drop one).
@@ -202,6 +206,8 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   summary["command_digest"] = digest.Hex();
   summary["commands"] = digest.Count();
   summary["touched_down"] = sim.Touchdown().has_value();
+  summary["max_altitude_m"] = max_altitude_m;
+  summary["ever_airborne"] = ever_airborne;
   if (sim.Touchdown()) summary["touchdown"] = ToJson(*sim.Touchdown());
   summary["final_truth"] = ToJson(sim.Truth());
   summary["sim_counters"] = ToJson(sim.Counters());

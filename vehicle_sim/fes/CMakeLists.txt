@@ -10,3 +10,7 @@ fsvf_add_executable(fes
 fsvf_add_executable(fes_bench
   SOURCES bench_main.cpp
   DEPS fsvf_fes)
+
+fsvf_add_executable(svf_verdict
+  SOURCES svf_verdict_main.cpp
+  DEPS fsvf_fes)

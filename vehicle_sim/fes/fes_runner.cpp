@@ -249,7 +249,11 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
   j["touchdown_vz_mps"] = f.touchdown_vz_mps;
   j["tilt_deg"] = f.tilt_deg;
   j["rate_norm_dps"] = f.rate_norm_dps;
-  j["fuel_used_kg"] = sim.Touchdown() ? sim.Touchdown()->fuel_used_kg : sim.Truth().fuel_used_kg;
+  // From the mission's initial mass (the simulator's own fuel_used_kg counts from the vehicle's
+  // wet mass: /tmp/bugs_for_vehicle_sim.md).
+  const double m0_kg = m.sim.mission.initial.mass_kg > 0.0 ? m.sim.mission.initial.mass_kg
+                                                          : m.sim.vehicle.mass.mass_wet_kg;
+  j["fuel_used_kg"] = m0_kg - (sim.Touchdown() ? sim.Touchdown()->mass_kg : sim.Truth().mass_kg);
   j["max_altitude_m"] = f.max_altitude_m;
   j["mode_sequence"] = res.mode_sequence;
   j["emergency"] = f.emergency;

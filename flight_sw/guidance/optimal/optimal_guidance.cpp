@@ -365,6 +365,7 @@ OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(st
   if (!(o.tol > 0.0) || !(o.acceptable_tol >= o.tol)) {
     throw std::invalid_argument("SolverOptions: need 0 < tol <= acceptable_tol");
   }
+  if (o.acceptable_iterations < 0) throw std::invalid_argument("SolverOptions.acceptable_iterations < 0");
   if (!(o.min_error_fuel_weight >= 0.0)) throw std::invalid_argument("SolverOptions.min_error_fuel_weight < 0");
   impl_->app = IpoptApplicationFactory();
   impl_->nlp = new GuidanceNlp();
@@ -373,6 +374,8 @@ OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(st
   opts->SetStringValue("sb", "yes");
   opts->SetNumericValue("tol", o.tol);
   opts->SetNumericValue("acceptable_tol", o.acceptable_tol);
+  opts->SetIntegerValue("acceptable_iter", o.acceptable_iterations > 0 ? o.acceptable_iterations : 1000000);
+  opts->SetNumericValue("acceptable_constr_viol_tol", 1e-6);
   opts->SetIntegerValue("max_iter", o.max_iterations);
   opts->SetStringValue("mu_strategy", "adaptive");
   opts->SetStringValue("nlp_scaling_method", "user-scaling");

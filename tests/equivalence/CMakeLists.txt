@@ -1,0 +1,23 @@
+# FES-vs-SVF equivalence: lockstep over UDP and over a pty pair must equal the FES bit for bit;
+# real time must land within stated tolerances (see equivalence.sh). Names contain "equivalence".
+set(_missions fig9a_nominal_3d fig9b_retarget fig9c_retarget_engine_fault fig9d_wind_gust)
+set(_port 47300)
+foreach(m IN LISTS _missions)
+  foreach(l IN ITEMS udp pty)
+    add_test(NAME equivalence:${m}:lockstep_${l}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/equivalence.sh ${CMAKE_BINARY_DIR}/bin
+                     config/missions/${m}.yaml ${l} lockstep ${_port}
+                     ${CMAKE_BINARY_DIR}/equivalence/${m}_${l}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(equivalence:${m}:lockstep_${l} PROPERTIES LABELS "equivalence;svf" TIMEOUT 300)
+    math(EXPR _port "${_port} + 2")
+  endforeach()
+endforeach()
+# Real time: one mission (the demo's), UDP; timing is not asserted (shared, non-RT machine).
+add_test(NAME equivalence:fig9c_retarget_engine_fault:realtime_udp
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/equivalence.sh ${CMAKE_BINARY_DIR}/bin
+                 config/missions/fig9c_retarget_engine_fault.yaml udp realtime ${_port}
+                 ${CMAKE_BINARY_DIR}/equivalence/fig9c_realtime
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(equivalence:fig9c_retarget_engine_fault:realtime_udp PROPERTIES
+                     LABELS "equivalence;svf;realtime" TIMEOUT 400 RUN_SERIAL TRUE)
