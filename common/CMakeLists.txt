@@ -1,5 +1,7 @@
+configure_file(version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 fsvf_add_library(fsvf_common
   SOURCES
+    ${CMAKE_BINARY_DIR}/generated/version.cpp
     math/rotation.cpp
     config/config_node.cpp
   DEPS Eigen3::Eigen yaml-cpp::yaml-cpp)

@@ -43,6 +43,7 @@ flight_sw:
     tilt_max_deg: 15.0 # plan inside the controller's 25 deg cone: margin for feedback
     tf_min_s: 5.0
     tf_max_s: 90.0
+    lambda1: 1.0e-3     # thrust-rate weight (default 1e-4): smoother plans the spool lag can follow
 pass_criteria:
   expect: landing
   landing_pad: retarget

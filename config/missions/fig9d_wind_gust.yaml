@@ -36,12 +36,16 @@ flight_sw:
     ascent: {r_I_m: [100.0, 0.0, 0.0], v_I_mps: [0.0, 0.0, 0.0]}
     landing_pad: landing
     abort_pads: [{pad: takeoff}]
+  replan:
+    tracking_error_r_m: 2.0    # tighter than the default 3 m: nominal flights stay below 0.9 m / 1.2 m/s
+    tracking_error_v_mps: 1.5
   guidance:
     deadline_s: 30.0   # FES/lockstep: far above any solve time (the FES also overrides it, docs/missions.md)
     v_max_mps: 6.0     # a speed the position loop (1 rad/s) tracks within the replan thresholds
     tilt_max_deg: 15.0 # plan inside the controller's 25 deg cone: margin for feedback
     tf_min_s: 5.0
     tf_max_s: 90.0
+    lambda1: 1.0e-3     # thrust-rate weight (default 1e-4): smoother plans the spool lag can follow
 pass_criteria:
   expect: landing
   landing_pad: landing

@@ -1,10 +1,15 @@
-# Fuel-short landing target: the vehicle starts with 1.6 kg of fuel (53.6 kg, dry 52 kg) and is sent to
-# a pad 300 m West, beyond what that fuel can fly (hover alone burns ~0.024 kg/s). The reachability
-# bound of the guidance declares the pad unreachable and the min-landing-error variant (eq. 32) flies
-# as far towards it as the fuel allows; landing guidance then only nulls the lateral velocity.
+# Fuel-short landing target: the vehicle starts with 0.9 kg of fuel (52.9 kg, dry 52 kg) and is sent to
+# a pad 340 m West. After start-up, takeoff and the ascent to 30 m ~0.55 kg are left, of which the plans
+# keep 0.245 kg for the vertical landing (target manager reserve): not enough to fly 340 m (the
+# reachability bound makes the guidance solve the min-landing-error variant, eq. 32). The min-error
+# plans fly as far towards the pad as the fuel allows (they climb to ~74 m and glide); landing guidance
+# then only nulls the lateral velocity and lands vertically where the vehicle is.
+# Expected bound: the min-error plans predict a miss of 3 m (at the phase change) to 16 m (last replan,
+# after tracking losses); touchdown within 25 m of the pad = that prediction plus margin. A flight that
+# wasted its fuel or gave up the pad would miss by up to 340 m; with 0.3 kg more it reaches the pad.
 name: fuel_short
-description: Pad 300 m away with 1.6 kg of fuel, min-landing-error guidance
-expected_outcome: min-error guidance used, touchdown between the takeoff pad and the target pad, upright at 0.5 +/- 0.1 m/s
+description: Pad 340 m away with 0.9 kg of fuel, min-landing-error guidance
+expected_outcome: min-error guidance used, touchdown within 25 m of the unreachable pad, upright at 0.5 +/- 0.1 m/s
 vehicle: ../vehicles/dtv_single.yaml
 duration_s: 150.0
 seed: 7
@@ -12,7 +17,7 @@ gnc_rate_hz: 100
 integrator: {method: adams, rel_tol: 1.0e-6, abs_tol: 1.0e-6}
 pads:
   - {name: takeoff, r_I_m: [0.0, 0.0, 0.0]}
-  - {name: far, r_I_m: [0.0, -300.0, 0.0]}
+  - {name: far, r_I_m: [0.0, -340.0, 0.0]}
 touchdown_pad: far
 initial: {mass_kg: 52.9}
 environment:
@@ -43,7 +48,7 @@ flight_sw:
 pass_criteria:
   expect: min_error_landing
   landing_pad: far
-  landing_error_max_m: 290.0
+  landing_error_max_m: 25.0
   touchdown_vz_mps: 0.5
   touchdown_vz_tol_mps: 0.1
   tilt_max_deg: 5.0

@@ -37,10 +37,36 @@ nlohmann::json LinkJson(const link::LinkStats& s) {
           {"max_interarrival_ms", NsToSeconds(s.max_interarrival_ns) * 1e3}};
 }
 
+/// VmRSS of this process [kB] (0 if /proc is not there).
+long ResidentKb() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmRSS:") {
+      long kb = 0;
+      f >> kb;
+      return kb;
+    }
+    f.ignore(4096, '\n');
+  }
+  return 0;
+}
+
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << text;
+}
+
+/// Non-empty bins of a histogram: "bin_start {us},count {-}" (the soak report sums them over runs).
+void WriteHistogram(const fs::path& path, const exec::Histogram& h) {
+  std::ofstream f(path);
+  f << "bin_start {us},count {-}\n";
+  for (int i = 0; i <= h.Bins(); ++i) {
+    if (const std::uint64_t c = h.BinCount(i); c > 0) {
+      f << static_cast<double>(i * h.BinNs()) * 1e-3 << ',' << c << '\n';
+    }
+  }
 }
 
 /// Flight log rows to CSV on the logger thread (real time) or inline (lockstep).
@@ -225,8 +251,28 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     exec::Executive executive(gnc, io, io, solver, log, xp);
     executive.Start();
     for (const auto& n : executive.Notes()) std::fprintf(stderr, "flight_sw: %s\n", n.c_str());
-    while (!io.Ended() && !io.Lost()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // The main thread only watches: resident memory once a second (growth = leak in the loop).
+    std::vector<std::pair<double, long>> rss;
+    auto last_sample = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    while (!io.Ended() && !io.Lost()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_sample >= std::chrono::seconds(1)) {
+        last_sample = now;
+        rss.emplace_back(std::chrono::duration<double>(now - wall0).count(), ResidentKb());
+      }
+    }
     executive.Stop();
+    {
+      std::ofstream f(out / "rss.csv");
+      f << "t {s},rss {kB}\n";
+      for (const auto& [t, kb] : rss) f << t << ',' << kb << '\n';
+    }
+    // Growth after the start-up transient (first plans, log buffers): from the 5 s sample on.
+    if (rss.size() > 6) {
+      summary["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
+                           {"growth_after_5s", rss.back().second - rss[5].second}};
+    }
     if (io.Lost()) {
       valid = false;
       invalid_reason = "link: peer lost";
@@ -250,6 +296,9 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                                     {"max", us(exe.Max())}};
     digest = io.Digest().Hex();
     commands = io.Digest().Count();
+    WriteHistogram(out / "wakeup_latency_hist.csv", lat);
+    WriteHistogram(out / "execution_time_hist.csv", exe);
+    WriteHistogram(out / "solve_time_hist.csv", executive.SolveTime());
   }
 
   // --- Outputs ---

@@ -40,6 +40,12 @@ class Histogram {
     }
     return Max();
   }
+  [[nodiscard]] int Bins() const { return bins_; }
+  [[nodiscard]] TimeNs BinNs() const { return bin_ns_; }
+  /// Samples in bin i (i == Bins() is the overflow bin).
+  [[nodiscard]] std::uint64_t BinCount(int i) const {
+    return counts_[static_cast<std::size_t>(i)].load(std::memory_order_relaxed);
+  }
   /// Samples at or above the overflow edge.
   [[nodiscard]] std::uint64_t Overflow() const {
     return counts_[static_cast<std::size_t>(bins_)].load(std::memory_order_relaxed);

@@ -14,3 +14,7 @@ fsvf_add_executable(fes_bench
 fsvf_add_executable(svf_verdict
   SOURCES svf_verdict_main.cpp
   DEPS fsvf_fes)
+
+fsvf_add_test(fes_pass_criteria_test
+  SOURCES pass_criteria_test.cpp
+  DEPS fsvf_fes)

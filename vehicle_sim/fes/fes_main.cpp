@@ -16,6 +16,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, ...)");
   app.add_option("--vehicle", vehicle, "vehicle file overriding the mission's");
   app.add_flag("--no-plot", no_plot, "do not draw trajectory.png");
+  double deadline_s = fsvf::fes::FesOptions{}.solver_deadline_s;
+  app.add_option("--solver-deadline-s", deadline_s,
+                 "wall-clock solver deadline overriding the mission's guidance.deadline_s "
+                 "(<= 0: keep the mission's; the default keeps runs independent of machine load)");
   app.add_flag("--version", version, "print the version and exit");
   try {
     app.parse(argc, argv);
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
     fsvf::fes::FesOptions opt;
     opt.out_dir = out;
     opt.plot = !no_plot;
+    opt.solver_deadline_s = deadline_s;
     const auto r = fsvf::fes::RunFes(m, opt);
     std::printf("%s: %s  landing error %.3f m  vz %.3f m/s  tilt %.2f deg  fuel %.3f kg  "
                 "%zu solves  realtime x%.0f\n",

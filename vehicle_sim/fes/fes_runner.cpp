@@ -159,6 +159,7 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
       s.tf_s = result.result.tf_s;
       s.fuel_kg = result.result.fuel_kg;
       s.max_violation = result.result.max_violation;
+      s.landing_error_m = result.result.landing_error_m;
       s.iterations = result.result.iterations;
       for (const auto& p : result.result.trajectory.points) {
         s.r_I_m.push_back({p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]});
@@ -234,6 +235,7 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
                       {"t_apply_s", s.t_apply_s}, {"status", s.status}, {"kind", s.kind},
                       {"solve_ms", s.solve_ms}, {"iterations", s.iterations}, {"tf_s", s.tf_s},
                       {"fuel_kg", s.fuel_kg}, {"max_violation", s.max_violation},
+                      {"planned_landing_error_m", s.landing_error_m},
                       {"applied", s.applied}});
   }
   const auto& c = fsw.Counters();

@@ -43,6 +43,7 @@ struct SolveRecord {
   double t_request_s = 0, t_apply_s = 0;
   std::string status, kind;
   double solve_ms = 0, tf_s = 0, fuel_kg = 0, max_violation = 0;
+  double landing_error_m = 0;  ///< horizontal miss of the plan's end to its target (min-error plans)
   int iterations = 0;
   bool applied = false;
   std::vector<std::array<double, 3>> r_I_m;  ///< node positions (plot)

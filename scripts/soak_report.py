@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Soak report: aggregates the real-time SVF runs of a soak folder and the cyclictest baseline into
+soak.json and soak.png.  usage: /usr/bin/python3 scripts/soak_report.py SOAK_DIR [--mission M]"""
+import argparse
+import glob
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_hist(path):
+    hist = {}
+    if not os.path.exists(path):
+        return hist
+    with open(path) as f:
+        next(f, None)
+        for line in f:
+            b, c = line.strip().split(",")
+            hist[float(b)] = hist.get(float(b), 0) + int(c)
+    return hist
+
+
+def quantile(hist, p):
+    n = sum(hist.values())
+    if n == 0:
+        return None
+    target = p * (n - 1) + 1
+    acc = 0
+    for b in sorted(hist):
+        acc += hist[b]
+        if acc >= target:
+            return b + 1.0  # upper edge of the 1 us bin
+    return max(hist) + 1.0
+
+
+def read_cyclictest(path):
+    hist, overflow, mx = {}, 0, None
+    if not os.path.exists(path):
+        return hist, overflow, mx
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) == 2 and parts[0].isdigit() and parts[1].isdigit():
+                if int(parts[1]) > 0:
+                    hist[float(parts[0])] = hist.get(float(parts[0]), 0) + int(parts[1])
+            elif line.startswith("# Max Latencies:"):
+                mx = float(parts[-1])
+            elif line.startswith("# Histogram Overflows:"):
+                overflow = int(parts[-1])
+    return hist, overflow, mx
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("soak_dir")
+    ap.add_argument("--mission", default="")
+    ap.add_argument("--seconds", type=float, default=0)
+    a = ap.parse_args()
+    runs = sorted(glob.glob(os.path.join(a.soak_dir, "run_*/")), key=lambda p: int(p.rstrip("/").split("_")[-1]))
+    lat, exe = {}, {}
+    slips = overruns = frames_lost = frames_dropped = crc = 0
+    rss_growth = []
+    solves, passes, valid = [], 0, 0
+    rss_series = []
+    for r in runs:
+        fsw = os.path.join(r, "flight_sw")
+        for b, c in read_hist(os.path.join(fsw, "wakeup_latency_hist.csv")).items():
+            lat[b] = lat.get(b, 0) + c
+        for b, c in read_hist(os.path.join(fsw, "execution_time_hist.csv")).items():
+            exe[b] = exe.get(b, 0) + c
+        try:
+            s = json.load(open(os.path.join(r, "summary.json")))
+        except (OSError, ValueError):
+            continue
+        passes += bool(s.get("pass"))
+        valid += bool(s.get("valid"))
+        f, v = s["flight_sw"], s["vehicle_sim"]
+        ex = f.get("executive", {})
+        slips += ex.get("slips", 0)
+        overruns += ex.get("overruns", 0)
+        for side in (f, v):
+            ls = side.get("link_stats", {})
+            frames_lost += ls.get("frames_lost", 0)
+            frames_dropped += ls.get("frames_dropped_out", 0)
+            crc += ls.get("crc_errors", 0)
+        if "rss_kb" in f:
+            rss_growth.append(f["rss_kb"]["growth_after_5s"])
+        for p in f.get("flight", {}).get("plans", []):
+            solves.append(p.get("solve_ms", 0.0))
+        rss_path = os.path.join(fsw, "rss.csv")
+        if os.path.exists(rss_path):
+            with open(rss_path) as fh:
+                next(fh, None)
+                rss_series.append([tuple(map(float, l.strip().split(","))) for l in fh if l.strip()])
+    cyc, cyc_overflow, cyc_max = read_cyclictest(os.path.join(a.soak_dir, "cyclictest.txt"))
+    out = {
+        "mission": a.mission,
+        "seconds": a.seconds,
+        "runs": len(runs),
+        "runs_valid": valid,
+        "runs_pass": passes,
+        "gnc_periods": sum(lat.values()),
+        "loop_p50_us": quantile(lat, 0.5),
+        "loop_p99_us": quantile(lat, 0.99),
+        "loop_p999_us": quantile(lat, 0.999),
+        "loop_max_us": max(lat) + 1.0 if lat else None,
+        "exec_p99_us": quantile(exe, 0.99),
+        "exec_max_us": max(exe) + 1.0 if exe else None,
+        "cyclictest_samples": sum(cyc.values()),
+        "cyclictest_p99_us": quantile(cyc, 0.99),
+        "cyclictest_p999_us": quantile(cyc, 0.999),
+        "cyclictest_max_us": cyc_max,
+        "cyclictest_overflows": cyc_overflow,
+        "slips": slips,
+        "overruns": overruns,
+        "rss_growth_kb": max(rss_growth) if rss_growth else None,
+        "frames_lost": frames_lost,
+        "frames_dropped_out": frames_dropped,
+        "crc_errors": crc,
+        "solves": len(solves),
+        "solve_max_ms": max(solves) if solves else None,
+    }
+    if out["loop_p999_us"] and out["cyclictest_p999_us"]:
+        out["loop_vs_cyclictest_p999"] = out["loop_p999_us"] / out["cyclictest_p999_us"]
+    with open(os.path.join(a.soak_dir, "soak.json"), "w") as f:
+        json.dump(out, f, indent=1)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for h, label in ((lat, "G&C wake-up latency (flight_sw)"), (cyc, "cyclictest")):
+        if h:
+            xs = sorted(h)
+            ax[0].step(xs, [h[x] for x in xs], where="post", label=label)
+    ax[0].set_xscale("log")
+    ax[0].set_yscale("log")
+    ax[0].set_xlabel("latency [us]")
+    ax[0].set_ylabel("count")
+    ax[0].legend()
+    for i, series in enumerate(rss_series):
+        if series:
+            ax[1].plot([t for t, _ in series], [kb for _, kb in series], label=f"run {i}")
+    ax[1].set_xlabel("time in run [s]")
+    ax[1].set_ylabel("flight_sw RSS [kB]")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.soak_dir, "soak.png"), dpi=100)
+    print(json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
