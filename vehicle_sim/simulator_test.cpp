@@ -332,3 +332,13 @@ TEST_CASE("open-loop profile interpolates and sequences the engine", "[vehicle_s
   CHECK(OpenLoopCommand(p, 9 * kNsPerSecond, msg::EngineState::kRunning).engine ==
         msg::EngineRequest::kShutdown);
 }
+
+TEST_CASE("fuel used counts from the mission's initial mass, not the wet mass", "[vehicle_sim][engine]") {
+  SimMissionParams m = Airborne(800.0);
+  m.initial.mass_kg = 55.0;  // part-filled tanks
+  VehicleSimulator sim(TestVehicle(), m);
+  RunTo(sim, kNsPerSecond, Cmd(800.0));
+  // m_dot = -alpha T at constant 800 N: 1 s burns alpha * 800 kg (eq. 1).
+  CHECK(sim.Truth().mass_kg == Approx(55.0 - 4.0e-5 * 800.0).epsilon(1e-10));
+  CHECK(sim.Truth().fuel_used_kg == Approx(4.0e-5 * 800.0).epsilon(1e-8));
+}

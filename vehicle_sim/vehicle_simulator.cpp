@@ -101,7 +101,7 @@ VehicleSimulator::VehicleSimulator(const VehicleParams& vehicle, const SimMissio
   }
   x_.fill(0.0);
   x_[kMass] = m0;
-  mass_initial_kg_ = vehicle.mass.mass_wet_kg;
+  mass_initial_kg_ = m0;  // fuel used counts from the mission's initial mass
   for (int i = 0; i < 3; ++i) {
     x_[kPos + i] = init.r_I_m[i];
     x_[kVel + i] = init.v_I_mps[i];

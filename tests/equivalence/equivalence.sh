@@ -27,8 +27,8 @@ def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
     ok &= bool(cond)
 check(svf["valid"], "SVF run valid")
-check(v["command_digest"] == f["command_digest"], f"both SVF processes saw the same command stream ({f['command_digest']})")
 if mode == "lockstep":
+    check(v["command_digest"] == f["command_digest"], f"both SVF processes saw the same command stream ({f['command_digest']})")
     check(f["command_digest"] == fes["command_digest"],
           f"SVF command stream {f['command_digest']} == FES {fes['command_digest']} ({f['commands']} commands)")
     check(f["commands"] == fes["steps"], f"same number of periods ({f['commands']} vs {fes['steps']})")
@@ -38,6 +38,8 @@ if mode == "lockstep":
         for k in ["t_s", "r_I_m", "v_I_mps", "tilt_deg", "rate_norm_degps", "fuel_used_kg"]:
             check(td_f[k] == td_s[k], f"touchdown {k} identical: {td_s[k]}")
 else:
+    # Real time: the simulator applies the newest command at each release, so its applied stream
+    # legitimately differs from the one flight_sw sent (a command may be applied twice or skipped).
     check(svf["pass"] == fes["pass"], f"same verdict (FES {fes['pass']}, SVF {svf['pass']})")
     dl = abs(svf["landing_error_m"] - fes["landing_error_m"])
     check(dl <= 0.5, f"landing error within 0.5 m of the FES (diff {dl:.3f} m)")
