@@ -2,7 +2,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <regex>
+#include <algorithm>
 #include <sstream>
 
 using namespace fsvf;
@@ -23,8 +23,22 @@ TEST_CASE("Flight log CSV: time first, every column 'name {unit}', one value per
   const std::vector<std::string> cols = Split(CsvHeader());
   REQUIRE(cols.size() > 40);
   CHECK(cols.front() == "t {s}");
-  const std::regex name_unit(R"(^[a-z_0-9]+ \{[^{}]+\}$)");
-  for (const std::string& c : cols) CHECK(std::regex_match(c, name_unit));
+  // "name {unit}": lower-case name, one space, a non-empty unit in braces (no std::regex: GCC 12
+  // warns inside <regex> under the sanitizer builds).
+  for (const std::string& c : cols) {
+    INFO(c);
+    const auto sp = c.find(' ');
+    REQUIRE(sp != std::string::npos);
+    const std::string name = c.substr(0, sp);
+    const std::string unit = c.substr(sp + 1);
+    CHECK_FALSE(name.empty());
+    CHECK(std::all_of(name.begin(), name.end(),
+                      [](char ch) { return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_'; }));
+    REQUIRE(unit.size() >= 3);
+    CHECK(unit.front() == '{');
+    CHECK(unit.back() == '}');
+    CHECK(unit.find_first_of("{}", 1) == unit.size() - 1);
+  }
 
   FlightLogRow r;
   r.t_ns = 12'340'000'000;

@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
                 m.sim.mission.name.c_str(), v.value("mode", "").c_str(),
                 (verdict.pass && valid) ? "PASS" : "FAIL", facts.landing_error_m,
                 facts.touchdown_vz_mps, facts.tilt_deg, facts.plans_applied,
-                f.value("command_digest", "").c_str(), streams_match ? "" : " (streams differ)");
+                f.value("command_digest", "").c_str(),
+                (streams_match || v.value("mode", "") != "lockstep") ? "" : " (streams differ)");
     for (const auto& x : verdict.failures) std::printf("  - %s\n", x.c_str());
     return (verdict.pass && valid) ? 0 : 1;
   } catch (const fsvf::ConfigError& e) {
