@@ -8,8 +8,7 @@
 
 function(fsvf_target_defaults target)
   target_compile_options(${target} PRIVATE ${FSVF_WARNINGS} ${FSVF_FP_FLAGS})
-  target_compile_definitions(${target} PRIVATE FSVF_VERSION="${PROJECT_VERSION}"
-                                               FSVF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${target} PRIVATE FSVF_VERSION="${PROJECT_VERSION}")
   # FSVF_GIT_REVISION: a call into the one generated file (common/version.hpp), not a -D string.
   target_compile_options(${target} PRIVATE -include ${CMAKE_SOURCE_DIR}/common/version.hpp)
 endfunction()
