@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", cfg.out_dir, "run folder (flight_log.csv, events.csv, summary.json)");
   app.add_option("--peer-timeout-s", cfg.peer_timeout_s, "link loss after this long without a valid frame");
   app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
+  app.add_flag("--inject-schema-mismatch", cfg.inject_schema_mismatch,
+               "facility test: announce a wrong SensorFrame layout hash (the peer must refuse)");
   app.add_flag("--version", version, "print the version and exit");
   try {
     app.parse(argc, argv);

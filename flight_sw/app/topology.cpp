@@ -193,7 +193,12 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   hp.mode = cfg.realtime ? link::RunMode::kRealtime : link::RunMode::kLockstep;
   hp.period_ns = static_cast<std::uint32_t>(params.period_ns);
   hp.timeout_ns = SecondsToNs(cfg.handshake_timeout_s);
-  const link::HandshakeOutcome hs = ep->Handshake(hp);
+  msg::Handshake local = link::MakeHandshake(hp, 0);
+  if (cfg.inject_schema_mismatch) {
+    local.sensor_frame_hash ^= 0x1u;
+    local.schema_hash ^= 0x1u;
+  }
+  const link::HandshakeOutcome hs = ep->Handshake(hp, local);
   if (!hs.Ok()) {
     std::cerr << "flight_sw: link handshake failed: " << hs.reason << '\n';
     summary["valid"] = false;

@@ -13,6 +13,9 @@ struct FlightSwAppConfig {
   std::string out_dir;
   double peer_timeout_s = 2.0;    ///< no valid frame for this long: link lost, run invalid
   double handshake_timeout_s = 20.0;
+  /// Facility fault injection (SVF tests): announce a SensorFrame layout hash that differs from the
+  /// compiled one, as a flight_sw built from other message definitions would.
+  bool inject_schema_mismatch = false;
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid

@@ -21,3 +21,13 @@ add_test(NAME equivalence:fig9c_retarget_engine_fault:realtime_udp
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(equivalence:fig9c_retarget_engine_fault:realtime_udp PROPERTIES
                      LABELS "equivalence;svf;realtime" TIMEOUT 400 RUN_SERIAL TRUE)
+
+# Faults of the facility: peer killed (UDP silence, pty hang-up) and schema mismatch.
+foreach(c IN ITEMS kill_fsw_udp kill_sim_pty schema_mismatch)
+  add_test(NAME svf_faults:${c}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/facility_faults.sh ${CMAKE_BINARY_DIR}/bin ${c} ${_port}
+                   ${CMAKE_BINARY_DIR}/svf_faults/${c}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(svf_faults:${c} PROPERTIES LABELS "svf" TIMEOUT 120)
+  math(EXPR _port "${_port} + 2")
+endforeach()
