@@ -69,7 +69,7 @@ def main():
         r = pad["r_I_m"]
         kind = pad["name"]
         style = {"takeoff": ("o", "tab:green"), "landing": ("o", "tab:red")}.get(kind, ("o", "tab:orange"))
-        ax.scatter([r[1]], [r[2]], [r[0]], marker=style[0], color=style[1], s=40, label=f"pad {kind}")
+        ax.scatter([r[1]], [r[2]], [r[0]], marker=style[0], color=style[1], s=40, label=f"{kind} pad '{pad.get('pad', kind)}'")
         if pad.get("cone", False):
             cone(ax, r, plans.get("glide_slope_deg", 0.0), 0.35 * top, style[1])
     ax.set_xlabel("East [m]")
