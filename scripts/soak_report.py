@@ -63,7 +63,7 @@ def main():
     a = ap.parse_args()
     runs = sorted(glob.glob(os.path.join(a.soak_dir, "run_*/")), key=lambda p: int(p.rstrip("/").split("_")[-1]))
     lat, exe = {}, {}
-    slips = overruns = frames_lost = frames_dropped = crc = 0
+    slips = slips_solve = overruns = frames_lost = frames_dropped = crc = 0
     rss_growth = []
     solves, passes, valid = [], 0, 0
     rss_series = []
@@ -82,6 +82,7 @@ def main():
         f, v = s["flight_sw"], s["vehicle_sim"]
         ex = f.get("executive", {})
         slips += ex.get("slips", 0)
+        slips_solve += ex.get("slips_during_solve", 0)
         overruns += ex.get("overruns", 0)
         for side in (f, v):
             ls = side.get("link_stats", {})
@@ -117,6 +118,7 @@ def main():
         "cyclictest_max_us": cyc_max,
         "cyclictest_overflows": cyc_overflow,
         "slips": slips,
+        "slips_during_solve": slips_solve,
         "overruns": overruns,
         "rss_growth_kb": max(rss_growth) if rss_growth else None,
         "frames_lost": frames_lost,

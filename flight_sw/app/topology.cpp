@@ -255,6 +255,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     xp.period_ns = params.period_ns;
     exec::Executive executive(gnc, io, io, solver, log, xp);
     executive.Start();
+    const bool memory_locked = executive.MemoryLocked();  // Stop() unlocks: read it while running
     for (const auto& n : executive.Notes()) std::fprintf(stderr, "flight_sw: %s\n", n.c_str());
     // The main thread only watches: resident memory once a second (growth = leak in the loop).
     std::vector<std::pair<double, long>> rss;
@@ -285,12 +286,13 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     const exec::ExecutiveStats s = executive.Stats();
     summary["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
                             {"frames_missing", s.frames_missing}, {"overruns", s.overruns},
-                            {"slips", s.slips}, {"solves", s.solves},
+                            {"slips", s.slips}, {"slips_during_solve", s.slips_during_solve},
+                            {"solves", s.solves},
                             {"requests_overwritten", s.requests_overwritten},
                             {"log_rows_written", s.log_rows_written},
                             {"log_rows_dropped", s.log_rows_dropped}, {"log_gaps", s.log_gaps},
                             {"realtime_granted", executive.RealtimeGranted()},
-                            {"memory_locked", executive.MemoryLocked()},
+                            {"memory_locked", memory_locked},
                             {"notes", executive.Notes()}};
     auto us = [](TimeNs ns) { return static_cast<double>(ns) * 1e-3; };
     const exec::Histogram& lat = executive.WakeupLatency();

@@ -147,6 +147,11 @@ void Executive::GncLoop() {
       const TimeNs missed = (done - release) / period;
       if (missed > 0) {
         slips_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+        // Attribution: a slip while a solve runs may be the solver's (same core, lower priority
+        // only if SCHED_FIFO was granted); one with the solver idle is the platform's.
+        if (solver_busy_.load(std::memory_order_relaxed)) {
+          slips_during_solve_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+        }
         release += missed * period;
       }
     }
@@ -164,7 +169,9 @@ void Executive::SolverLoop() {
       continue;
     }
     const TimeNs t0 = MonotonicNs();
+    solver_busy_.store(true, std::memory_order_relaxed);
     fsw::PlanResult res = solver_.Solve(req);
+    solver_busy_.store(false, std::memory_order_relaxed);
     solve_time_.Add(MonotonicNs() - t0);
     solves_.fetch_add(1, std::memory_order_relaxed);
     res.id = req.id;
@@ -202,6 +209,7 @@ ExecutiveStats Executive::Stats() const {
   s.frames_missing = frames_missing_.load(std::memory_order_relaxed);
   s.overruns = overruns_.load(std::memory_order_relaxed);
   s.slips = slips_.load(std::memory_order_relaxed);
+  s.slips_during_solve = slips_during_solve_.load(std::memory_order_relaxed);
   s.requests_posted = requests_posted_.load(std::memory_order_relaxed);
   s.requests_overwritten = requests_.Overwritten();
   s.results_offered = results_offered_.load(std::memory_order_relaxed);

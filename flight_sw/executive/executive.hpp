@@ -82,6 +82,7 @@ struct ExecutiveStats {
   std::uint64_t frames_missing = 0;   ///< cycles without a new frame (no step)
   std::uint64_t overruns = 0;         ///< step finished after the next release time
   std::uint64_t slips = 0;            ///< release times skipped because the task woke too late
+  std::uint64_t slips_during_solve = 0;  ///< of which while the solver thread was solving
   std::uint64_t requests_posted = 0;
   std::uint64_t requests_overwritten = 0;  ///< replaced in the mailbox before the solver took them
   std::uint64_t results_offered = 0;
@@ -144,6 +145,8 @@ class Executive {
   std::atomic<std::uint64_t> frames_missing_{0};
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::uint64_t> slips_{0};
+  std::atomic<std::uint64_t> slips_during_solve_{0};
+  std::atomic<bool> solver_busy_{false};
   std::atomic<std::uint64_t> requests_posted_{0};
   std::atomic<std::uint64_t> results_offered_{0};
   std::atomic<std::uint64_t> solves_{0};
