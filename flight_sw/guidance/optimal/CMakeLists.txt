@@ -3,7 +3,9 @@ fsvf_add_library(fsvf_optimal_guidance
   SOURCES
     optimal_guidance.cpp
     guidance_nlp.cpp
-  DEPS fsvf_common Eigen3::Eigen PkgConfig::IPOPT)
+    stage_kkt_solver.cpp
+    ma27_adapter.cpp
+  DEPS fsvf_common Eigen3::Eigen PkgConfig::IPOPT PkgConfig::LAPACK)
 
 fsvf_add_library(fsvf_optimal_guidance_io
   SOURCES

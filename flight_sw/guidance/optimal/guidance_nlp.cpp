@@ -270,6 +270,48 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   hb.Move(hess_slot_, hess_row_, hess_col_);
 }
 
+std::vector<KktLayout> GuidanceNlp::KktLayouts() const {
+  using Kind = KktLayout::Kind;
+  std::vector<int> var_stage(static_cast<std::size_t>(n_), KktLayout::kArrow);
+  for (int k = 0; k < nodes_; ++k) {
+    for (int j = 0; j < kNodeVars; ++j) var_stage[static_cast<std::size_t>(kNodeVars * k + j)] = k;
+  }
+  for (int k = 0; k + 1 < nodes_; ++k) {
+    for (int j = 0; j < 3; ++j) var_stage[static_cast<std::size_t>(U(k, j))] = k;
+  }
+  std::vector<int> eq_stage, pair_stage;
+  for (int i = 0; i < n_dyn_rows_; ++i) eq_stage.push_back(i / 10 + 1);
+  for (const PathRow& r : path_rows_) pair_stage.push_back(r.k);  // a rate row's k is its interval: U(k) lives in stage k
+  const int n_pairs = static_cast<int>(pair_stage.size());
+
+  auto build = [&](bool resto) {
+    KktLayout l;
+    l.num_stages = nodes_;
+    l.num_pairs = n_pairs;
+    auto add = [&l](Kind kind, int stage) {
+      l.kind.push_back(kind);
+      l.stage.push_back(stage);
+    };
+    for (int i = 0; i < n_; ++i) {
+      const std::size_t s = static_cast<std::size_t>(i);
+      if (x_l_[s] != x_u_[s]) add(Kind::kPrimal, var_stage[s]);
+    }
+    if (resto) {
+      for (int twice = 0; twice < 2; ++twice) {
+        for (int st : eq_stage) add(Kind::kPrimal, st);
+      }
+      for (int twice = 0; twice < 2; ++twice) {
+        for (int st : pair_stage) add(Kind::kPrimal, st);
+      }
+    }
+    for (int p = 0; p < n_pairs; ++p) add(Kind::kSlack, p);
+    for (int st : eq_stage) add(Kind::kEqDual, st);
+    for (int p = 0; p < n_pairs; ++p) add(Kind::kIneqDual, p);
+    return l;
+  };
+  return {build(false), build(true)};
+}
+
 template <class Emit>
 void GuidanceNlp::WalkJacobian(const double* x, Emit&& emit) const {
   const IntervalData d{inv_intervals_, p_.alpha_s_per_m, eps2_, p_.gravity_I_mps2};

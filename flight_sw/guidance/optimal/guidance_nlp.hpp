@@ -9,6 +9,7 @@
 #include <coin/IpTNLP.hpp>
 
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+#include "flight_sw/guidance/optimal/stage_kkt_solver.hpp"
 
 namespace fsvf::guidance {
 
@@ -41,6 +42,12 @@ class GuidanceNlp : public Ipopt::TNLP {
   [[nodiscard]] int U(int k, int j) const { return kNodeVars * nodes_ + 3 * k + j; }
   [[nodiscard]] int Tf() const { return kNodeVars * nodes_ + 3 * (nodes_ - 1); }
   [[nodiscard]] int Nodes() const { return nodes_; }
+
+  /// Stages of Ipopt's augmented systems for StageKktSolver: [0] the problem, [1] Ipopt's restoration
+  /// problem. Stage k holds node k's free variables, U(k) and the duals of the defects ending at node
+  /// k; t_f is the arrow row. Mirrors Ipopt's ordering: free variables (lb != ub), slacks, equality
+  /// duals, inequality duals; restoration appends n_c, p_c, n_d, p_d to the variables.
+  [[nodiscard]] std::vector<KktLayout> KktLayouts() const;
 
   [[nodiscard]] const std::vector<double>& XLower() const { return x_l_; }
   [[nodiscard]] const std::vector<double>& XUpper() const { return x_u_; }

@@ -13,6 +13,7 @@
 #include <coin/IpSolveStatistics.hpp>
 
 #include "flight_sw/guidance/optimal/guidance_nlp.hpp"
+#include "flight_sw/guidance/optimal/ma27_adapter.hpp"
 
 namespace fsvf::guidance {
 
@@ -283,6 +284,7 @@ struct OptimalGuidance::Impl {
     SolveStatus status = SolveStatus::kNumericalFailure;
     int iterations = 0;
     bool restoration = false;
+    bool kkt_fallback = false;
     double violation = 0.0;
     Trajectory trajectory;
     double tf_s = 0.0, fuel_kg = 0.0, landing_error_m = 0.0;
@@ -318,18 +320,38 @@ struct OptimalGuidance::Impl {
     nlp->restoration = false;
     nlp->solver_return = Ipopt::UNASSIGNED;
     nlp->x_sol.clear();
-    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
+    if (o.kkt_solver == KktSolver::kStage) {
+      bool unsupported = false;
+      {
+        ScopedStageSolver kkt(nlp->KktLayouts());
+        st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+        unsupported = kkt.Unsupported();
+        if (unsupported) run.message = "stage KKT solver: " + kkt.Error() + "; ";
+      }
+      if (unsupported) {  // a system the stage layout does not describe: redo the solve with MUMPS
+        run.kkt_fallback = true;
+        app->Options()->SetStringValue("linear_solver", "mumps");
+        nlp->deadline_hit = false;
+        nlp->restoration = false;
+        nlp->x_sol.clear();
+        st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+        app->Options()->SetStringValue("linear_solver", "ma27");
+      }
+    } else {
+      st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    }
     Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
     run.iterations = IsValid(stats) ? stats->IterationCount() : 0;
     run.restoration = nlp->restoration;
     if (static_cast<int>(nlp->x_sol.size()) != nlp->N()) {
       run.status = SolveStatus::kNumericalFailure;
-      run.message = "ipopt returned status " + std::to_string(static_cast<int>(st)) + " without a point";
+      run.message += "ipopt returned status " + std::to_string(static_cast<int>(st)) + " without a point";
       return run;
     }
     run.violation = nlp->MaxScaledViolation(nlp->x_sol.data(), nlp->g_sol.data());
     run.status = MapStatus(st, nlp->deadline_hit, run.violation);
-    run.message = "ipopt status " + std::to_string(static_cast<int>(st));
+    run.message += "ipopt status " + std::to_string(static_cast<int>(st));
     const std::vector<double>& x = nlp->x_sol;
     const int N = o.nodes;
     run.tf_s = x[static_cast<std::size_t>(nlp->Tf())];
@@ -380,7 +402,12 @@ OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(st
   opts->SetStringValue("mu_strategy", "adaptive");
   opts->SetStringValue("nlp_scaling_method", "user-scaling");
   opts->SetStringValue("hessian_approximation", "exact");
-  opts->SetStringValue("linear_solver", "mumps");
+  if (o.kkt_solver == KktSolver::kStage) {
+    InstallStageSolverAsMa27();
+    opts->SetStringValue("linear_solver", "ma27");  // the stage solver behind Ipopt's MA27 interface
+  } else {
+    opts->SetStringValue("linear_solver", "mumps");
+  }
   opts->SetNumericValue("warm_start_bound_push", 1e-6);
   // Measured here (guidance_bench): MUMPS's default 1000 % workspace over-allocation costs ~25 % of a
   // solve at this size, and the forced refinement step ~10 % (Ipopt still refines when residuals ask).
@@ -457,6 +484,7 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     res.fuel_kg = r.fuel_kg;
     res.max_violation = r.violation;
     res.restoration_phase = res.restoration_phase || r.restoration;
+    res.kkt_fallbacks += r.kkt_fallback ? 1 : 0;
     res.landing_error_m = r.landing_error_m;
     res.message = r.message;
   };

@@ -54,8 +54,14 @@ struct OptimalProblem {
   ProblemKind kind = ProblemKind::kMinFuel;  ///< requested; the solver may switch (auto_min_error)
 };
 
+enum class KktSolver {
+  kStage,  ///< structure-exploiting block-tridiagonal solver (stage_kkt_solver.hpp), MUMPS as fallback
+  kMumps,  ///< Ipopt's MUMPS
+};
+
 struct SolverOptions {
   int nodes = 30;               ///< grid nodes (>= 3); intervals = nodes - 1
+  KktSolver kkt_solver = KktSolver::kStage;  ///< linear solver of Ipopt's augmented system
   double deadline_s = 0.5;      ///< wall-clock limit of one Solve (checked once per Ipopt iteration)
   int max_iterations = 200;
   double tol = 1e-6;            ///< Ipopt tol (scaled problem)
@@ -97,6 +103,7 @@ struct SolveResult {
   double solve_ms = 0.0;                     ///< wall time of the whole call
   double max_violation = 0.0;                ///< largest scaled constraint/bound violation (dimensionless)
   bool restoration_phase = false;            ///< Ipopt entered restoration (a symptom to log)
+  int kkt_fallbacks = 0;                     ///< solves the stage KKT solver handed to MUMPS
   int solves = 0;                            ///< Ipopt solves run (0: decided by pre-checks)
   double landing_error_m = 0.0;              ///< horizontal distance of r(tf) to the target
   std::string message;                       ///< short reason (pre-check, Ipopt status)
