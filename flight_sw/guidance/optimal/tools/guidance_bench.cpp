@@ -217,6 +217,10 @@ int main(int argc, char** argv) {
   cli.add_option("--warm-mu", warm_mu, "mu_init of warm starts")->check(CLI::PositiveNumber);
   cli.add_flag("--no-warm-multipliers", no_warm_mult, "warm-start the primal point only");
   cli.add_flag("--warm-adaptive", warm_adaptive, "adaptive (not monotone) mu strategy for warm starts");
+  std::string kkt = "stage";
+  cli.add_option("--kkt", kkt, "linear solver of the KKT system")->check(CLI::IsMember({"stage", "mumps"}));
+  bool no_baseline = false;
+  cli.add_flag("--no-baseline", no_baseline, "skip the MUMPS baseline (cold solves of the same set)");
   cli.add_flag("--verbose", verbose, "one line per problem on stderr");
   cli.add_flag("--version", version, "print version and git revision");
   CLI11_PARSE(cli, argc, argv);
@@ -227,6 +231,7 @@ int main(int argc, char** argv) {
 
   SolverOptions so;
   so.nodes = nodes;
+  so.kkt_solver = kkt == "mumps" ? KktSolver::kMumps : KktSolver::kStage;
   so.deadline_s = deadline_s;
   so.warm_start_mu_init = warm_mu;
   so.warm_start_multipliers = !no_warm_mult;
@@ -244,6 +249,13 @@ int main(int argc, char** argv) {
   ref_opt.deadline_s = 10.0;
   ref_opt.max_iterations = 3000;
   OptimalGuidance reference(ref_opt);
+  // Baseline: Ipopt's MUMPS on the same cold problems (timed apart; also checks the two agree).
+  SolverOptions base_opt = so;
+  base_opt.kkt_solver = KktSolver::kMumps;
+  OptimalGuidance baseline(base_opt);
+  std::vector<Timing> base_cold;
+  double max_fuel_rel_diff = 0.0;
+  int fallbacks = 0, restorations = 0;
 
   Generator gen(seed);
   std::vector<Timing> cold, warm;
@@ -252,7 +264,9 @@ int main(int argc, char** argv) {
   int feasible = 0, infeasible_confirmed = 0;
   nlohmann::json failures = nlohmann::json::array();
   // Warm up (first MUMPS/Ipopt call allocates).
-  (void)guidance.Solve(gen.Descent(false, false).problem);
+  const OptimalProblem warm_up = gen.Descent(false, false).problem;
+  (void)guidance.Solve(warm_up);
+  if (!no_baseline) (void)baseline.Solve(warm_up);
   for (int i = 0; i < count; ++i) {
     Case c;
     switch (i % 6) {
@@ -300,6 +314,16 @@ int main(int argc, char** argv) {
     }
     if (!feasible_case) continue;
     ++feasible;
+    fallbacks += rc.kkt_fallbacks + (have_warm ? rw.kkt_fallbacks : 0);
+    restorations += (rc.restoration_phase ? 1 : 0) + (have_warm && rw.restoration_phase ? 1 : 0);
+    if (!no_baseline) {
+      const double b0 = CpuMs();
+      const SolveResult rb = baseline.Solve(c.problem);
+      base_cold.push_back(Timing{rb.solve_ms, rb.iterations, Ok(rb), CpuMs() - b0});
+      if (Ok(rb) && Ok(rc) && rb.kind == rc.kind && rb.fuel_kg > 0.0) {
+        max_fuel_rel_diff = std::max(max_fuel_rel_diff, std::abs(rc.fuel_kg - rb.fuel_kg) / rb.fuel_kg);
+      }
+    }
     kinds[ToString(rc.kind)]++;
     const Timing sc{rc.solve_ms, rc.iterations, Ok(rc), cpu_cold};
     cold.push_back(sc);
@@ -326,6 +350,16 @@ int main(int argc, char** argv) {
   j["replan_dt_s"] = replan_dt_s;
   j["kinds_solved"] = kinds;
   j["failures"] = failures;
+  j["kkt_solver"] = kkt;
+  j["kkt_fallbacks_to_mumps"] = fallbacks;
+  j["restoration_phases"] = restorations;
+  if (!no_baseline) {
+    j["baseline_mumps_cold"] = Stats(base_cold);
+    const double bm = j["baseline_mumps_cold"].value("median_ms", 0.0);
+    const double cm = j["cold"].value("median_ms", 0.0);
+    j["speedup_cold_median_vs_mumps"] = cm > 0.0 ? bm / cm : 0.0;
+    j["max_fuel_rel_diff_vs_mumps"] = max_fuel_rel_diff;
+  }
   for (auto& [cat, cw] : by_cat) {
     j["categories"][cat] = {{"cold", Stats(cw.first)}, {"warm", Stats(cw.second)}};
   }
@@ -334,7 +368,7 @@ int main(int argc, char** argv) {
   j["machine"] = {{"cpu", CpuModel()},
                   {"kernel", std::string(u.sysname) + " " + u.release},
                   {"hardware_concurrency", std::thread::hardware_concurrency()},
-                  {"ipopt", "3.11.9 (Debian, MUMPS)"},
+                  {"ipopt", "3.11.9 (Debian)"},
                   {"version", FSVF_VERSION},
                   {"git_revision", FSVF_GIT_REVISION}};
   const std::filesystem::path path(out);
@@ -345,6 +379,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   f << j.dump(1) << "\n";
+  std::printf("kkt %s: fallbacks to MUMPS %d, restoration phases %d",
+              kkt.c_str(), fallbacks, restorations);
+  if (!no_baseline) {
+    std::printf("; MUMPS baseline cold median %.2f ms (x%.2f), max fuel difference %.2e",
+                j["baseline_mumps_cold"].value("median_ms", 0.0), j.value("speedup_cold_median_vs_mumps", 0.0),
+                max_fuel_rel_diff);
+  }
+  std::printf("\n");
   std::printf("cold: median %.2f ms, mean %.2f, p99 %.2f, max %.2f, iterations median %d, success %.3f, cpu median %.2f ms\n",
               j["cold"].value("median_ms", 0.0), j["cold"].value("mean_ms", 0.0), j["cold"].value("p99_ms", 0.0),
               j["cold"].value("max_ms", 0.0), j["cold"].value("iterations_median", 0),
