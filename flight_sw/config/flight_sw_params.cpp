@@ -136,6 +136,10 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
     gp.solver.tol = g->Number("tol", gp.solver.tol, Range::Positive());
     gp.solver.acceptable_tol = g->Number("acceptable_tol", gp.solver.acceptable_tol, Range::Positive());
     gp.solver.auto_min_error = g->Bool("auto_min_error", gp.solver.auto_min_error);
+    gp.solver.kkt_solver = g->Choice("kkt_solver", {"stage", "mumps"},
+                                  gp.solver.kkt_solver == guidance::KktSolver::kMumps ? "mumps" : "stage") == "mumps"
+                         ? guidance::KktSolver::kMumps
+                         : guidance::KktSolver::kStage;
     gp.lambda1 = g->Number("lambda1", gp.lambda1, Range::NonNegative());
     gp.lambda2 = g->Number("lambda2", gp.lambda2, Range::NonNegative());
     gp.glide_slope_rad =

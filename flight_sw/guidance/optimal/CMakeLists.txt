@@ -23,3 +23,7 @@ fsvf_add_executable(guidance_bench
 fsvf_add_test(optimal_guidance_test
   SOURCES test/optimal_guidance_test.cpp
   DEPS fsvf_optimal_guidance_io)
+
+fsvf_add_test(stage_kkt_solver_test
+  SOURCES test/stage_kkt_solver_test.cpp
+  DEPS fsvf_optimal_guidance Eigen3::Eigen)

@@ -159,6 +159,39 @@ TEST_CASE("re-integrated DTV plans satisfy every constraint", "[optimal_guidance
   }
 }
 
+TEST_CASE("the stage KKT solver and MUMPS give the same plans", "[optimal_guidance][kkt]") {
+  for (const char* name : {"dtv_ascent", "dtv_descent", "dtv_retarget", "dtv_engine_fault", "dtv_fuel_short",
+                           "mars_landing"}) {
+    INFO(name);
+    const GuidanceCase c = Load(name);
+    SolverOptions so = c.solver;
+    so.kkt_solver = KktSolver::kStage;
+    SolverOptions sm = c.solver;
+    sm.kkt_solver = KktSolver::kMumps;
+    OptimalGuidance gs(so), gm(sm);
+    const SolveResult rs = gs.Solve(c.problem);
+    const SolveResult rm = gm.Solve(c.problem);
+    REQUIRE(Good(rs));
+    REQUIRE(Good(rm));
+    CHECK(rs.kkt_fallbacks == 0);  // the stage layout described every system Ipopt built
+    CHECK(rs.kind == rm.kind);
+    CHECK(rs.fuel_kg == Approx(rm.fuel_kg).epsilon(1e-6));
+    CHECK(rs.tf_s == Approx(rm.tf_s).epsilon(1e-5));
+    CHECK(rs.landing_error_m == Approx(rm.landing_error_m).margin(1e-4));
+  }
+}
+
+TEST_CASE("Ipopt's restoration phase runs on the stage KKT solver too", "[optimal_guidance][kkt]") {
+  GuidanceCase c = Load("dtv_descent");
+  c.solver.ipopt_options.emplace_back("start_with_resto", "yes");
+  OptimalGuidance g(c.solver);
+  const SolveResult r = g.Solve(c.problem);
+  CHECK(r.restoration_phase);
+  CHECK(r.kkt_fallbacks == 0);
+  REQUIRE(Good(r));
+  CheckPlan(c.problem, r);
+}
+
 TEST_CASE("the Mars powered-descent case (tonnes, kN) is solved and re-integrates", "[optimal_guidance][mars]") {
   const GuidanceCase c = Load("mars_landing");
   OptimalGuidance g(c.solver);

@@ -67,6 +67,10 @@ GuidanceCase ReadGuidanceCase(ConfigNode& root) {
     s.tol = so->Number("tol", s.tol, Range::Positive());
     s.acceptable_tol = so->Number("acceptable_tol", s.acceptable_tol, Range::Positive());
     s.auto_min_error = so->Bool("auto_min_error", s.auto_min_error);
+    s.kkt_solver = so->Choice("kkt_solver", {"stage", "mumps"},
+                                  s.kkt_solver == KktSolver::kMumps ? "mumps" : "stage") == "mumps"
+                         ? KktSolver::kMumps
+                         : KktSolver::kStage;
     s.print_level = so->Integer("print_level", s.print_level, Range::Between(0, 12));
     so->Finish();
   }
