@@ -5,6 +5,7 @@ fsvf_add_library(fsvf_optimal_guidance
     guidance_nlp.cpp
     stage_kkt_solver.cpp
     ma27_adapter.cpp
+    ipopt_task_clock.cpp
   DEPS fsvf_common Eigen3::Eigen PkgConfig::IPOPT PkgConfig::LAPACK)
 
 fsvf_add_library(fsvf_optimal_guidance_io

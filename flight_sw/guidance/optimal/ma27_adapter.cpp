@@ -9,7 +9,7 @@
 namespace fsvf::guidance {
 namespace {
 
-thread_local ScopedStageSolver* g_active = nullptr;
+thread_local StageSolverSet* g_active = nullptr;
 
 // MA27's INFO(1) codes that Ipopt's Ma27TSolverInterface acts on.
 constexpr ipfint kInfoSingular = 3;  // -> SYMSOLVER_SINGULAR (Ipopt then regularises)
@@ -85,14 +85,21 @@ void InstallStageSolverAsMa27() {
   std::call_once(once, [] { LSL_setMA27(&StageMa27ad, &StageMa27bd, &StageMa27cd, &StageMa27id); });
 }
 
-ScopedStageSolver::ScopedStageSolver(std::vector<KktLayout> layouts)
-    : layouts_(std::move(layouts)), solvers_(layouts_.size()), previous_(g_active) {
-  g_active = this;
+void StageSolverSet::SetLayouts(std::vector<KktLayout> layouts) {
+  bool same = layouts.size() == layouts_.size();
+  for (std::size_t i = 0; same && i < layouts.size(); ++i) same = layouts[i] == layouts_[i];
+  if (same) return;
+  layouts_ = std::move(layouts);
+  solvers_.assign(layouts_.size(), StageKktSolver{});
 }
 
-ScopedStageSolver::~ScopedStageSolver() { g_active = previous_; }
+void StageSolverSet::BeginSolve() {
+  unsupported_ = false;
+  factorizations_ = 0;
+  error_.clear();
+}
 
-StageKktSolver* ScopedStageSolver::Find(int n, const KktLayout** layout) {
+StageKktSolver* StageSolverSet::Find(int n, const KktLayout** layout) {
   for (std::size_t i = 0; i < layouts_.size(); ++i) {
     if (layouts_[i].Dimension() == n) {
       *layout = &layouts_[i];
@@ -102,9 +109,13 @@ StageKktSolver* ScopedStageSolver::Find(int n, const KktLayout** layout) {
   return nullptr;
 }
 
-void ScopedStageSolver::MarkUnsupported(std::string why) {
+void StageSolverSet::MarkUnsupported(std::string why) {
   if (!unsupported_) error_ = std::move(why);
   unsupported_ = true;
 }
+
+ScopedMa27Binding::ScopedMa27Binding(StageSolverSet& set) : previous_(g_active) { g_active = &set; }
+
+ScopedMa27Binding::~ScopedMa27Binding() { g_active = previous_; }
 
 }  // namespace fsvf::guidance

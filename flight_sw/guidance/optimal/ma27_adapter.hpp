@@ -17,13 +17,14 @@ namespace fsvf::guidance {
 /// Registers the MA27 entry points with Ipopt's loader (idempotent, process-wide).
 void InstallStageSolverAsMa27();
 
-/// Binds layouts to this thread's MA27 calls for its lifetime (one Ipopt solve).
-class ScopedStageSolver {
+/// The stage solvers of one OptimalGuidance (the problem's and the restoration problem's), kept across
+/// solves so their storage is reused while the NLP structure stays the same.
+class StageSolverSet {
  public:
-  explicit ScopedStageSolver(std::vector<KktLayout> layouts);
-  ~ScopedStageSolver();
-  ScopedStageSolver(const ScopedStageSolver&) = delete;
-  ScopedStageSolver& operator=(const ScopedStageSolver&) = delete;
+  /// Installs the layouts of the next solve; keeps the solvers' storage if they are unchanged.
+  void SetLayouts(std::vector<KktLayout> layouts);
+  /// Clears the per-solve flags and counters.
+  void BeginSolve();
 
   /// True when Ipopt handed over a system no layout fits (the caller falls back to MUMPS).
   [[nodiscard]] bool Unsupported() const { return unsupported_; }
@@ -38,10 +39,21 @@ class ScopedStageSolver {
  private:
   std::vector<KktLayout> layouts_;
   std::vector<StageKktSolver> solvers_;
-  ScopedStageSolver* previous_ = nullptr;
   bool unsupported_ = false;
   int factorizations_ = 0;
   std::string error_;
+};
+
+/// Routes this thread's MA27 calls to `set` for its lifetime (one Ipopt solve).
+class ScopedMa27Binding {
+ public:
+  explicit ScopedMa27Binding(StageSolverSet& set);
+  ~ScopedMa27Binding();
+  ScopedMa27Binding(const ScopedMa27Binding&) = delete;
+  ScopedMa27Binding& operator=(const ScopedMa27Binding&) = delete;
+
+ private:
+  StageSolverSet* previous_;
 };
 
 }  // namespace fsvf::guidance

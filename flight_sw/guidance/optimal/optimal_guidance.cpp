@@ -13,6 +13,7 @@
 #include <coin/IpSolveStatistics.hpp>
 
 #include "flight_sw/guidance/optimal/guidance_nlp.hpp"
+#include "flight_sw/guidance/optimal/ipopt_task_clock.hpp"
 #include "flight_sw/guidance/optimal/ma27_adapter.hpp"
 
 namespace fsvf::guidance {
@@ -279,6 +280,7 @@ struct OptimalGuidance::Impl {
   NlpSignature mult_sig{};
   std::vector<double> z_l, z_u, lambda;
   double cold_mu_init = 0.1;  // Ipopt's default unless overridden
+  StageSolverSet kkt;         // stage KKT solvers, storage kept across solves
 
   struct Run {
     SolveStatus status = SolveStatus::kNumericalFailure;
@@ -323,12 +325,14 @@ struct OptimalGuidance::Impl {
     Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
     if (o.kkt_solver == KktSolver::kStage) {
       bool unsupported = false;
+      kkt.SetLayouts(nlp->KktLayouts());
+      kkt.BeginSolve();
       {
-        ScopedStageSolver kkt(nlp->KktLayouts());
+        const ScopedMa27Binding bind(kkt);
         st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-        unsupported = kkt.Unsupported();
-        if (unsupported) run.message = "stage KKT solver: " + kkt.Error() + "; ";
       }
+      unsupported = kkt.Unsupported();
+      if (unsupported) run.message = "stage KKT solver: " + kkt.Error() + "; ";
       if (unsupported) {  // a system the stage layout does not describe: redo the solve with MUMPS
         run.kkt_fallback = true;
         app->Options()->SetStringValue("linear_solver", "mumps");
@@ -389,6 +393,7 @@ OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(st
   }
   if (o.acceptable_iterations < 0) throw std::invalid_argument("SolverOptions.acceptable_iterations < 0");
   if (!(o.min_error_fuel_weight >= 0.0)) throw std::invalid_argument("SolverOptions.min_error_fuel_weight < 0");
+  if (!IpoptTaskClockIsMonotonic()) throw std::logic_error("ipopt_task_clock.cpp not linked");
   impl_->app = IpoptApplicationFactory();
   impl_->nlp = new GuidanceNlp();
   auto opts = impl_->app->Options();

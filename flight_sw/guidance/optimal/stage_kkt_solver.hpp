@@ -30,6 +30,7 @@ struct KktLayout {
   int num_stages = 0;
   int num_pairs = 0;
   [[nodiscard]] int Dimension() const { return static_cast<int>(kind.size()); }
+  bool operator==(const KktLayout&) const = default;
 };
 
 class StageKktSolver {

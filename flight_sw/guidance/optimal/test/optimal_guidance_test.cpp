@@ -6,8 +6,12 @@
 #include <limits>
 #include <string>
 
-#include <catch2/catch.hpp>
+#include <dlfcn.h>
 
+#include <catch2/catch.hpp>
+#include <coin/IpUtils.hpp>
+
+#include "flight_sw/guidance/optimal/ipopt_task_clock.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 #include "flight_sw/guidance/optimal/tools/problem_yaml.hpp"
 
@@ -190,6 +194,14 @@ TEST_CASE("Ipopt's restoration phase runs on the stage KKT solver too", "[optima
   CHECK(r.kkt_fallbacks == 0);
   REQUIRE(Good(r));
   CheckPlan(c.problem, r);
+}
+
+TEST_CASE("libipopt's task timing resolves to our monotonic clock, not getrusage", "[optimal_guidance][clock]") {
+  // The dynamic linker binds libipopt's PLT calls to the first definition in search order: ours only if
+  // this executable exports it (ipopt_task_clock.hpp).
+  CHECK(dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv") == reinterpret_cast<void*>(&Ipopt::CpuTime));
+  CHECK(dlsym(RTLD_DEFAULT, "_ZN5Ipopt7SysTimeEv") == reinterpret_cast<void*>(&Ipopt::SysTime));
+  CHECK(IpoptTaskClockIsMonotonic());
 }
 
 TEST_CASE("the Mars powered-descent case (tonnes, kN) is solved and re-integrates", "[optimal_guidance][mars]") {
