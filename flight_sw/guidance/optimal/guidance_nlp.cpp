@@ -254,7 +254,11 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
     obj_scaling_ = fuel_scale;
   }
 
-  // Derivative structure from one walk at a representative point (values are irrelevant).
+  // Derivative structure from one walk at a representative point (values are irrelevant). It depends
+  // on the signature only (every emission is unconditional but for flags in it): reused while equal.
+  if (structure_valid_ && structure_sig_ == sig_) return;
+  structure_sig_ = sig_;
+  structure_valid_ = true;
   std::vector<double> xr(static_cast<std::size_t>(n_));
   for (int i = 0; i < n_; ++i) {
     const std::size_t s = static_cast<std::size_t>(i);

@@ -124,6 +124,8 @@ class GuidanceNlp : public Ipopt::TNLP {
   int m_ = 0;
   int n_dyn_rows_ = 0;
   NlpSignature sig_{};
+  NlpSignature structure_sig_{};  // signature the derivative structure below was built for
+  bool structure_valid_ = false;
   double inv_intervals_ = 0.0;  // h = tf * inv_intervals_
   double tan2_tilt_ = 0.0, tan2_glide_ = 0.0;
   double thrust_up_c0_ = 0.0;   // (1 - nu_D) T_max when altitude thrust is on, else T_max
