@@ -3,7 +3,8 @@
 // its minimum-landing-error variant (eq. 32), transcribed with explicit RK4 defects and solved by Ipopt.
 //
 // Frames and units: everything SI, inertial Up-East-North (x = Up). Thrust is a state, its rate the
-// control. One solve at a time per process (MUMPS in Ipopt 3.11 is not thread-safe). Solve never throws:
+// control. Ipopt's KKT systems go to StageKktSolver (stage_kkt_solver.hpp), MUMPS being the fallback;
+// keep one solve at a time per process (MUMPS in Ipopt 3.11 is not thread-safe). Solve never throws:
 // every outcome is a SolveStatus. See docs/guidance.md.
 #include <memory>
 #include <string>
