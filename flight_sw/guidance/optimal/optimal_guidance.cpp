@@ -557,6 +557,7 @@ DerivativeCheckReport OptimalGuidance::CheckDerivatives(const OptimalProblem& p,
   opts->SetNumericValue("derivative_test_perturbation", perturbation);
   opts->SetNumericValue("derivative_test_tol", 1e-4);
   opts->SetIntegerValue("max_iter", 0);
+  opts->SetStringValue("linear_solver", "mumps");  // no stage binding here: the checker only needs a start
   opts->SetStringValue("nlp_scaling_method", "user-scaling");
   if (app->Initialize() != Ipopt::Solve_Succeeded) return rep;
   Ipopt::SmartPtr<GuidanceNlp> nlp = new GuidanceNlp();
