@@ -34,13 +34,15 @@ int main(int argc, char** argv) {
       j["name"] = c.name;
       j["problem_file"] = problem_file;
       j["nodes"] = c.solver.nodes;
+      j["kkt_solver"] = c.solver.kkt_solver == KktSolver::kMumps ? "mumps" : "stage";
       std::cout << j.dump(1) << "\n";
     } else {
       std::printf("%s: status %s, kind %s, tf %.3f s, fuel %.4f kg, %d iterations (%d solves), %.2f ms, "
-                  "max violation %.2e, landing error %.3f m%s\n",
+                  "max violation %.2e, landing error %.3f m, KKT %s%s%s\n",
                   c.name.c_str(), ToString(r.status), ToString(r.kind), r.tf_s, r.fuel_kg, r.iterations,
                   r.solves, r.solve_ms, r.max_violation, r.landing_error_m,
-                  r.restoration_phase ? ", restoration phase" : "");
+                  c.solver.kkt_solver == KktSolver::kMumps ? "mumps" : "stage",
+                  r.kkt_fallbacks > 0 ? " (fell back to mumps)" : "", r.restoration_phase ? ", restoration phase" : "");
       std::printf("%8s %10s %10s %10s %9s %9s %9s %9s %9s %9s %9s\n", "t_s", "r_up", "r_east", "r_north",
                   "v_up", "v_east", "v_north", "T_up", "T_east", "T_north", "m_kg");
       for (const TrajectoryPoint& p : r.trajectory.points) {

@@ -17,6 +17,7 @@ inline nlohmann::json ToJson(const SolveResult& r) {
   j["solve_ms"] = r.solve_ms;
   j["max_violation"] = r.max_violation;
   j["restoration_phase"] = r.restoration_phase;
+  j["kkt_fallbacks"] = r.kkt_fallbacks;
   j["landing_error_m"] = r.landing_error_m;
   j["message"] = r.message;
   nlohmann::json t = nlohmann::json::array(), rr = nlohmann::json::array(), vv = nlohmann::json::array(),
