@@ -512,4 +512,10 @@ time: {}
   neg.replace(neg.find("thrust_min_N: 130"), 17, "thrust_min_N: -1");
   fsvf::ConfigNode badv = fsvf::ConfigNode::LoadString(neg, "neg.yaml");
   CHECK_THROWS_WITH(ReadGuidanceCase(badv), Catch::Contains("neg.yaml:1:") && Catch::Contains("thrust_min_N"));
+  CHECK(c.solver.kkt_solver == KktSolver::kStage);
+  fsvf::ConfigNode mumps = fsvf::ConfigNode::LoadString(good + "solver: {kkt_solver: mumps}\n", "mumps.yaml");
+  CHECK(ReadGuidanceCase(mumps).solver.kkt_solver == KktSolver::kMumps);
+  fsvf::ConfigNode badk = fsvf::ConfigNode::LoadString(good + "solver: {kkt_solver: ma57}\n", "badk.yaml");
+  CHECK_THROWS_WITH(ReadGuidanceCase(badk), Catch::Contains("badk.yaml:8:22") && Catch::Contains("kkt_solver") &&
+                                                Catch::Contains("mumps"));
 }
