@@ -1,36 +1,17 @@
 #pragma once
-// Test fixtures shared by the MVM and core tests: the DTV design model (numbers from the project
-// brief, until config/vehicles/ is used) and a small three-pad mission.
+// Test fixtures shared by the MVM, core and executive tests: the DTV design model (control's test
+// model plus the engine start-up) and a small three-pad mission.
 #include "common/params/vehicle_params.hpp"
+#include "flight_sw/control/control_test_sim.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
 
 namespace fsvf::fsw::test {
 
 inline VehicleParams DtvVehicle() {
-  VehicleParams v;
+  VehicleParams v = control::testsim::DtvParams();  // the one DTV design model of the flight_sw tests
   v.name = "dtv_single";
-  v.mass.mass_wet_kg = 61.6;
-  v.mass.mass_dry_kg = 52.0;
-  v.mass.inertia_diag_kgm2 = Vec3(1.2, 8.0, 8.0);
-  v.mass.height_m = 1.2;
   v.engine.engine_count = 1;
-  v.engine.thrust_min_N = 130.0;
-  v.engine.thrust_max_N = 900.0;
-  v.engine.thrust_rate_max_Nps = 600.0;
-  v.engine.time_constant_s = 0.35;
-  v.engine.alpha_s_per_m = 4e-5;
-  v.engine.beta_per_m = 1e-4;
-  v.engine.nu_D = 0.05;
-  v.engine.startup_time_s = 3.0;
-  v.engine.lever_thrust_m = 0.6;
-  v.vanes.deflection_max_rad = 30.0 * kDegToRad;
-  v.vanes.rate_max_radps = 300.0 * kDegToRad;
-  v.vanes.time_constant_s = 0.03;
-  v.vanes.roll_gain_m = 0.05;
-  v.aero.cd_area_axial_m2 = 0.08;
-  v.aero.cd_area_lateral_m2 = 0.45;
-  v.aero.ram_drag_s_per_m = 1.0 / 450.0;
-  v.aero.lever_pressure_m = 0.1;
+  v.engine.startup_time_s = 3.0;  // the mode and executive tests fly the engine start-up
   return v;
 }
 
