@@ -3,6 +3,8 @@
 colour, takeoff/landing/abort pads as dots, glide-slope cones. Reads log.csv and plans.json.
 
 usage: /usr/bin/python3 scripts/plot_trajectory.py RUN_DIR [--out FILE.png]
+       /usr/bin/python3 scripts/plot_trajectory.py --log SIM/log.csv --plans FSW/plans.json --out FILE.png
+(an SVF run keeps the flown path in vehicle_sim/log.csv and the plans in flight_sw/plans.json)
 """
 import argparse
 import csv
@@ -46,11 +48,15 @@ def cone(ax, apex, slope_deg, height, color):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("run_dir")
+    p.add_argument("run_dir", nargs="?", default=None)
+    p.add_argument("--log", default=None, help="simulator log.csv (default RUN_DIR/log.csv)")
+    p.add_argument("--plans", default=None, help="plans.json (default RUN_DIR/plans.json)")
     p.add_argument("--out", default=None)
     args = p.parse_args()
-    log = read_log(os.path.join(args.run_dir, "log.csv"))
-    with open(os.path.join(args.run_dir, "plans.json")) as f:
+    if args.run_dir is None and (args.log is None or args.plans is None or args.out is None):
+        p.error("give RUN_DIR, or --log, --plans and --out")
+    log = read_log(args.log or os.path.join(args.run_dir, "log.csv"))
+    with open(args.plans or os.path.join(args.run_dir, "plans.json")) as f:
         plans = json.load(f)
 
     fig = plt.figure(figsize=(9, 7))
@@ -75,7 +81,7 @@ def main():
     ax.set_xlabel("East [m]")
     ax.set_ylabel("North [m]")
     ax.set_zlabel("Up [m]")
-    ax.set_title(plans.get("title", os.path.basename(os.path.normpath(args.run_dir))))
+    ax.set_title(plans.get("title", "run"))
     ax.legend(fontsize=7, loc="upper left")
     out = args.out or os.path.join(args.run_dir, "trajectory.png")
     fig.tight_layout()

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "common/params/mission_params.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/core/flight_software.hpp"
+#include "flight_sw/core/plan_record.hpp"
 #include "flight_sw/executive/executive.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
 #include "link/link_endpoint.hpp"
@@ -51,6 +53,28 @@ long ResidentKb() {
   }
   return 0;
 }
+
+/// Keeps a PlanRecord of every solve (plans.json, summary) around the real solver. Solve runs on the
+/// executive's solver thread; Records() is read after the executive has stopped.
+class RecordingPlanSolver : public exec::PlanSolver {
+ public:
+  explicit RecordingPlanSolver(exec::PlanSolver& inner) : inner_(inner) {}
+  fsw::PlanResult Solve(const fsw::PlanRequest& request) override {
+    fsw::PlanResult result = inner_.Solve(request);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    records_.push_back(fsw::MakePlanRecord(request, result));
+    return result;
+  }
+  std::vector<fsw::PlanRecord> Records() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return records_;
+  }
+
+ private:
+  exec::PlanSolver& inner_;
+  std::mutex mutex_;
+  std::vector<fsw::PlanRecord> records_;
+};
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
@@ -180,7 +204,8 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
 
   // --- Components ---
   fsw::FlightSoftware core(mission.vehicle, params);
-  exec::OptimalPlanSolver solver(params.guidance.solver);
+  exec::OptimalPlanSolver optimal(params.guidance.solver);
+  RecordingPlanSolver solver(optimal);
   nlohmann::json summary;
   summary["mode"] = cfg.realtime ? "realtime" : "lockstep";
   summary["link"] = ep->Describe();
@@ -316,10 +341,14 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   summary["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   summary["flight"] = EventsJson(core);
+  std::vector<fsw::PlanRecord> plans = solver.Records();
+  fsw::MarkApplied(core.Events(), plans);
+  summary["solves"] = fsw::PlanRecordsJson(plans);
   summary["link_stats"] = LinkJson(ep->Stats());
   std::string events = fsw::EventsCsvHeader() + "\n";
   for (const auto& e : core.Events()) fsw::AppendEventCsv(e, events);
   WriteText(out / "events.csv", events);
+  WriteText(out / "plans.json", fsw::PlansJson(mission.mission.name, params, plans).dump(1) + "\n");
   WriteText(out / "summary.json", summary.dump(2) + "\n");
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),

@@ -7,6 +7,10 @@ fsvf_add_library(fsvf_flight_software
   SOURCES flight_software.cpp
   DEPS fsvf_flight_log fsvf_mvm fsvf_control fsvf_takeoff_landing fsvf_optimal_guidance)
 
+fsvf_add_library(fsvf_plan_record
+  SOURCES plan_record.cpp
+  DEPS fsvf_flight_software fsvf_fsw_config nlohmann_json::nlohmann_json)
+
 fsvf_add_test(flight_log_test
   SOURCES flight_log_test.cpp
   DEPS fsvf_flight_log)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # FES-vs-SVF equivalence of one mission.
 #   equivalence.sh BIN_DIR MISSION LINK MODE PORT OUT_DIR
-# lockstep: the SVF's command stream (digest of every ActuatorCommand, both processes) and touchdown
-#           state must equal the FES's bit for bit.
+# lockstep: the SVF's command stream (digest of every ActuatorCommand, both processes), touchdown
+#           state and plans (plans.json) must equal the FES's bit for bit.
 # realtime: the SVF must land within tolerance of the FES: landing error difference <= 0.5 m and
 #           fuel difference <= 3 % (real time shifts when plans are applied by up to one period, and
 #           commands are applied up to one period late: the flights differ, the outcome must not).
@@ -12,7 +12,7 @@ name=$(basename "$mission" .yaml)
 rm -rf "$out"; mkdir -p "$out"
 "$bin/fes" --mission "$mission" --out "$out/fes" --no-plot > "$out/fes.txt" || true
 svf_rc=0
-scripts/svf --mission "$mission" --link "$link" --mode "$mode" --port "$port" --out "$out/svf" --no-build \
+scripts/svf --mission "$mission" --link "$link" --mode "$mode" --port "$port" --out "$out/svf" --no-build --no-plot \
   > "$out/svf.txt" 2>&1 || svf_rc=$?
 cat "$out/fes.txt" "$out/svf.txt"
 /usr/bin/python3 - "$out" "$mode" <<'PY'
@@ -37,6 +37,10 @@ if mode == "lockstep":
     if td_f and td_s:
         for k in ["t_s", "r_I_m", "v_I_mps", "tilt_deg", "rate_norm_degps", "fuel_used_kg"]:
             check(td_f[k] == td_s[k], f"touchdown {k} identical: {td_s[k]}")
+    # Every plan (id, reason, status, kind, t_apply, applied, node positions) bit for bit.
+    pf = json.load(open(f"{out}/fes/plans.json"))
+    ps = json.load(open(f"{out}/svf/flight_sw/plans.json"))
+    check(pf == ps, f"flight_sw plans.json == FES plans.json ({len(ps['plans'])} plans)")
 else:
     # Real time: the simulator applies the newest command at each release, so its applied stream
     # legitimately differs from the one flight_sw sent (a command may be applied twice or skipped).

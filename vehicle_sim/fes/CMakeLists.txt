@@ -1,7 +1,7 @@
 # The FES: vehicle simulator + flight software in one process (deterministic, faster than real time).
 fsvf_add_library(fsvf_fes
   SOURCES fes_runner.cpp pass_criteria.cpp
-  DEPS fsvf_vehicle_sim fsvf_flight_software fsvf_executive_fsw fmt::fmt nlohmann_json::nlohmann_json)
+  DEPS fsvf_vehicle_sim fsvf_flight_software fsvf_plan_record fsvf_executive_fsw fmt::fmt nlohmann_json::nlohmann_json)
 
 fsvf_add_executable(fes
   SOURCES fes_main.cpp

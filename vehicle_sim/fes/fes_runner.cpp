@@ -35,32 +35,6 @@ int ClosestPad(const std::vector<fsw::Pad>& pads, const Vec3& r_I_m) {
   return best;
 }
 
-nlohmann::json PlansJson(const FesMission& m, const std::vector<SolveRecord>& solves) {
-  nlohmann::json pads = nlohmann::json::array();
-  const auto& t = m.fsw.targets;
-  for (std::size_t i = 0; i < t.pads.size(); ++i) {
-    const auto& p = t.pads[i];
-    const bool is_takeoff = static_cast<int>(i) == t.takeoff_pad;
-    const bool is_landing = static_cast<int>(i) == t.landing_pad;
-    bool is_retarget = false;
-    for (const auto& rt : t.retargets) is_retarget |= rt.pad_index == static_cast<int>(i);
-    const std::string role = is_takeoff ? "takeoff" : (is_landing || is_retarget) ? "landing" : "abort";
-    pads.push_back({{"name", role == p.name ? p.name : role},
-                    {"pad", p.name},
-                    {"r_I_m", {p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]}},
-                    {"cone", !is_takeoff}});
-  }
-  nlohmann::json plans = nlohmann::json::array();
-  for (const auto& s : solves) {
-    plans.push_back({{"id", s.id}, {"reason", s.reason}, {"status", s.status}, {"kind", s.kind},
-                     {"t_apply_s", s.t_apply_s}, {"applied", s.applied}, {"r_I_m", s.r_I_m}});
-  }
-  return {{"title", m.sim.mission.name},
-          {"glide_slope_deg", m.fsw.guidance.glide_slope_rad * kRadToDeg},
-          {"pads", pads},
-          {"plans", plans}};
-}
-
 double ThreadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -122,7 +96,6 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
   const TimeNs dt_ns = m.fsw.period_ns;
   const TimeNs t_end_ns = SecondsToNs(m.sim.mission.duration_s);
   const TimeNs stop_after_ns = SecondsToNs(opt.stop_after_shutdown_s);
-  std::map<std::uint32_t, std::size_t> solve_index;
   msg::StreamDigest digest;
   FlightFacts& f = res.facts;
   vsim::RunEndDetector run_end(t_end_ns, stop_after_ns);
@@ -148,23 +121,7 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
       const auto s0 = Clock::now();
       fsw::PlanResult result = solver.Solve(*req);
       solver_d += Clock::now() - s0;
-      SolveRecord s;
-      s.id = req->id;
-      s.reason = req->reason;
-      s.t_request_s = NsToSeconds(req->t_request_ns);
-      s.t_apply_s = NsToSeconds(req->t_apply_ns);
-      s.status = guidance::ToString(result.result.status);
-      s.kind = guidance::ToString(result.result.kind);
-      s.solve_ms = result.result.solve_ms;
-      s.tf_s = result.result.tf_s;
-      s.fuel_kg = result.result.fuel_kg;
-      s.max_violation = result.result.max_violation;
-      s.landing_error_m = result.result.landing_error_m;
-      s.iterations = result.result.iterations;
-      for (const auto& p : result.result.trajectory.points) {
-        s.r_I_m.push_back({p.r_I_m[0], p.r_I_m[1], p.r_I_m[2]});
-      }
-      solve_index[s.id] = res.solves.size();
+      fsw::PlanRecord s = fsw::MakePlanRecord(*req, result);
       res.solves.push_back(std::move(s));
       fsw.OfferPlanResult(std::move(result));
     }
@@ -218,26 +175,15 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
       f.plan_reasons.emplace_back(e.detail);
       f.min_error_used |=
           std::strcmp(e.what, guidance::ToString(guidance::ProblemKind::kMinLandingError)) == 0;
-      if (auto it = solve_index.find(e.plan_id); it != solve_index.end()) {
-        res.solves[it->second].applied = true;
-      }
     }
     f.emergency |= e.kind == fsw::MvmEventKind::kEmergency;
   }
   f.final_mode = static_cast<int>(fsw.Mode());
   res.verdict = Evaluate(m.criteria, f);
+  fsw::MarkApplied(fsw.Events(), res.solves);
 
   // summary.json
-  nlohmann::json solves = nlohmann::json::array();
-  std::vector<double> solve_ms;
-  for (const auto& s : res.solves) {
-    solves.push_back({{"id", s.id}, {"reason", s.reason}, {"t_request_s", s.t_request_s},
-                      {"t_apply_s", s.t_apply_s}, {"status", s.status}, {"kind", s.kind},
-                      {"solve_ms", s.solve_ms}, {"iterations", s.iterations}, {"tf_s", s.tf_s},
-                      {"fuel_kg", s.fuel_kg}, {"max_violation", s.max_violation},
-                      {"planned_landing_error_m", s.landing_error_m},
-                      {"applied", s.applied}});
-  }
+  const nlohmann::json solves = fsw::PlanRecordsJson(res.solves);
   const auto& c = fsw.Counters();
   nlohmann::json& j = res.summary;
   j["mission"] = m.sim.mission.name;
@@ -292,7 +238,7 @@ FesResult RunFes(const FesMission& m, const FesOptions& opt) {
     for (const auto& e : fsw.Events()) fsw::AppendEventCsv(e, events);
     WriteText(out / "events.csv", events);
     WriteText(out / "summary.json", j.dump(2) + "\n");
-    WriteText(out / "plans.json", PlansJson(m, res.solves).dump(1) + "\n");
+    WriteText(out / "plans.json", fsw::PlansJson(m.sim.mission.name, m.fsw, res.solves).dump(1) + "\n");
     vsim::WriteResolvedConfig((out / "config.resolved.yaml").string(), m.sim, m.path);
     if (opt.plot) {
       const std::string cmdline = fmt::format(

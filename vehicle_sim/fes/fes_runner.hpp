@@ -11,6 +11,7 @@
 
 #include "common/params/mission_params.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
+#include "flight_sw/core/plan_record.hpp"
 #include "vehicle_sim/fes/pass_criteria.hpp"
 
 namespace fsvf::fes {
@@ -36,23 +37,10 @@ struct FesOptions {
   double solver_deadline_s = 60.0;
 };
 
-/// One solve of the run, for summary.json and the plot.
-struct SolveRecord {
-  std::uint32_t id = 0;
-  std::string reason;
-  double t_request_s = 0, t_apply_s = 0;
-  std::string status, kind;
-  double solve_ms = 0, tf_s = 0, fuel_kg = 0, max_violation = 0;
-  double landing_error_m = 0;  ///< horizontal miss of the plan's end to its target (min-error plans)
-  int iterations = 0;
-  bool applied = false;
-  std::vector<std::array<double, 3>> r_I_m;  ///< node positions (plot)
-};
-
 struct FesResult {
   Verdict verdict;
   FlightFacts facts;
-  std::vector<SolveRecord> solves;
+  std::vector<fsw::PlanRecord> solves;
   std::vector<int> mode_sequence;
   double sim_time_s = 0;
   double wall_time_s = 0;
