@@ -25,6 +25,7 @@ std::size_t Z(int i) { return static_cast<std::size_t>(i); }
 StageKktSolver::Status StageKktSolver::Fail(std::string message) {
   error_ = std::move(message);
   factored_ = false;
+  analysed_ = false;
   return Status::kUnsupported;
 }
 
@@ -37,6 +38,7 @@ int StageKktSolver::MaxStageSize() const {
 StageKktSolver::Status StageKktSolver::Analyse(const KktLayout& layout, int n, int nz, const int* irn,
                                                const int* jcn) {
   factored_ = false;
+  analysed_ = false;
   error_.clear();
   if (n != layout.Dimension() || static_cast<int>(layout.stage.size()) != n) {
     return Fail("augmented system has " + std::to_string(n) + " rows, layout " +
@@ -207,6 +209,7 @@ StageKktSolver::Status StageKktSolver::Analyse(const KktLayout& layout, int n, i
     const auto b = jd_loc_.begin() + pr.jd_begin, en = jd_loc_.begin() + pr.jd_end;
     dest_[Z(e)] = jd_off_ + static_cast<int>(std::lower_bound(b, en, local_[Z(j)]) - jd_loc_.begin());
   }
+  analysed_ = true;
   return Status::kOk;
 }
 
@@ -229,6 +232,7 @@ int StageKktSolver::CountNegative(const double* a, int n, const int* ipiv) {
 StageKktSolver::Status StageKktSolver::Factor(const double* a, int& neg_eigenvalues) {
   factored_ = false;
   neg_eigenvalues = 0;
+  if (!analysed_) return Fail("Factor without a successful Analyse");
   std::fill(arena_.begin(), arena_.end(), 0.0);
   for (int e = 0; e < nz_; ++e) arena_[Z(dest_[Z(e)])] += a[e];
   double* ar = arena_.data();

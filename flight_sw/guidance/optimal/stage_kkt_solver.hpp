@@ -41,6 +41,7 @@ class StageKktSolver {
   /// kUnsupported (with Error()) when an entry couples rows the layout says cannot be coupled.
   Status Analyse(const KktLayout& layout, int n, int nz, const int* irn, const int* jcn);
   /// Factorises the matrix with values a[0..nz) in the analysed pattern. neg_eigenvalues: inertia.
+  /// kUnsupported if the last Analyse failed.
   Status Factor(const double* a, int& neg_eigenvalues);
   /// Solves in place with the last successful factorisation.
   void Solve(double* rhs);
@@ -86,6 +87,7 @@ class StageKktSolver {
   std::vector<double> arena_;
   std::vector<double> z_;         // solve workspace (stages then arrow)
   std::vector<double> work_;      // dsytrf workspace
+  bool analysed_ = false;
   bool factored_ = false;
   std::string error_;
 };

@@ -144,6 +144,8 @@ TEST_CASE("the stage KKT solver refuses couplings its layout excludes", "[optima
   CHECK(solver.Analyse(sys.layout, n, static_cast<int>(sys.a.size()), sys.irn.data(), sys.jcn.data()) ==
         StageKktSolver::Status::kUnsupported);
   CHECK_THAT(solver.Error(), Catch::Contains("couple stages 0 and 2"));
+  int neg = 0;
+  CHECK(solver.Factor(sys.a.data(), neg) == StageKktSolver::Status::kUnsupported);  // nothing half-built
   // A dimension that is not the layout's.
   CHECK(solver.Analyse(sys.layout, n + 1, 0, sys.irn.data(), sys.jcn.data()) ==
         StageKktSolver::Status::kUnsupported);
