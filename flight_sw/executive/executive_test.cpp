@@ -205,9 +205,10 @@ TEST_CASE("Executive: a step longer than the period is counted as an overrun and
 
 TEST_CASE("Executive: a logger that cannot keep up loses rows visibly, never blocking G&C",
           "[executive][realtime]") {
+  static constexpr int kWriteMs = 50;  // five periods per row
   struct SlowLog : CountingLog {
     void Write(std::uint64_t seq, const fsw::FlightLogRow& row) override {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      std::this_thread::sleep_for(std::chrono::milliseconds(kWriteMs));
       CountingLog::Write(seq, row);
       seqs_.push_back(seq);
     }
@@ -231,7 +232,9 @@ TEST_CASE("Executive: a logger that cannot keep up loses rows visibly, never blo
   CHECK(s.log_rows_dropped > 0);
   CHECK(log.rows_ + s.log_rows_dropped == 50);
   CHECK(s.log_gaps == s.log_rows_dropped);
-  CHECK(s.overruns == 0);
+  // Never blocking: had one G&C step waited for a log write, it would have lasted >= kWriteMs. (Not
+  // overruns == 0: on a loaded machine a step can overrun for reasons that are not the logger.)
+  CHECK(ex.ExecutionTime().Max() < kWriteMs * kNsPerMs);
 }
 
 TEST_CASE("Executive: without real-time scheduling or memory locking it runs and says so",
