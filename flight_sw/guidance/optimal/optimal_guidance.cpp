@@ -332,8 +332,8 @@ struct OptimalGuidance::Impl {
         st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
       }
       unsupported = kkt.Unsupported();
-      if (unsupported) run.message = "stage KKT solver: " + kkt.Error() + "; ";
       if (unsupported) {  // a system the stage layout does not describe: redo the solve with MUMPS
+        run.message = "stage KKT solver: " + kkt.Error() + "; ";
         run.kkt_fallback = true;
         app->Options()->SetStringValue("linear_solver", "mumps");
         nlp->deadline_hit = false;

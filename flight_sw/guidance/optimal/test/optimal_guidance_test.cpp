@@ -196,6 +196,19 @@ TEST_CASE("Ipopt's restoration phase runs on the stage KKT solver too", "[optima
   CheckPlan(c.problem, r);
 }
 
+TEST_CASE("a system the stage layout does not describe is solved again with MUMPS", "[optimal_guidance][kkt]") {
+  // relax_bounds keeps the fixed initial state as variables: Ipopt's KKT system then has rows no
+  // layout knows, the stage solver refuses it at analysis and the solve falls back.
+  GuidanceCase c = Load("dtv_descent");
+  c.solver.ipopt_options.emplace_back("fixed_variable_treatment", "relax_bounds");
+  OptimalGuidance g(c.solver);
+  const SolveResult r = g.Solve(c.problem);
+  CHECK(r.kkt_fallbacks == 1);
+  CHECK_THAT(r.message, Catch::Contains("stage KKT solver") && Catch::Contains("dimension"));
+  REQUIRE(Good(r));
+  CheckPlan(c.problem, r);
+}
+
 TEST_CASE("libipopt's task timing resolves to our monotonic clock, not getrusage", "[optimal_guidance][clock]") {
   // The dynamic linker binds libipopt's PLT calls to the first definition in search order: ours only if
   // this executable exports it (ipopt_task_clock.hpp).
