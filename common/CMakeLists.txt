@@ -4,6 +4,7 @@ fsvf_add_library(fsvf_common
     ${CMAKE_BINARY_DIR}/generated/version.cpp
     math/rotation.cpp
     config/config_node.cpp
+    time/monotonic_clock.cpp
   DEPS Eigen3::Eigen yaml-cpp::yaml-cpp)
 
 fsvf_add_test(common_test

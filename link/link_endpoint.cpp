@@ -4,6 +4,7 @@
 #include <chrono>
 #include <thread>
 
+#include "common/time/monotonic_clock.hpp"
 #include "link/link_spec.hpp"
 
 namespace fsvf::link {
@@ -17,12 +18,6 @@ const char* PollStatusName(PollStatus s) {
     case PollStatus::kError: return "error";
   }
   return "?";
-}
-
-TimeNs LinkEndpoint::NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 LinkEndpoint::LinkEndpoint(std::unique_ptr<Transport> transport, const EndpointParams& params)
@@ -54,7 +49,7 @@ WriteStatus LinkEndpoint::Send(const msg::Handshake& m) { return SendAny(m); }
 
 PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
   PollResult r;
-  const TimeNs deadline = NowNs() + std::max<TimeNs>(timeout_ns, 0);
+  const TimeNs deadline = MonotonicNowNs() + std::max<TimeNs>(timeout_ns, 0);
   bool looked = false;
   for (;;) {
     // 1. Everything already buffered.
@@ -67,13 +62,13 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
         ++bad_value_;
         continue;
       }
-      monitor_.OnValidFrame(NowNs());
+      monitor_.OnValidFrame(MonotonicNowNs());
       ++frames_in_;
       if (agreed_) {
         if (const auto* hs = std::get_if<msg::Handshake>(&m)) {
           if (hs->reserved[0] == 0) {  // the peer has not got ours yet
             msg::Handshake h = local_hs_;
-            h.t_ns = NowNs();
+            h.t_ns = MonotonicNowNs();
             h.reserved[0] = 1;
             Send(h);
           }
@@ -89,7 +84,7 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
       rx_pos_ += decoder_->Feed({rx_.data() + rx_pos_, rx_len_ - rx_pos_});
       continue;
     }
-    const TimeNs now = NowNs();
+    const TimeNs now = MonotonicNowNs();
     const PeerState before = monitor_.State();
     const PeerState ps = monitor_.Check(now);
     if (ps == PeerState::kLost && before == PeerState::kAlive) {
@@ -138,19 +133,19 @@ HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const ms
   const TimeNs slice = std::max<TimeNs>(params.resend_interval_ns / 4, kNsPerMs);
   msg::Handshake out;
   while (!hm.Done()) {
-    if (hm.Step(NowNs(), out)) Send(out);
+    if (hm.Step(MonotonicNowNs(), out)) Send(out);
     if (hm.Done()) break;
     const PollResult r = Poll(slice);
     if (r.status == PollStatus::kMessage) {
       if (const auto* hs = std::get_if<msg::Handshake>(&r.message)) {
-        hm.OnPeer(*hs, NowNs());
+        hm.OnPeer(*hs, MonotonicNowNs());
       }  // anything else before the agreement is a leftover of an earlier run: dropped
     } else if (r.status == PollStatus::kPeerClosed) {
       // A pty whose peer has not opened (or reopened) the slave yet: wait, do not spin.
       std::this_thread::sleep_for(std::chrono::nanoseconds(slice));
     }
   }
-  if (hm.Step(NowNs(), out)) Send(out);  // the peer may still need ours to reach its verdict
+  if (hm.Step(MonotonicNowNs(), out)) Send(out);  // the peer may still need ours to reach its verdict
   transport_->Flush();
   HandshakeOutcome o;
   o.state = hm.State();

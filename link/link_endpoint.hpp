@@ -107,7 +107,6 @@ class LinkEndpoint {
  private:
   template <class Msg>
   WriteStatus SendAny(const Msg& m);
-  static TimeNs NowNs();
 
   std::unique_ptr<Transport> transport_;
   EndpointParams params_;

@@ -21,17 +21,12 @@
 #include <fmt/format.h>
 
 #include "common/config/config_node.hpp"
+#include "common/time/monotonic_clock.hpp"
 
 namespace fsvf::link {
 namespace asio = boost::asio;
 
 namespace {
-
-TimeNs MonoNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // Waits for POLLIN on fd up to timeout_ns. Returns poll's revents (0 on timeout), or -1 on error.
 int WaitReadable(int fd, TimeNs timeout_ns) {
@@ -132,7 +127,7 @@ WriteStatus StreamTransport::Write(std::span<const std::uint8_t> frame) {
 
 ReadResult StreamTransport::Read(std::span<std::uint8_t> buf, TimeNs timeout_ns) {
   Flush();
-  const TimeNs deadline = MonoNs() + timeout_ns;
+  const TimeNs deadline = MonotonicNowNs() + timeout_ns;
   for (;;) {
     const ssize_t n = ::read(fd_, buf.data(), buf.size());
     if (n > 0) {
@@ -146,7 +141,7 @@ ReadResult StreamTransport::Read(std::span<std::uint8_t> buf, TimeNs timeout_ns)
       ++stats_.read_errors;
       return {IoStatus::kError, 0, errno};
     }
-    const TimeNs left = deadline - MonoNs();
+    const TimeNs left = deadline - MonotonicNowNs();
     if (left <= 0) return {IoStatus::kTimeout, 0, 0};
     const int rev = WaitReadable(fd_, left);
     if (rev < 0) {
@@ -222,7 +217,7 @@ WriteStatus UdpTransport::Write(std::span<const std::uint8_t> frame) {
 }
 
 ReadResult UdpTransport::Read(std::span<std::uint8_t> buf, TimeNs timeout_ns) {
-  const TimeNs deadline = MonoNs() + timeout_ns;
+  const TimeNs deadline = MonotonicNowNs() + timeout_ns;
   const int fd = impl_->socket.native_handle();
   for (;;) {
     asio::ip::udp::endpoint from;
@@ -241,7 +236,7 @@ ReadResult UdpTransport::Read(std::span<std::uint8_t> buf, TimeNs timeout_ns) {
       ++stats_.read_errors;
       return {IoStatus::kError, 0, ec.value()};
     }
-    const TimeNs left = deadline - MonoNs();
+    const TimeNs left = deadline - MonotonicNowNs();
     if (left <= 0) return {IoStatus::kTimeout, 0, 0};
     const int rev = WaitReadable(fd, left);
     if (rev < 0) {

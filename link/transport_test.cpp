@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "common/config/config_node.hpp"
+#include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
 #include "link/link_spec.hpp"
 #include "link/test_messages.hpp"
@@ -18,11 +19,6 @@ using namespace fsvf::link;
 
 namespace {
 
-TimeNs Now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 struct UdpPair {
   std::unique_ptr<UdpTransport> a;
@@ -49,20 +45,20 @@ AnyMessage Expect(LinkEndpoint& ep, TimeNs timeout_ns = 500 * kNsPerMs) {
 void PingPong(LinkEndpoint& sim, LinkEndpoint& fsw, const char* what) {
   std::mt19937_64 rng(5);
   std::vector<TimeNs> rtt;
-  const TimeNs t0 = Now();
+  const TimeNs t0 = MonotonicNowNs();
   for (int k = 0; k < 1000; ++k) {
     const msg::SensorFrame s = testing::RandomSensorFrame(rng);
     const msg::ActuatorCommand c = testing::RandomActuatorCommand(rng);
-    const TimeNs ts = Now();
+    const TimeNs ts = MonotonicNowNs();
     REQUIRE(sim.Send(s) == WriteStatus::kSent);
     const AnyMessage got_s = Expect(fsw);
     REQUIRE(testing::BitEqual(got_s, AnyMessage{s}));
     REQUIRE(fsw.Send(c) == WriteStatus::kSent);
     const AnyMessage got_c = Expect(sim);
     REQUIRE(testing::BitEqual(got_c, AnyMessage{c}));
-    rtt.push_back(Now() - ts);
+    rtt.push_back(MonotonicNowNs() - ts);
   }
-  const double secs = NsToSeconds(Now() - t0);
+  const double secs = NsToSeconds(MonotonicNowNs() - t0);
   std::sort(rtt.begin(), rtt.end());
   std::printf("[link] %s: 1000 round trips (2000 frames) in %.3f s = %.0f round trips/s, rtt p50 %.1f us, "
               "p99 %.1f us, max %.1f us\n",
@@ -111,11 +107,11 @@ TEST_CASE("UDP: a silent peer is declared lost after the valid-frame timeout", "
       sim.Send(msg::SensorFrame{});
       Expect(fsw);
     }
-    t_last = Now();
+    t_last = MonotonicNowNs();
     CHECK(fsw.Peer() == PeerState::kAlive);
   }  // the simulator is gone: UDP says nothing at all
   const PollResult r = fsw.Poll(2 * kNsPerSecond);  // one long Poll: the loss must still be on time
-  const TimeNs detected = Now() - t_last;
+  const TimeNs detected = MonotonicNowNs() - t_last;
   std::printf("[link] udp silence detected after %.1f ms (timeout %.0f ms)\n",
               static_cast<double>(detected) / 1e6, static_cast<double>(timeout) / 1e6);
   CHECK(r.status == PollStatus::kPeerLost);
@@ -142,13 +138,13 @@ TEST_CASE("UDP: garbage from the peer's address does not keep a dead link alive"
   const std::size_t n = EncodeMessage(msg::SensorFrame{}, 0, frame);
   raw.Write({frame, n});
   Expect(fsw);
-  const TimeNs t0 = Now();
+  const TimeNs t0 = MonotonicNowNs();
   frame[30] ^= 1;  // corrupt: CRC fails
   PollResult r;
   do {
     raw.Write({frame, n});
     r = fsw.Poll(10 * kNsPerMs);
-  } while (r.status == PollStatus::kTimeout && Now() - t0 < kNsPerSecond);
+  } while (r.status == PollStatus::kTimeout && MonotonicNowNs() - t0 < kNsPerSecond);
   CHECK(r.status == PollStatus::kPeerLost);
   CHECK(fsw.Stats().crc_errors > 5);
 }
@@ -163,10 +159,10 @@ TEST_CASE("pty: the other end closing is reported at once (EIO / EOF), both dire
       fsw.Send(msg::ActuatorCommand{});
       Expect(sim);
     }
-    const TimeNs t0 = Now();
+    const TimeNs t0 = MonotonicNowNs();
     const PollResult r = sim.Poll(kNsPerSecond);
     CHECK(r.status == PollStatus::kPeerClosed);
-    CHECK(Now() - t0 < 50 * kNsPerMs);
+    CHECK(MonotonicNowNs() - t0 < 50 * kNsPerMs);
   }
   SECTION("master closes, slave sees EOF") {
     PtyMaster m = CreatePtyPair();
@@ -176,10 +172,10 @@ TEST_CASE("pty: the other end closing is reported at once (EIO / EOF), both dire
       sim.Send(msg::SensorFrame{});
       Expect(fsw);
     }
-    const TimeNs t0 = Now();
+    const TimeNs t0 = MonotonicNowNs();
     const PollResult r = fsw.Poll(kNsPerSecond);
     CHECK(r.status == PollStatus::kPeerClosed);
-    CHECK(Now() - t0 < 50 * kNsPerMs);
+    CHECK(MonotonicNowNs() - t0 < 50 * kNsPerMs);
   }
 }
 
@@ -193,9 +189,9 @@ TEST_CASE("pty: writes never block when the reader stalls; whole frames are drop
   std::vector<TimeNs> after_full;  // Write durations once the pty and the queue are full
   std::uint64_t first_drop = 0;
   for (int k = 0; k < 2000; ++k) {
-    const TimeNs t0 = Now();
+    const TimeNs t0 = MonotonicNowNs();
     const WriteStatus st = w.Write({frame, n});
-    if (first_drop > 0) after_full.push_back(Now() - t0);
+    if (first_drop > 0) after_full.push_back(MonotonicNowNs() - t0);
     if (st == WriteStatus::kDropped && first_drop == 0) first_drop = static_cast<std::uint64_t>(k);
   }
   REQUIRE(after_full.size() > 1000);

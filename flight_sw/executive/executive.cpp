@@ -1,30 +1,16 @@
 #include "flight_sw/executive/executive.hpp"
 
+#include "common/time/monotonic_clock.hpp"
+
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 
 namespace fsvf::exec {
 namespace {
-
-TimeNs MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
-}
-
-void SleepUntil(TimeNs t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerSecond);
-  ts.tv_nsec = static_cast<long>(t_ns % kNsPerSecond);
-  // EINTR: sleep again towards the same absolute time.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 }  // namespace
 
@@ -107,14 +93,14 @@ void Executive::Stop() {
 
 void Executive::GncLoop() {
   const TimeNs period = params_.period_ns;
-  TimeNs release = MonotonicNs() + period;
+  TimeNs release = MonotonicNowNs() + period;
   msg::SensorFrame frame;
   fsw::PlanResult result;
   std::uint64_t cycles = 0;
   while (!stop_.load(std::memory_order_acquire) &&
          (params_.max_cycles == 0 || cycles < params_.max_cycles)) {
-    SleepUntil(release);
-    const TimeNs woke = MonotonicNs();
+    SleepUntilMonotonicNs(release);
+    const TimeNs woke = MonotonicNowNs();
     wakeup_latency_.Add(woke - release);
 
     if (results_.Read(result)) {
@@ -136,7 +122,7 @@ void Executive::GncLoop() {
       frames_missing_.fetch_add(1, std::memory_order_relaxed);
     }
 
-    const TimeNs done = MonotonicNs();
+    const TimeNs done = MonotonicNowNs();
     execution_time_.Add(done - woke);
     ++cycles;
     cycles_.store(cycles, std::memory_order_relaxed);
@@ -168,11 +154,11 @@ void Executive::SolverLoop() {
       seen = request_signal_.load(std::memory_order_acquire);
       continue;
     }
-    const TimeNs t0 = MonotonicNs();
+    const TimeNs t0 = MonotonicNowNs();
     solver_busy_.store(true, std::memory_order_relaxed);
     fsw::PlanResult res = solver_.Solve(req);
     solver_busy_.store(false, std::memory_order_relaxed);
-    solve_time_.Add(MonotonicNs() - t0);
+    solve_time_.Add(MonotonicNowNs() - t0);
     solves_.fetch_add(1, std::memory_order_relaxed);
     res.id = req.id;
     res.t_apply_ns = req.t_apply_ns;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
+#include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
 
 using namespace fsvf;
@@ -23,11 +24,6 @@ using namespace fsvf::link;
 
 namespace {
 
-TimeNs Now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 nlohmann::json StatsJson(const LinkStats& s) {
   return {{"frames_in", s.frames_in},           {"frames_out", s.frames_out},
@@ -98,13 +94,12 @@ int main(int argc, char** argv) {
     } else {
       std::vector<double> rtt_us;
       const TimeNs period = rate_hz > 0 ? SecondsToNs(1.0 / rate_hz) : 0;
-      const TimeNs t0 = Now();
+      const TimeNs t0 = MonotonicNowNs();
       int lost = 0;
       for (int k = 0; k < count; ++k) {
-        if (period > 0) std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
-                            std::chrono::nanoseconds(t0 + k * period)));
+        if (period > 0) SleepUntilMonotonicNs(t0 + k * period);
         msg::SensorFrame s;
-        s.t_ns = Now();
+        s.t_ns = MonotonicNowNs();
         s.step = static_cast<std::uint32_t>(k);
         ep.Send(s);
         for (;;) {
@@ -112,7 +107,7 @@ int main(int argc, char** argv) {
           if (r.status == PollStatus::kMessage) {
             const auto* c = std::get_if<msg::ActuatorCommand>(&r.message);
             if (c != nullptr && c->step == s.step) {
-              rtt_us.push_back(static_cast<double>(Now() - s.t_ns) / 1e3);
+              rtt_us.push_back(static_cast<double>(MonotonicNowNs() - s.t_ns) / 1e3);
               break;
             }
           } else {
@@ -125,7 +120,7 @@ int main(int argc, char** argv) {
           }
         }
       }
-      const double secs = NsToSeconds(Now() - t0);
+      const double secs = NsToSeconds(MonotonicNowNs() - t0);
       std::sort(rtt_us.begin(), rtt_us.end());
       auto pct = [&](double p) {
         return rtt_us.empty() ? 0.0 : rtt_us[std::min(rtt_us.size() - 1, static_cast<std::size_t>(p * static_cast<double>(rtt_us.size())))];

@@ -1,7 +1,5 @@
 #include "vehicle_sim/app/svf_loop.hpp"
 
-#include <time.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include "common/config/config_node.hpp"
 #include "common/msg/digest.hpp"
 #include "common/params/mission_params.hpp"
+#include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
 #include "vehicle_sim/run_end.hpp"
 #include "vehicle_sim/run_folder.hpp"
@@ -24,20 +23,6 @@ namespace fsvf::vsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-TimeNs MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
-}
-
-void SleepUntil(TimeNs t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerSecond);
-  ts.tv_nsec = static_cast<long>(t_ns % kNsPerSecond);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
-}
 
 /// Pad name and period: both sides read them from the same mission file.
 double GncRateHz(ConfigNode& root) { return root.Number("gnc_rate_hz", 100.0, Range::Positive()); }
@@ -110,7 +95,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   const auto wall0 = std::chrono::steady_clock::now();
   const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
 
-  TimeNs next_ns = MonotonicNs();
+  TimeNs next_ns = MonotonicNowNs();
   TimeNs last_valid_ns = next_ns;
   for (std::uint32_t k = 0;; ++k) {
     msg::SensorFrame frame = sim.Sense();
@@ -153,8 +138,8 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
     } else {
       // Real time: absolute release times; the newest command received by the release wins.
       next_ns += dt_ns;
-      SleepUntil(next_ns);
-      const TimeNs now = MonotonicNs();
+      SleepUntilMonotonicNs(next_ns);
+      const TimeNs now = MonotonicNowNs();
       const TimeNs late = now - next_ns;
       max_lateness_ns = std::max(max_lateness_ns, late);
       if (late > dt_ns) {
