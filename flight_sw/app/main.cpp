@@ -7,13 +7,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "flight_sw/app/topology.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"flight_sw: flight software process of the SVF"};
   fsvf::app::FlightSwAppConfig cfg;
   std::string mode = "lockstep";
-  bool version = false;
   app.add_option("--mission", cfg.mission_path, "mission file (the same one vehicle_sim reads)");
   app.add_option("--vehicle", cfg.vehicle_override, "vehicle file overriding the mission's");
   app.add_option("--link", cfg.link_spec,
@@ -24,16 +24,8 @@ int main(int argc, char** argv) {
   app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
   app.add_flag("--inject-schema-mismatch", cfg.inject_schema_mismatch,
                "facility test: announce a wrong SensorFrame layout hash (the peer must refuse)");
-  app.add_flag("--version", version, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (version) {
-    std::printf("flight_sw %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
+  fsvf::AddVersionFlag(app, "flight_sw");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (cfg.mission_path.empty() || cfg.link_spec.empty() || cfg.out_dir.empty()) {
     std::cerr << "flight_sw: --mission, --link and --out are required (see --help)\n";
     return 2;

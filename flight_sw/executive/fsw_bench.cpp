@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "common/config/config_node.hpp"
 #include "common/params/vehicle_loader.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
@@ -27,19 +28,14 @@ int main(int argc, char** argv) {
   std::string mission_path;
   std::string vehicle_path;
   double duration_s = 120.0;
-  bool version = false;
   double deadline_s = -1.0;
   app.add_option("--mission", mission_path, "mission YAML (its flight_sw: section); default: built-in 3-pad mission");
   app.add_option("--vehicle", vehicle_path, "vehicle YAML; default: built-in DTV numbers");
   app.add_option("--duration", duration_s, "maximum simulated time [s]");
   app.add_option("--deadline-s", deadline_s,
                  "override the solver's wall-clock deadline (a deterministic run needs a large one)");
-  app.add_flag("--version", version, "print version and git revision");
+  fsvf::AddVersionFlag(app, "fsw_bench");
   CLI11_PARSE(app, argc, argv);
-  if (version) {
-    std::cout << "fsw_bench " << FSVF_VERSION << " (" << FSVF_GIT_REVISION << ")\n";
-    return 0;
-  }
   try {
     VehicleParams vehicle = vehicle_path.empty() ? fsw::test::DtvVehicle() : LoadVehicleFile(vehicle_path);
     fsw::FlightSwParams params = fsw::test::ThreePadParams();

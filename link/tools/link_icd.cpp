@@ -9,24 +9,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "link/icd.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Prints the generated tables of the link ICD (docs/icd.md) from the field tables."};
   std::string check;
-  bool version = false;
   app.add_option("--check", check, "ICD markdown file to compare with the generated text");
-  app.add_flag("--version", version, "print the version and git revision");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help or the error
-    return code == 0 ? 0 : 2;
-  }
-  if (version) {
-    std::printf("link_icd %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
+  fsvf::AddVersionFlag(app, "link_icd");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   const std::string gen = fsvf::link::IcdGenerated();
   if (check.empty()) {
     std::cout << gen;

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "common/config/config_node.hpp"
 #include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
@@ -43,24 +44,14 @@ int main(int argc, char** argv) {
   int count = 1000;
   double rate_hz = 0;
   double timeout_s = 10;
-  bool version = false;
   app.add_option("--role", role_name, "sim (sends SensorFrames) or fsw (answers)")
       ->check(CLI::IsMember({"sim", "fsw"}));
   app.add_option("--link", link_text, "udp://HOST:LOCAL:REMOTE | udp://HOST:PORT | serial:/dev/X@BAUD | pty | pty:/dev/pts/N");
   app.add_option("--count", count, "round trips (sim side)")->check(CLI::PositiveNumber);
   app.add_option("--rate", rate_hz, "send rate [Hz], 0 = as fast as answered")->check(CLI::NonNegativeNumber);
   app.add_option("--timeout", timeout_s, "handshake timeout [s]")->check(CLI::PositiveNumber);
-  app.add_flag("--version", version, "print the version and git revision");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  if (version) {
-    std::printf("link_ping %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
+  fsvf::AddVersionFlag(app, "link_ping");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (link_text.empty()) {
     std::fprintf(stderr, "link_ping: --link is required (see --help)\n");
     return 2;

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "vehicle_sim/app/svf_loop.hpp"
 #include <nlohmann/json.hpp>
 
@@ -91,13 +92,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command");
   app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer");
-  app.set_version_flag("--version", std::string("vehicle_sim ") + FSVF_VERSION + " (" +
-                                        FSVF_GIT_REVISION + ")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // bad option: exit code 2 like every input error
-  }
+  fsvf::AddVersionFlag(app, "vehicle_sim");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
     if (!svf.link_spec.empty()) {
       svf.mission_path = mission;

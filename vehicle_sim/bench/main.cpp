@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "common/math/rotation.hpp"
 #include "common/params/vehicle_loader.hpp"
 #include "vehicle_sim/run_folder.hpp"
@@ -79,8 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--nonlin-conv-coef", nonlin_conv_coef, "CVODE nonlinear convergence coefficient");
   app.add_option("--max-order", max_order, "CVODE maximum order (0: default)");
   app.add_flag("--no-init-step", no_init_step, "let CVODE estimate the first step after each reinit");
-  app.set_version_flag("--version", std::string("vehicle_sim_bench ") + FSVF_VERSION + " (" +
-                                        FSVF_GIT_REVISION + ")");
+  fsvf::AddVersionFlag(app, "vehicle_sim_bench");
   CLI11_PARSE(app, argc, argv);
   try {
     const fsvf::VehicleParams vehicle = fsvf::LoadVehicleFile(vehicle_path);

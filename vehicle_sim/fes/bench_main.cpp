@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "common/config/config_node.hpp"
 #include "vehicle_sim/fes/fes_runner.hpp"
 
@@ -31,20 +32,11 @@ int main(int argc, char** argv) {
   std::string mission = std::string(FSVF_SOURCE_DIR) + "/config/missions/fig9a_nominal_3d.yaml";
   std::string out = "out/bench/fes.json";
   int count = 5;
-  bool version = false;
   app.add_option("--mission", mission, "mission file");
   app.add_option("--count", count, "number of runs (median reported)")->check(CLI::Range(1, 1000));
   app.add_option("--out", out, "JSON file to write (also printed)");
-  app.add_flag("--version", version, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (version) {
-    std::printf("fes_bench %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
+  fsvf::AddVersionFlag(app, "fes_bench");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   fsvf::fes::FesMission m;
   try {
     m = fsvf::fes::LoadFesMission(mission);

@@ -5,13 +5,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "common/config/config_node.hpp"
 #include "vehicle_sim/fes/fes_runner.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"FES: vehicle simulator + flight software in one process, deterministic"};
   std::string mission, out, vehicle;
-  bool no_plot = false, version = false;
+  bool no_plot = false;
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)");
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, ...)");
   app.add_option("--vehicle", vehicle, "vehicle file overriding the mission's");
@@ -20,16 +21,8 @@ int main(int argc, char** argv) {
   app.add_option("--solver-deadline-s", deadline_s,
                  "wall-clock solver deadline overriding the mission's guidance.deadline_s "
                  "(<= 0: keep the mission's; the default keeps runs independent of machine load)");
-  app.add_flag("--version", version, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (version) {
-    std::printf("fes %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
+  fsvf::AddVersionFlag(app, "fes");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (mission.empty() || out.empty()) {
     std::cerr << "fes: --mission and --out are required (see --help)\n";
     return 2;

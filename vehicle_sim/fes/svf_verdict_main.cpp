@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "vehicle_sim/fes/fes_runner.hpp"
 
 namespace {
@@ -25,12 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--vehicle-run", vrun)->required();
   app.add_option("--fsw-run", frun)->required();
   app.add_option("--out", out, "folder for the combined summary.json")->required();
-  app.set_version_flag("--version", std::string("svf_verdict ") + FSVF_VERSION + " (" + FSVF_GIT_REVISION + ")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  fsvf::AddVersionFlag(app, "svf_verdict");
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const fsvf::fes::FesMission m = fsvf::fes::LoadFesMission(mission);
     const nlohmann::json v = ReadJson(vrun + "/summary.json");

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 
 namespace {
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20261214;
   int nodes = 30;
   double replan_dt_s = 0.5;
-  bool version = false, verbose = false;
+  bool verbose = false;
   double deadline_s = 2.0;
   double warm_mu = 1e-8;
   bool no_warm_mult = false, warm_adaptive = false;
@@ -222,12 +223,8 @@ int main(int argc, char** argv) {
   bool no_baseline = false;
   cli.add_flag("--no-baseline", no_baseline, "skip the MUMPS baseline (cold solves of the same set)");
   cli.add_flag("--verbose", verbose, "one line per problem on stderr");
-  cli.add_flag("--version", version, "print version and git revision");
+  fsvf::AddVersionFlag(cli, "guidance_bench");
   CLI11_PARSE(cli, argc, argv);
-  if (version) {
-    std::printf("guidance_bench %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
 
   SolverOptions so;
   so.nodes = nodes;

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli/command_line.hpp"
 #include "flight_sw/guidance/optimal/tools/problem_yaml.hpp"
 #include "flight_sw/guidance/optimal/tools/result_json.hpp"
 
@@ -12,15 +13,10 @@ int main(int argc, char** argv) {
   CLI::App cli{"Solve one optimal-guidance problem (reference Problem 1 / eq. 32) with Ipopt"};
   std::string problem_file;
   bool json = false;
-  bool version = false;
   cli.add_option("--problem", problem_file, "problem YAML file (see config/guidance/)");
   cli.add_flag("--json", json, "print the result as JSON");
-  cli.add_flag("--version", version, "print version and git revision");
+  fsvf::AddVersionFlag(cli, "guidance_plan");
   CLI11_PARSE(cli, argc, argv);
-  if (version) {
-    std::printf("guidance_plan %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
-    return 0;
-  }
   if (problem_file.empty()) {
     std::fprintf(stderr, "guidance_plan: --problem FILE.yaml is required\n");
     return 2;

@@ -1,0 +1,27 @@
+#pragma once
+// Command-line conventions shared by every executable (CLI11, header only): `--version` prints
+// "<name> <version> (<git revision>)"; --help and --version exit 0, a usage error exits 2 (the
+// project's bad-input code) after CLI11 has printed it.
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace fsvf {
+
+inline void AddVersionFlag(CLI::App& app, const std::string& name) {
+  app.set_version_flag("--version", name + " " + FSVF_VERSION + " (" + FSVF_GIT_REVISION + ")",
+                       "print the version and git revision and exit");
+}
+
+/// std::nullopt: run; otherwise the exit code to return from main.
+[[nodiscard]] inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return std::nullopt;
+}
+
+}  // namespace fsvf
