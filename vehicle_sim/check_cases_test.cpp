@@ -8,33 +8,14 @@
 #include "common/math/rotation.hpp"
 #include "vehicle_sim/environment.hpp"
 #include "vehicle_sim/vehicle_model.hpp"
+#include "vehicle_sim/test_support.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 using namespace fsvf;
 using namespace fsvf::vsim;
+using namespace fsvf::vsim::test;
 
 namespace {
-
-constexpr TimeNs kDt = 10 * kNsPerMs;  // 100 Hz G&C step
-constexpr double kG = 9.80665;
-
-VehicleParams TestVehicle() {
-  VehicleParams v;
-  v.name = "test_dtv";
-  v.mass = {61.6, 52.0, Vec3(1.2, 8.0, 8.0), 1.2};
-  v.engine.thrust_min_N = 130.0;
-  v.engine.thrust_max_N = 900.0;
-  v.engine.thrust_rate_max_Nps = 600.0;
-  v.engine.time_constant_s = 0.35;
-  v.engine.alpha_s_per_m = 4.0e-5;
-  v.engine.beta_per_m = 0.0;
-  v.engine.nu_D = 0.05;
-  v.engine.startup_time_s = 5.0;
-  v.engine.lever_thrust_m = 0.6;
-  v.vanes = {30.0 * kDegToRad, 300.0 * kDegToRad, 0.03, 0.05};
-  v.aero = {0.08, 0.45, 1.0 / 450.0, 0.1};
-  return v;
-}
 
 VehicleParams NoAero(VehicleParams v) {
   v.aero.cd_area_axial_m2 = v.aero.cd_area_lateral_m2 = v.aero.ram_drag_s_per_m = 0.0;
@@ -48,19 +29,6 @@ SimMissionParams TestMission() {
   m.integrator.rel_tol = 1e-10;
   m.integrator.abs_tol = 1e-10;
   return m;
-}
-
-msg::ActuatorCommand Cmd(double thrust_N, double dp = 0, double dy = 0, double dr = 0) {
-  msg::ActuatorCommand c;
-  c.thrust_cmd_N = thrust_N;
-  c.vane_pitch_rad = dp;
-  c.vane_yaw_rad = dy;
-  c.vane_roll_rad = dr;
-  return c;
-}
-
-void RunTo(VehicleSimulator& sim, TimeNs t_end, const msg::ActuatorCommand& c) {
-  while (sim.Now() < t_end) REQUIRE(sim.Advance(sim.Now() + kDt, c) == StepStatus::kOk);
 }
 
 }  // namespace

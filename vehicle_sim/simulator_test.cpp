@@ -8,25 +8,14 @@
 #include "common/math/rotation.hpp"
 #include "vehicle_sim/environment.hpp"
 #include "vehicle_sim/open_loop.hpp"
+#include "vehicle_sim/test_support.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 using namespace fsvf;
 using namespace fsvf::vsim;
+using namespace fsvf::vsim::test;
 
 namespace {
-
-constexpr TimeNs kDt = 10 * kNsPerMs;
-constexpr double kG = 9.80665;
-
-VehicleParams TestVehicle() {
-  VehicleParams v;
-  v.name = "test_dtv";
-  v.mass = {61.6, 52.0, Vec3(1.2, 8.0, 8.0), 1.2};
-  v.engine = {1, 130.0, 900.0, 600.0, 0.35, 4.0e-5, 0.0, 0.05, 5.0, 0.6};
-  v.vanes = {30.0 * kDegToRad, 300.0 * kDegToRad, 0.03, 0.05};
-  v.aero = {0.08, 0.45, 1.0 / 450.0, 0.1};
-  return v;
-}
 
 SimMissionParams Airborne(double thrust_N) {
   SimMissionParams m;
@@ -37,19 +26,6 @@ SimMissionParams Airborne(double thrust_N) {
   m.initial.engine_running = true;
   m.initial.thrust_N = thrust_N;
   return m;
-}
-
-msg::ActuatorCommand Cmd(double thrust_N, double dp = 0, double dy = 0, double dr = 0) {
-  msg::ActuatorCommand c;
-  c.thrust_cmd_N = thrust_N;
-  c.vane_pitch_rad = dp;
-  c.vane_yaw_rad = dy;
-  c.vane_roll_rad = dr;
-  return c;
-}
-
-void RunTo(VehicleSimulator& sim, TimeNs t_end, const msg::ActuatorCommand& c) {
-  while (sim.Now() < t_end) REQUIRE(sim.Advance(sim.Now() + kDt, c) == StepStatus::kOk);
 }
 
 FaultParams Fault(FaultType type, double t_s) {
