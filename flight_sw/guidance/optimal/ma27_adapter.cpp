@@ -61,7 +61,6 @@ extern "C" void StageMa27bd(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/, co
     info[0] = kInfoFatal;
     return;
   }
-  g_active->CountFactorization();
   int neg = 0;
   switch (s->Factor(a, neg)) {
     case StageKktSolver::Status::kOk: info[14] = neg; break;
@@ -95,7 +94,6 @@ void StageSolverSet::SetLayouts(std::vector<KktLayout> layouts) {
 
 void StageSolverSet::BeginSolve() {
   unsupported_ = false;
-  factorizations_ = 0;
   error_.clear();
 }
 

@@ -23,24 +23,21 @@ class StageSolverSet {
  public:
   /// Installs the layouts of the next solve; keeps the solvers' storage if they are unchanged.
   void SetLayouts(std::vector<KktLayout> layouts);
-  /// Clears the per-solve flags and counters.
+  /// Clears the per-solve fallback flag.
   void BeginSolve();
 
   /// True when Ipopt handed over a system no layout fits (the caller falls back to MUMPS).
   [[nodiscard]] bool Unsupported() const { return unsupported_; }
   [[nodiscard]] const std::string& Error() const { return error_; }
-  [[nodiscard]] int Factorizations() const { return factorizations_; }
 
   // Used by the MA27 entry points: the solver and layout of dimension n (nullptr if none).
   StageKktSolver* Find(int n, const KktLayout** layout);
   void MarkUnsupported(std::string why);
-  void CountFactorization() { ++factorizations_; }
 
  private:
   std::vector<KktLayout> layouts_;
   std::vector<StageKktSolver> solvers_;
   bool unsupported_ = false;
-  int factorizations_ = 0;
   std::string error_;
 };
 

@@ -48,7 +48,6 @@ class StageKktSolver {
 
   [[nodiscard]] const std::string& Error() const { return error_; }
   [[nodiscard]] int Dimension() const { return n_; }
-  [[nodiscard]] int MaxStageSize() const;
 
  private:
   struct Stage {
@@ -71,6 +70,7 @@ class StageKktSolver {
   };
 
   Status Fail(std::string message);
+  [[nodiscard]] int MaxStageSize() const;
   static int CountNegative(const double* a, int n, const int* ipiv);
 
   int n_ = 0, nz_ = 0;
