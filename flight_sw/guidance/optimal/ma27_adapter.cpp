@@ -57,7 +57,7 @@ extern "C" void StageMa27bd(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/, co
   *maxfrt = 1;
   const KktLayout* layout = nullptr;
   StageKktSolver* s = g_active != nullptr ? g_active->Find(*n, &layout) : nullptr;
-  if (s == nullptr || s->Dimension() != *n) {
+  if (s == nullptr) {  // (a solver whose Analyse failed refuses Factor itself)
     info[0] = kInfoFatal;
     return;
   }

@@ -318,32 +318,30 @@ struct OptimalGuidance::Impl {
     app->Options()->SetStringValue("mu_strategy", use_mult && o.warm_start_monotone_mu ? "monotone" : "adaptive");
     nlp->deadline = deadline;
     nlp->use_deadline = true;
-    nlp->deadline_hit = false;
-    nlp->restoration = false;
-    nlp->solver_return = Ipopt::UNASSIGNED;
-    nlp->x_sol.clear();
+    auto optimize = [&] {  // one OptimizeTNLP from the start point above, outputs cleared first
+      nlp->deadline_hit = false;
+      nlp->restoration = false;
+      nlp->solver_return = Ipopt::UNASSIGNED;
+      nlp->x_sol.clear();
+      return app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    };
     Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
     if (o.kkt_solver == KktSolver::kStage) {
-      bool unsupported = false;
       kkt.SetLayouts(nlp->KktLayouts());
       kkt.BeginSolve();
       {
         const ScopedMa27Binding bind(kkt);
-        st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+        st = optimize();
       }
-      unsupported = kkt.Unsupported();
-      if (unsupported) {  // a system the stage layout does not describe: redo the solve with MUMPS
+      if (kkt.Unsupported()) {  // a system the stage layout does not describe: redo the solve with MUMPS
         run.message = "stage KKT solver: " + kkt.Error() + "; ";
         run.kkt_fallback = true;
         app->Options()->SetStringValue("linear_solver", "mumps");
-        nlp->deadline_hit = false;
-        nlp->restoration = false;
-        nlp->x_sol.clear();
-        st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+        st = optimize();
         app->Options()->SetStringValue("linear_solver", "ma27");
       }
     } else {
-      st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+      st = optimize();
     }
     Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
     run.iterations = IsValid(stats) ? stats->IterationCount() : 0;

@@ -47,7 +47,6 @@ class StageKktSolver {
   void Solve(double* rhs);
 
   [[nodiscard]] const std::string& Error() const { return error_; }
-  [[nodiscard]] int Dimension() const { return n_; }
 
  private:
   struct Stage {
