@@ -10,6 +10,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)  # dense stage blocks of the KKT solver
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)    # MAT v5 export of the logs (common/mat)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial)
 
 # yaml-cpp 0.7 in Debian exports 'yaml-cpp' without a namespace.
