@@ -20,3 +20,4 @@ add_subdirectory(vehicle_sim/fes)   # composes vehicle_sim and flight_sw
 add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
 add_subdirectory(tests/integration)
 add_subdirectory(tests/equivalence)  # FES vs SVF
+fsvf_check_module_includes()   # LAST line: module include check and dependency table (cmake/fsvf.cmake)

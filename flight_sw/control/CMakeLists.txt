@@ -9,7 +9,7 @@ fsvf_add_library(fsvf_control
     position_controller.cpp
     attitude_controller.cpp
     controller.cpp
-  DEPS fsvf_common Eigen3::Eigen)
+  DEPS fsvf_params fsvf_common Eigen3::Eigen)
 
 fsvf_add_test(control_test
   SOURCES
