@@ -1,6 +1,7 @@
 #include "common/config/config_node.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -15,22 +16,24 @@ std::string MarkText(const std::string& file, const YAML::Mark& m) {
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
-// yaml-cpp keeps duplicate keys silently; walk the tree once and reject them.
-void RejectDuplicates(const YAML::Node& n, const std::string& file) {
+// yaml-cpp keeps duplicate keys silently; walk the tree once and reject them. `origin` names an
+// override value, whose marks count within the value only (not shown).
+void RejectDuplicates(const YAML::Node& n, const std::string& file, bool origin = false) {
   if (n.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second) {
-        throw ConfigError(MarkText(file, kv.first.Mark()) + ": " + key + ": duplicate key");
+        throw ConfigError((origin ? file : MarkText(file, kv.first.Mark())) + ": " + key + ": duplicate key");
       }
-      RejectDuplicates(kv.second, file);
+      RejectDuplicates(kv.second, file, origin);
     }
   } else if (n.IsSequence()) {
-    for (const auto& item : n) RejectDuplicates(item, file);
+    for (const auto& item : n) RejectDuplicates(item, file, origin);
   }
 }
 
+// Messages keep 17 significant digits (existing fixtures quote them); resolved trees use FormatShortest.
 std::string FormatNumber(double x) {
   std::ostringstream s;
   s.precision(17);
@@ -38,7 +41,167 @@ std::string FormatNumber(double x) {
   return s.str();
 }
 
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> segs;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', start);
+    segs.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return segs;
+    start = dot + 1;
+  }
+}
+
+void CheckOverride(const ConfigOverride& o) {
+  const auto fail = [&o](const std::string& why) { throw ConfigError(o.origin + ": " + why); };
+  if (o.key.empty()) fail("empty key (expected key.path=value)");
+  if (o.key.find_first_of("[]") != std::string::npos) {
+    // One syntax only: index segments need no shell quoting (brackets are glob characters).
+    std::string dotted;
+    for (const char c : o.key) {
+      if (c == '[') dotted += '.';
+      else if (c != ']') dotted += c;
+    }
+    fail("list elements are addressed by an index segment, e.g. '" + dotted + "', not '" + o.key + "'");
+  }
+  if (o.key.find_first_of(" \t") != std::string::npos) fail("the key must not contain spaces");
+  for (const std::string& seg : SplitKey(o.key)) {
+    if (seg.empty()) fail("empty segment in key '" + o.key + "'");
+  }
+  if (o.value.empty()) fail("empty value (write '\"\"' for an empty string)");
+}
+
+using OverrideNodes = std::vector<std::pair<YAML::Node, std::string>>;
+
+void RegisterOverrideNodes(const YAML::Node& n, const std::string& origin, OverrideNodes& out) {
+  out.emplace_back(n, origin);
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      RegisterOverrideNodes(kv.first, origin, out);
+      RegisterOverrideNodes(kv.second, origin, out);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) RegisterOverrideNodes(item, origin, out);
+  }
+}
+
+std::optional<YAML::Node> FindKey(const YAML::Node& map, const std::string& key) {
+  for (const auto& kv : map) {
+    if (kv.first.Scalar() == key) return kv.second;
+  }
+  return std::nullopt;
+}
+
+std::optional<YAML::Node> FindKeyNode(const YAML::Node& map, const std::string& key) {
+  for (const auto& kv : map) {
+    if (kv.first.Scalar() == key) return kv.first;
+  }
+  return std::nullopt;
+}
+
+// Replaces (or adds, in an existing mapping) the node at `o.key`. yaml-cpp's Node::operator= on a
+// handle bound to a tree node rebinds that tree node to the value (what we want for the target);
+// walking uses reset() so that no intermediate node is overwritten.
+void ApplyOverride(YAML::Node root, const ConfigOverride& o, OverrideNodes& registry) {
+  CheckOverride(o);
+  const auto fail = [&o](const std::string& why) { throw ConfigError(o.origin + ": " + why); };
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    fail("YAML syntax error in the value: " + e.msg);
+  }
+  RejectDuplicates(value, o.origin, true);
+  RegisterOverrideNodes(value, o.origin, registry);
+
+  const std::vector<std::string> segs = SplitKey(o.key);
+  YAML::Node cur = root;
+  std::string here;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const std::string& seg = segs[i];
+    const bool last = i + 1 == segs.size();
+    const std::string parent = here;
+    here = here.empty() ? seg : here + "." + seg;
+    if (cur.IsMap()) {
+      std::optional<YAML::Node> child = FindKey(cur, seg);
+      if (last) {
+        if (child) {
+          *child = value;
+        } else {
+          cur[seg] = value;
+          if (auto key_node = FindKeyNode(cur, seg)) registry.emplace_back(*key_node, o.origin);
+        }
+        return;
+      }
+      if (!child) fail(here + ": no such key (--set adds a key only to an existing mapping)");
+      cur.reset(*child);
+    } else if (cur.IsSequence()) {
+      std::size_t index = 0;
+      const char* end = seg.data() + seg.size();
+      const auto r = std::from_chars(seg.data(), end, index);
+      if (r.ec != std::errc() || r.ptr != end) {
+        fail(parent + " is a list: expected an element index, got '" + seg + "'");
+      }
+      if (index >= cur.size()) {
+        fail(here + ": index out of range (" + parent + " has " + std::to_string(cur.size()) +
+             " elements, indices from 0)");
+      }
+      YAML::Node child = cur[index];
+      if (last) {
+        child = value;
+        return;
+      }
+      cur.reset(child);
+    } else {
+      fail(parent + ": is a single value, not a mapping or a list (cannot set " + here + ")");
+    }
+  }
+}
+
+// Keys of `source` that no parser recorded (Ignore()d) are copied as they stand.
+void FillUnrecorded(YAML::Node resolved, const YAML::Node& source) {
+  if (source.IsMap() && resolved.IsMap()) {
+    for (const auto& kv : source) {
+      const std::string key = kv.first.Scalar();
+      if (std::optional<YAML::Node> r = FindKey(resolved, key)) {
+        FillUnrecorded(*r, kv.second);
+      } else {
+        resolved[key] = YAML::Clone(kv.second);
+      }
+    }
+  } else if (source.IsSequence() && resolved.IsSequence() && source.size() == resolved.size()) {
+    for (std::size_t i = 0; i < source.size(); ++i) FillUnrecorded(resolved[i], source[i]);
+  }
+}
+
 }  // namespace
+
+std::string FormatShortest(double x) {
+  char buf[64];
+  // Integral values print as integers (1e6 -> "1000000", not the shorter "1e+06").
+  const bool integral = std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < 1e15;
+  const std::to_chars_result r = integral
+                                     ? std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed)
+                                     : std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+ConfigOverride ParseOverride(const std::string& text, const std::string& origin) {
+  ConfigOverride o;
+  o.origin = origin.empty() ? "--set " + text : origin;
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos) throw ConfigError(o.origin + ": expected key.path=value");
+  o.key = text.substr(0, eq);
+  o.value = text.substr(eq + 1);
+  CheckOverride(o);
+  return o;
+}
+
+ConfigOverride SeedOverride(const std::string& seed_text) {
+  ConfigOverride o{"seed", seed_text, "--seed " + seed_text};
+  CheckOverride(o);
+  return o;
+}
 
 bool Range::Contains(double x) const {
   const bool above = lo_open ? x > lo : x >= lo;
@@ -72,15 +235,16 @@ ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
   return *this;
 }
 
-ConfigNode ConfigNode::LoadFile(const std::string& path) {
+ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<ConfigOverride>& overrides) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
   std::stringstream text;
   text << in.rdbuf();
-  return LoadString(text.str(), path);
+  return LoadString(text.str(), path, overrides);
 }
 
-ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& name) {
+ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& name,
+                                  const std::vector<ConfigOverride>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -91,12 +255,19 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& na
   RejectDuplicates(root, name);
   auto state = std::make_shared<State>();
   state->file = name;
+  state->overrides = overrides;
+  for (const ConfigOverride& o : overrides) ApplyOverride(root, o, state->override_nodes);
   return ConfigNode(state, root, YAML::Node(YAML::NodeType::Map), "");
 }
 
-std::string ConfigNode::Where() const { return MarkText(state_->file, node_.Mark()); }
+std::string ConfigNode::Where() const { return Located(node_); }
 
-std::string ConfigNode::Located(const YAML::Node& n) const { return MarkText(state_->file, n.Mark()); }
+std::string ConfigNode::Located(const YAML::Node& n) const {
+  for (const auto& [node, origin] : state_->override_nodes) {
+    if (n.is(node)) return origin;
+  }
+  return MarkText(state_->file, n.Mark());
+}
 
 std::string ConfigNode::KeyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
@@ -146,14 +317,14 @@ double ConfigNode::ToNumber(const YAML::Node& n, const std::string& key, Range r
 double ConfigNode::Number(const std::string& key, Range range) {
   const double x = ToNumber(Get(key), key, range);
   MarkUsed(key);
-  resolved_[key] = x;
+  resolved_[key] = FormatShortest(x);
   return x;
 }
 
 double ConfigNode::Number(const std::string& key, double dflt, Range range) {
   if (!Has(key)) {
     MarkUsed(key);
-    resolved_[key] = dflt;
+    resolved_[key] = FormatShortest(dflt);
     return dflt;
   }
   return Number(key, range);
@@ -250,7 +421,7 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, Range each) {
                         " out of range " + each.Describe());
     }
     out.push_back(x);
-    res.push_back(x);
+    res.push_back(FormatShortest(x));
   }
   MarkUsed(key);
   resolved_[key] = res;
@@ -292,7 +463,7 @@ Vec3 ConfigNode::Vector3(const std::string& key, const Vec3& dflt, Range each) {
     MarkUsed(key);
     YAML::Node res(YAML::NodeType::Sequence);
     res.SetStyle(YAML::EmitterStyle::Flow);
-    for (int i = 0; i < 3; ++i) res.push_back(dflt[i]);
+    for (int i = 0; i < 3; ++i) res.push_back(FormatShortest(dflt[i]));
     resolved_[key] = res;
     return dflt;
   }
@@ -345,17 +516,21 @@ void ConfigNode::Finish() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     if (std::find(used_->begin(), used_->end(), key) == used_->end()) {
-      throw ConfigError(MarkText(state_->file, kv.first.Mark()) + ": " + KeyPath(key) +
-                        ": unknown key");
+      throw ConfigError(Located(kv.first) + ": " + KeyPath(key) + ": unknown key");
     }
   }
 }
 
 std::string ConfigNode::ResolvedText() const {
   YAML::Emitter out;
-  out.SetDoublePrecision(17);
   out << resolved_;
   return std::string(out.c_str()) + "\n";
+}
+
+YAML::Node ConfigNode::ResolvedFile() const {
+  YAML::Node out = YAML::Clone(resolved_);
+  FillUnrecorded(out, node_);
+  return out;
 }
 
 }  // namespace fsvf

@@ -5,6 +5,8 @@
 // "file:line:col: key: reason". Unknown keys (never read) are rejected by Finish(), duplicate keys
 // anywhere in the file are rejected at load, non-finite and out-of-range numbers are rejected at read.
 // Every read (including defaults) is mirrored into a "resolved" tree written to each run folder.
+// Command-line overrides (`--set key.path=value`, `--seed N`) are applied to the parsed tree before
+// any parser reads it, so they are validated like the file; their errors name the override.
 //
 //   ConfigNode root = ConfigNode::LoadFile("config/vehicles/dtv_single.yaml");
 //   const double m = root.Number("mass_wet_kg", Range::Positive());
@@ -43,6 +45,24 @@ struct Range {
   [[nodiscard]] std::string Describe() const;
 };
 
+/// Shortest decimal text that parses back to exactly `x` (std::to_chars); integral values up to
+/// 1e15 print without exponent ("1000000", "-0"). Used for every number of a resolved tree.
+[[nodiscard]] std::string FormatShortest(double x);
+
+/// One command-line override of a loaded file. `key` is a dotted path; list elements are addressed
+/// by a 0-based index segment ("faults.1.t_s"); `value` is YAML text ("34", "[0, 3, 0]", "bdf").
+struct ConfigOverride {
+  std::string key;
+  std::string value;
+  std::string origin;  ///< as the user wrote it, named in errors: "--set faults.1.t_s=34"
+};
+
+/// Parses "key.path=value" (the text of one --set); throws ConfigError naming `origin` (default:
+/// "--set " + text) on a missing '=', an empty key or value, an empty segment or a bracket index.
+[[nodiscard]] ConfigOverride ParseOverride(const std::string& text, const std::string& origin = "");
+/// `--seed N` is `--set seed=N`, named "--seed N" in errors.
+[[nodiscard]] ConfigOverride SeedOverride(const std::string& seed_text);
+
 class ConfigNode {
  public:
   /// An empty mapping with no file (placeholder before a load).
@@ -54,12 +74,17 @@ class ConfigNode {
   ConfigNode& operator=(const ConfigNode& other);
   ConfigNode& operator=(ConfigNode&& other) noexcept { return *this = static_cast<const ConfigNode&>(other); }
   ~ConfigNode() = default;
-  /// Parses a file; throws ConfigError on a missing file, YAML syntax error or duplicate key.
-  static ConfigNode LoadFile(const std::string& path);
+  /// Parses a file, then applies `overrides` in order; throws ConfigError on a missing file, YAML
+  /// syntax error, duplicate key or an override whose path does not exist (a new key may be added
+  /// only to an existing mapping: the parsers validate it, Finish() rejects it if unknown).
+  static ConfigNode LoadFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
   /// Parses text (tests); `name` stands in for the file name in messages.
-  static ConfigNode LoadString(const std::string& text, const std::string& name);
+  static ConfigNode LoadString(const std::string& text, const std::string& name,
+                               const std::vector<ConfigOverride>& overrides = {});
 
   [[nodiscard]] const std::string& File() const { return state_->file; }
+  /// The overrides applied at load (provenance of config.resolved.yaml).
+  [[nodiscard]] const std::vector<ConfigOverride>& Overrides() const { return state_->overrides; }
   [[nodiscard]] std::string Where() const;   ///< "file:line:col" of this node
   [[nodiscard]] std::string Path() const { return path_; }  ///< dotted key path, e.g. "engine.tau_s"
   [[nodiscard]] bool Has(const std::string& key) const;
@@ -92,7 +117,8 @@ class ConfigNode {
   [[nodiscard]] std::vector<ConfigNode> List(const std::string& key, bool required = false);
 
   /// Marks a key as read by another parser (e.g. vehicle_sim skips the flight_sw section, which the
-  /// flight software validates). Nothing is recorded in the resolved tree.
+  /// flight software validates). Nothing is recorded in the resolved tree; ResolvedFile() copies the
+  /// subtree as written if no parser recorded it.
   void Ignore(const std::string& key) { MarkUsed(key); }
 
   /// Rejects every key of this mapping that was never read.
@@ -103,14 +129,23 @@ class ConfigNode {
   /// The tree of everything read, defaults included (for config.resolved.yaml).
   [[nodiscard]] YAML::Node Resolved() const { return resolved_; }
   [[nodiscard]] std::string ResolvedText() const;
+  /// A deep copy of Resolved() completed with the keys no parser recorded (Ignore()d subtrees, e.g.
+  /// flight_sw in a process that does not fly it) as they stand after the overrides: a file the
+  /// loaders accept and read to the same values.
+  [[nodiscard]] YAML::Node ResolvedFile() const;
 
  private:
   struct State {
     std::string file;
+    std::vector<ConfigOverride> overrides;
+    // Every node an override put into the tree (keys and values, all depth) with its origin:
+    // errors located at them name the override instead of a file position.
+    std::vector<std::pair<YAML::Node, std::string>> override_nodes;
   };
+
   ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved, std::string path);
   [[nodiscard]] YAML::Node Get(const std::string& key) const;  // throws if missing
-  [[nodiscard]] std::string Located(const YAML::Node& n) const;
+  [[nodiscard]] std::string Located(const YAML::Node& n) const;  // "file:line:col" or the override
   [[nodiscard]] double ToNumber(const YAML::Node& n, const std::string& key, Range range) const;
   [[nodiscard]] std::string KeyPath(const std::string& key) const;
   void MarkUsed(const std::string& key);
