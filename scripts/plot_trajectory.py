@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Figure-9-style plot of a run folder: flown path solid, every computed trajectory dotted in its own
-colour, takeoff/landing/abort pads as dots, glide-slope cones. Reads log.csv and plans.json.
+colour, takeoff/landing/abort pads as dots, glide-slope cones. Reads log.csv and plans.json; the
+title carries the run kind and the verdict from summary.json.
 
 usage: /usr/bin/python3 scripts/plot_trajectory.py RUN_DIR [--out FILE.png]
        /usr/bin/python3 scripts/plot_trajectory.py --log SIM/log.csv --plans FSW/plans.json --out FILE.png
-(an SVF run keeps the flown path in vehicle_sim/log.csv and the plans in flight_sw/plans.json)
+           [--summary summary.json]
+(an SVF run keeps the flown path in vehicle_sim/log.csv and the plans in flight_sw/plans.json; RUN_DIR
+finds them there, and summary.json is looked for in RUN_DIR or above vehicle_sim/)
 """
 import argparse
 import csv
@@ -18,6 +21,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_plot_common as rpc  # noqa: E402
 
 
 def read_log(path):
@@ -51,13 +57,17 @@ def main():
     p.add_argument("run_dir", nargs="?", default=None)
     p.add_argument("--log", default=None, help="simulator log.csv (default RUN_DIR/log.csv)")
     p.add_argument("--plans", default=None, help="plans.json (default RUN_DIR/plans.json)")
+    p.add_argument("--summary", default=None, help="summary.json (default: found beside the run's files)")
     p.add_argument("--out", default=None)
     args = p.parse_args()
     if args.run_dir is None and (args.log is None or args.plans is None or args.out is None):
         p.error("give RUN_DIR, or --log, --plans and --out")
-    log = read_log(args.log or os.path.join(args.run_dir, "log.csv"))
-    with open(args.plans or os.path.join(args.run_dir, "plans.json")) as f:
+    log_path = args.log or rpc.find_run_file(args.run_dir, "log.csv") or os.path.join(args.run_dir, "log.csv")
+    plans_path = args.plans or rpc.find_run_file(args.run_dir, "plans.json") or os.path.join(args.run_dir, "plans.json")
+    log = read_log(log_path)
+    with open(plans_path) as f:
         plans = json.load(f)
+    summary = rpc.read_summary(args.summary or rpc.find_summary(args.run_dir, near=(log_path, args.out)))
 
     fig = plt.figure(figsize=(9, 7))
     ax = fig.add_subplot(111, projection="3d")
@@ -81,7 +91,7 @@ def main():
     ax.set_xlabel("East [m]")
     ax.set_ylabel("North [m]")
     ax.set_zlabel("Up [m]")
-    ax.set_title(plans.get("title", "run"))
+    ax.set_title(rpc.run_title(summary, "", plans.get("title", "run")), fontsize=10)
     ax.legend(fontsize=7, loc="upper left")
     out = args.out or os.path.join(args.run_dir, "trajectory.png")
     fig.tight_layout()
