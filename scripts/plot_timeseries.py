@@ -40,16 +40,21 @@ CATEGORIES = {
 }
 
 
-def load_yaml(path):
-    if not path or not os.path.isfile(path):
-        return {}
+def load_mission(paths):
+    """The mission of a run from its resolved config file(s). Keys missing from the first file are
+    taken from the next (an SVF process may resolve only its own part of the mission)."""
     import yaml  # Debian's python3-yaml (scripts/setup)
 
-    with open(path) as f:
-        cfg = yaml.safe_load(f) or {}
-    # Older resolved files nest the mission under `mission:` beside the vehicle and provenance.
-    m = cfg.get("mission")
-    return m if isinstance(m, dict) else cfg
+    cfg = {}
+    for path in paths:
+        with open(path) as f:
+            doc = yaml.safe_load(f) or {}
+        # Older resolved files nest the mission under `mission:` beside the vehicle and provenance.
+        m = doc.get("mission")
+        doc = m if isinstance(m, dict) else doc
+        for k, v in doc.items():
+            cfg.setdefault(k, v)
+    return cfg
 
 
 def fmt_num(x):
@@ -207,14 +212,14 @@ def main():
         p.error("no simulator log: give --run RUN_DIR (with log.csv or vehicle_sim/log.csv) or --log")
     flight_path = args.flight_log or rpc.find_run_file(run, "flight_log.csv")
     events_path = args.events or rpc.find_run_file(run, "events.csv")
-    config_path = args.config or rpc.find_run_file(run, "config.resolved.yaml")
+    config_paths = [args.config] if args.config else rpc.find_run_files(run, "config.resolved.yaml")
     summary_path = args.summary or rpc.find_summary(run, near=(log_path, args.out))
     out = args.out or os.path.join(run or os.path.dirname(os.path.abspath(log_path)), "timeseries.png")
 
     sim, _ = rpc.read_csv_log(log_path)
     flight = rpc.read_csv_log(flight_path)[0] if flight_path and os.path.isfile(flight_path) else None
     events = rpc.read_csv_log(events_path)[0] if events_path and os.path.isfile(events_path) else None
-    cfg = load_yaml(config_path)
+    cfg = load_mission(config_paths)
     summary = rpc.read_summary(summary_path)
 
     markers, spans = config_markers(cfg)

@@ -6,24 +6,28 @@ import os
 
 import numpy as np
 
-# Where each file sits: the run folder itself (FES) or the process's subfolder (SVF: scripts/svf).
+# Where each file sits: the run folder itself (FES) or a process's subfolder (SVF: scripts/svf).
 SUBFOLDERS = {
-    "log.csv": "vehicle_sim",
-    "plans.json": "flight_sw",
-    "flight_log.csv": "flight_sw",
-    "events.csv": "flight_sw",
-    "config.resolved.yaml": "vehicle_sim",
+    "log.csv": ("vehicle_sim",),
+    "plans.json": ("flight_sw",),
+    "flight_log.csv": ("flight_sw",),
+    "events.csv": ("flight_sw",),
+    "config.resolved.yaml": ("vehicle_sim", "flight_sw"),
 }
+
+
+def find_run_files(run_dir, name):
+    """Every RUN_DIR/name and RUN_DIR/<subfolder>/name (SVF) that exists, the top folder first."""
+    if run_dir is None:
+        return []
+    paths = [os.path.join(run_dir, name)] + [os.path.join(run_dir, d, name) for d in SUBFOLDERS.get(name, ())]
+    return [p for p in paths if os.path.isfile(p)]
 
 
 def find_run_file(run_dir, name):
     """RUN_DIR/name, else RUN_DIR/<subfolder>/name (SVF), else None."""
-    if run_dir is None:
-        return None
-    for p in (os.path.join(run_dir, name), os.path.join(run_dir, SUBFOLDERS.get(name, ""), name)):
-        if os.path.isfile(p):
-            return p
-    return None
+    found = find_run_files(run_dir, name)
+    return found[0] if found else None
 
 
 def find_summary(run_dir=None, near=()):
