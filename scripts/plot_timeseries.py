@@ -128,16 +128,28 @@ def event_markers(events, pads):
     return markers, fsw_touchdown
 
 
+def touchdown_record(summary):
+    """The simulator's touchdown record wherever this summary keeps it (run record `sim.touchdown`,
+    older FES `touchdown`, SVF `vehicle_sim.…`), or None."""
+    for d in (summary, summary.get("vehicle_sim") or {}):
+        for td in ((d.get("sim") or {}).get("touchdown"), d.get("touchdown")):
+            if isinstance(td, dict) and td.get("t_s") is not None:
+                return td
+    return None
+
+
 def touchdown_marker(summary, fsw_touchdown, sim):
     """The simulator's touchdown record (summary.json), else the flight software's touchdown
     transition, else the first ground contact after liftoff in the simulator's log."""
-    td = summary.get("touchdown") or (summary.get("vehicle_sim") or {}).get("touchdown")
-    if td and td.get("t_s") is not None:
+    td = touchdown_record(summary)
+    if td:
+        pad = td.get("pad") or summary.get("touchdown_pad")
+        error = td.get("position_error_m", summary.get("landing_error_m"))
         label = "touchdown"
-        if td.get("pad"):
-            label += f" on '{td['pad']}'"
-        if td.get("position_error_m") is not None:
-            label += f", error {td['position_error_m']:.2f} m"
+        if pad:
+            label += f" on '{pad}'"
+        if error is not None:
+            label += f", error {error:.2f} m"
         if td.get("vertical_speed_mps") is not None:
             label += f", vz {td['vertical_speed_mps']:.2f} m/s"
         return (float(td["t_s"]), "touchdown", label)
