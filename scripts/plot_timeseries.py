@@ -337,7 +337,9 @@ def main():
             strip.vlines(tm, y - 0.42, y + 0.42, color=color, ls=ls, lw=1.2)
             strip.annotate(label, (tm, y), xytext=(-3 if right else 3, 6 - 10 * lev),
                            textcoords="offset points", fontsize=7.5, color=color, va="center",
-                           ha="right" if right else "left", clip_on=True)
+                           ha="right" if right else "left", clip_on=True, zorder=3,
+                           # Opaque box: a later marker's line passes behind the label, not through it.
+                           bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.9))
     strip.set_ylim(-0.7, max(len(rows), 1) - 0.3)
     strip.set_yticks(range(len(rows)))
     strip.set_yticklabels(list(reversed(rows)), fontsize=8)
