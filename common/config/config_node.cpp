@@ -256,14 +256,14 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& na
   auto state = std::make_shared<State>();
   state->file = name;
   state->overrides = overrides;
-  for (const ConfigOverride& o : overrides) ApplyOverride(root, o, state->override_nodes);
+  for (const ConfigOverride& o : overrides) ApplyOverride(root, o, state->located_nodes);
   return ConfigNode(state, root, YAML::Node(YAML::NodeType::Map), "");
 }
 
 std::string ConfigNode::Where() const { return Located(node_); }
 
 std::string ConfigNode::Located(const YAML::Node& n) const {
-  for (const auto& [node, origin] : state_->override_nodes) {
+  for (const auto& [node, origin] : state_->located_nodes) {
     if (n.is(node)) return origin;
   }
   return MarkText(state_->file, n.Mark());
@@ -485,6 +485,16 @@ std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) {
     return std::nullopt;
   }
   return Child(key);
+}
+
+ConfigNode ConfigNode::Section(const std::string& key) {
+  if (Has(key)) return Child(key);
+  MarkUsed(key);
+  YAML::Node res(YAML::NodeType::Map);
+  resolved_[key] = res;
+  const YAML::Node empty(YAML::NodeType::Map);
+  state_->located_nodes.emplace_back(empty, Where());
+  return ConfigNode(state_, empty, res, KeyPath(key));
 }
 
 std::vector<ConfigNode> ConfigNode::List(const std::string& key, bool required) {

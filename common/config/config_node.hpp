@@ -113,6 +113,10 @@ class ConfigNode {
   /// Mapping child (required / optional).
   [[nodiscard]] ConfigNode Child(const std::string& key);
   [[nodiscard]] std::optional<ConfigNode> OptionalChild(const std::string& key);
+  /// Mapping child whose keys all have defaults: the child, or an empty mapping when absent, so
+  /// that the defaults read from it are recorded in the resolved tree (OptionalChild records nothing
+  /// for an absent section). Errors in an absent section point at this mapping.
+  [[nodiscard]] ConfigNode Section(const std::string& key);
   /// Sequence of mappings (empty if absent and not required).
   [[nodiscard]] std::vector<ConfigNode> List(const std::string& key, bool required = false);
 
@@ -138,9 +142,10 @@ class ConfigNode {
   struct State {
     std::string file;
     std::vector<ConfigOverride> overrides;
-    // Every node an override put into the tree (keys and values, all depth) with its origin:
-    // errors located at them name the override instead of a file position.
-    std::vector<std::pair<YAML::Node, std::string>> override_nodes;
+    // Nodes without a position in the file, with what errors located at them name instead: every
+    // node an override put into the tree (keys and values, all depths) -> the override; an absent
+    // Section() -> its parent's position.
+    std::vector<std::pair<YAML::Node, std::string>> located_nodes;
   };
 
   ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved, std::string path);

@@ -202,3 +202,19 @@ TEST_CASE("WriteResolvedMission writes a mission and its vehicle, provenance in 
   veh.Finish();
   fs::remove_all(dir);
 }
+
+TEST_CASE("Section records the defaults of an absent section and reads a present one like Child", "[common][config]") {
+  ConfigNode n = ConfigNode::LoadString("a:\n  x_s: 2\n", "s.yaml");
+  ConfigNode a = n.Section("a");
+  CHECK(a.Number("x_s", 1.0, Range::Any()) == 2.0);
+  CHECK(a.Number("y_s", 3.0, Range::Any()) == 3.0);
+  a.Finish();
+  ConfigNode b = n.Section("b");
+  CHECK(b.Number("z_m", 0.5, Range::Any()) == 0.5);
+  b.Finish();
+  n.Finish();
+  CHECK(n.ResolvedText() == "a:\n  x_s: 2\n  y_s: 3\nb:\n  z_m: 0.5\n");
+  // A required key in an absent section is reported at the parent mapping.
+  ConfigNode m = ConfigNode::LoadString("k: 1\n", "s.yaml");
+  CHECK_THROWS_WITH(m.Section("c").Number("w"), "s.yaml:1:1: c.w: missing required key");
+}
