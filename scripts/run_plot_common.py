@@ -80,11 +80,12 @@ def read_csv_log(path):
 
 def run_kind(summary):
     """FES / SVF lockstep / SVF real time; older summaries without `run_kind` are recognised by
-    their keys (only the FES reports a realtime factor; the SVF verdict copies the link mode)."""
+    their keys (only the FES reports a realtime factor; the SVF verdict copies the link mode). A key
+    can be present and null (an absent fact), so values are tested, not keys."""
     kind = summary.get("run_kind")
     if kind:
         return kind
-    if "realtime_factor" in summary:
+    if summary.get("producer") == "fes" or summary.get("realtime_factor") is not None:
         return "FES"
     mode = summary.get("mode") or summary.get("vehicle_sim", {}).get("mode", "")
     if mode == "lockstep":
