@@ -17,7 +17,7 @@ std::string OneLine(std::string s) {
 }
 
 std::string Header(const std::string& what, const ConfigNode& mission_root, const ConfigNode& vehicle_root,
-                   const Provenance& p) {
+                   const ResolvedProvenance& p) {
   // Appends only: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string chains.
   std::string h;
   const auto line = [&h](const char* key, const std::string& value) {
@@ -61,25 +61,31 @@ void WriteFile(const std::filesystem::path& path, const std::string& text) {
 
 }  // namespace
 
-std::string ResolvedMissionText(const ConfigNode& mission_root, const ConfigNode& vehicle_root,
-                                const Provenance& provenance) {
+std::string ResolvedMissionYaml(const ConfigNode& mission_root) {
   YAML::Node tree = mission_root.ResolvedFile();
   // The vehicle the run flew (the mission's or --vehicle), resolved, beside this file.
   tree["vehicle"] = kResolvedVehicleFile;
+  return Emit(tree);
+}
+
+std::string ResolvedVehicleYaml(const ConfigNode& vehicle_root) { return Emit(vehicle_root.ResolvedFile()); }
+
+std::string ResolvedMissionText(const ConfigNode& mission_root, const ConfigNode& vehicle_root,
+                                const ResolvedProvenance& provenance) {
   return Header("Every value this run used (defaults included): a mission file that reruns it.",
                 mission_root, vehicle_root, provenance) +
-         Emit(tree);
+         ResolvedMissionYaml(mission_root);
 }
 
 std::string ResolvedVehicleText(const ConfigNode& mission_root, const ConfigNode& vehicle_root,
-                                const Provenance& provenance) {
+                                const ResolvedProvenance& provenance) {
   return Header(std::string("The vehicle the run of ") + kResolvedMissionFile + " used: a vehicle file.",
                 mission_root, vehicle_root, provenance) +
-         Emit(vehicle_root.ResolvedFile());
+         ResolvedVehicleYaml(vehicle_root);
 }
 
 void WriteResolvedMission(const std::filesystem::path& run_dir, const ConfigNode& mission_root,
-                          const ConfigNode& vehicle_root, const Provenance& provenance) {
+                          const ConfigNode& vehicle_root, const ResolvedProvenance& provenance) {
   WriteFile(run_dir / kResolvedVehicleFile, ResolvedVehicleText(mission_root, vehicle_root, provenance));
   WriteFile(run_dir / kResolvedMissionFile, ResolvedMissionText(mission_root, vehicle_root, provenance));
 }

@@ -20,23 +20,29 @@ inline constexpr const char* kResolvedMissionFile = "config.resolved.yaml";
 inline constexpr const char* kResolvedVehicleFile = "vehicle.resolved.yaml";
 
 /// What the comments record besides what the trees know (their files, the overrides applied).
-struct Provenance {
+/// (Not run::Provenance, the run record's: that one is written to summary.json.)
+struct ResolvedProvenance {
   /// Seeds in use, e.g. {"mission", 7}, {"sensors", ...}: derived seeds are their owner's business.
   std::vector<std::pair<std::string, std::uint64_t>> seeds;
 };
 
+/// The YAML of config.resolved.yaml without comments: the mission's ResolvedFile() with
+/// `vehicle: vehicle.resolved.yaml`. Equal for a run and its rerun (e.g. for a config digest).
+[[nodiscard]] std::string ResolvedMissionYaml(const ConfigNode& mission_root);
+/// The YAML of vehicle.resolved.yaml without comments.
+[[nodiscard]] std::string ResolvedVehicleYaml(const ConfigNode& vehicle_root);
+
 /// The text of config.resolved.yaml: comments (version, git revision, mission and vehicle files as
-/// loaded, seeds, `mission_root.Overrides()`), then the mission's ResolvedFile() with
-/// `vehicle: vehicle.resolved.yaml`.
+/// loaded, seeds, `mission_root.Overrides()`), then ResolvedMissionYaml().
 [[nodiscard]] std::string ResolvedMissionText(const ConfigNode& mission_root, const ConfigNode& vehicle_root,
-                                              const Provenance& provenance);
-/// The text of vehicle.resolved.yaml (same comments, then the vehicle's ResolvedFile()).
+                                              const ResolvedProvenance& provenance);
+/// The text of vehicle.resolved.yaml (same comments, then ResolvedVehicleYaml()).
 [[nodiscard]] std::string ResolvedVehicleText(const ConfigNode& mission_root, const ConfigNode& vehicle_root,
-                                              const Provenance& provenance);
+                                              const ResolvedProvenance& provenance);
 
 /// Writes run_dir/config.resolved.yaml and run_dir/vehicle.resolved.yaml (throws std::runtime_error
 /// naming the file on an I/O error).
 void WriteResolvedMission(const std::filesystem::path& run_dir, const ConfigNode& mission_root,
-                          const ConfigNode& vehicle_root, const Provenance& provenance);
+                          const ConfigNode& vehicle_root, const ResolvedProvenance& provenance);
 
 }  // namespace fsvf

@@ -171,7 +171,7 @@ TEST_CASE("WriteResolvedMission writes a mission and its vehicle, provenance in 
                                               {ParseOverride("duration_s=12"), SeedOverride("7")});
   (void)mission.String("vehicle");  // before ReadAll's Finish(), as the mission parser reads it
   (void)ReadAll(mission);
-  WriteResolvedMission(dir, mission, vehicle, Provenance{{{"mission", 7}, {"sensors", 8}}});
+  WriteResolvedMission(dir, mission, vehicle, ResolvedProvenance{{{"mission", 7}, {"sensors", 8}}});
 
   auto read = [](const fs::path& p) {
     std::ifstream f(p);
@@ -189,6 +189,8 @@ TEST_CASE("WriteResolvedMission writes a mission and its vehicle, provenance in 
   CHECK(m.find("# git_revision: ") != std::string::npos);
   CHECK(m.find("\nvehicle: vehicle.resolved.yaml\n") != std::string::npos);
   CHECK(m.find("\nduration_s: 12\n") != std::string::npos);
+  // The comment-free body is what follows the comments.
+  CHECK(m.substr(m.find("\nvehicle: ") + 1) == ResolvedMissionYaml(mission));
 
   ConfigNode again = ConfigNode::LoadFile((dir / kResolvedMissionFile).string());
   CHECK(again.String("vehicle") == kResolvedVehicleFile);

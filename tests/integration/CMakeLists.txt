@@ -31,3 +31,7 @@ add_test(NAME mission:determinism_fig9d
                  -DOUT=${CMAKE_BINARY_DIR}/out/determinism
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(mission:determinism_fig9d PROPERTIES LABELS mission TIMEOUT 240)
+include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake)   # timeseries.png and trajectory.png of a run folder
+
+# Rerun: fes --mission RUN/config.resolved.yaml flies the run again bit for bit (overrides included).
+include(${CMAKE_CURRENT_SOURCE_DIR}/rerun.cmake)
