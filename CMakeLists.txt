@@ -13,10 +13,11 @@ include(Catch)
 # Order follows the dependency graph: common <- link, vehicle_sim, flight_sw <- apps/tests.
 add_subdirectory(tests)   # catch main first; cross-module tests are added at the end
 add_subdirectory(common)
+add_subdirectory(common/mat)   # MAT v5 export of run logs (libmatio)
 add_subdirectory(link)
 add_subdirectory(vehicle_sim)
 add_subdirectory(flight_sw)
-add_subdirectory(vehicle_sim/fes)   # composes vehicle_sim and flight_sw
+add_subdirectory(facility)   # the top floor: composes vehicle_sim and flight_sw
 add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
 add_subdirectory(tests/integration)
 add_subdirectory(tests/equivalence)  # FES vs SVF

@@ -11,7 +11,8 @@ fsvf_add_library(fsvf_link
     link_spec.cpp
     link_endpoint.cpp
     icd.cpp
-  DEPS fsvf_common Boost::system fmt::fmt Threads::Threads)
+    link_stats_json.cpp
+  DEPS fsvf_common Boost::system fmt::fmt Threads::Threads nlohmann_json::nlohmann_json)
 
 fsvf_add_test(link_codec_test SOURCES codec_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_channel_test SOURCES channel_test.cpp DEPS fsvf_link)

@@ -79,19 +79,19 @@ def main():
             continue
         passes += bool(s.get("pass"))
         valid += bool(s.get("valid"))
-        f, v = s["flight_sw"], s["vehicle_sim"]
-        ex = f.get("executive", {})
+        f, v = s["details"]["flight_sw"], s["details"]["vehicle_sim"]  # each process's run record
+        ex = f["details"].get("executive", {})
         slips += ex.get("slips", 0)
         slips_solve += ex.get("slips_during_solve", 0)
         overruns += ex.get("overruns", 0)
         for side in (f, v):
-            ls = side.get("link_stats", {})
+            ls = side["details"].get("counters", {}).get("link", {})
             frames_lost += ls.get("frames_lost", 0)
             frames_dropped += ls.get("frames_dropped_out", 0)
             crc += ls.get("crc_errors", 0)
-        if "rss_kb" in f:
-            rss_growth.append(f["rss_kb"]["growth_after_5s"])
-        for p in f.get("flight", {}).get("plans", []):
+        if "rss_kb" in f["details"]:
+            rss_growth.append(f["details"]["rss_kb"]["growth_after_5s"])
+        for p in (f.get("flight") or {}).get("plans", []):
             solves.append(p.get("solve_ms", 0.0))
         rss_path = os.path.join(fsw, "rss.csv")
         if os.path.exists(rss_path):

@@ -1,13 +1,15 @@
 # vehicle_sim: 6-DoF vehicle/environment/sensor simulator (CVODE). See docs/vehicle_sim.md.
 fsvf_add_library(fsvf_vehicle_sim
   SOURCES
+    sim_mission.cpp
     environment.cpp
     vehicle_model.cpp
     vehicle_simulator.cpp
     sim_log.cpp
     open_loop.cpp
     run_folder.cpp
-  DEPS fsvf_params fsvf_common SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt
+    sim_run_outputs.cpp
+  DEPS fsvf_params fsvf_common fsvf_run_record SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt
        nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)
 
 fsvf_add_executable(vehicle_sim

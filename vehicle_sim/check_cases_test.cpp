@@ -24,7 +24,7 @@ VehicleParams NoAero(VehicleParams v) {
 
 SimMissionParams TestMission() {
   SimMissionParams m;
-  m.pads = {{"takeoff", Vec3::Zero()}, {"landing", Vec3(0.0, 3.0, 4.0)}};
+  m.header.pads = {{"takeoff", Vec3::Zero()}, {"landing", Vec3(0.0, 3.0, 4.0)}};
   m.touchdown_pad = "landing";
   m.integrator.rel_tol = 1e-10;
   m.integrator.abs_tol = 1e-10;

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "common/params/vehicle_loader.hpp"
 
 using namespace fsvf;
@@ -97,11 +97,11 @@ TEST_CASE("malformed mission files are rejected with file:line:col: key: reason"
 TEST_CASE("a valid mission parses, skipping flight_sw and pass_criteria", "[vehicle_sim][config]") {
   const LoadedMission lm = LoadSimMission(kDir + "valid_mission.yaml");
   const SimMissionParams& m = lm.mission;
-  CHECK(m.name == "test_mission");
-  CHECK(m.vehicle_path == std::string(FSVF_SOURCE_DIR) + "/config/vehicles/dtv_single.yaml");
+  CHECK(m.header.name == "test_mission");
+  CHECK(m.header.vehicle_path == std::string(FSVF_SOURCE_DIR) + "/config/vehicles/dtv_single.yaml");
   CHECK(lm.vehicle.name == "dtv_single");
   CHECK(lm.vehicle.mass.mass_wet_kg == 61.6);
-  CHECK(m.pads.size() == 2);
+  CHECK(m.header.pads.size() == 2);
   CHECK(m.touchdown_pad == "landing");
   REQUIRE(m.faults.size() == 2);
   CHECK(m.faults[0].type == FaultType::kThrustRange);

@@ -19,7 +19,7 @@ namespace {
 
 SimMissionParams Airborne(double thrust_N) {
   SimMissionParams m;
-  m.pads = {{"takeoff", Vec3::Zero()}};
+  m.header.pads = {{"takeoff", Vec3::Zero()}};
   m.touchdown_pad = "takeoff";
   m.integrator.rel_tol = m.integrator.abs_tol = 1e-10;
   m.initial.r_I_m = Vec3(1000, 0, 0);
@@ -259,7 +259,7 @@ TEST_CASE("same seed and commands give bit-identical frames; another seed does n
   auto run = [](std::uint64_t seed) {
     SimMissionParams m = Airborne(620.0);
     m.initial.r_I_m = Vec3(10, 0, 0);
-    m.seed = seed;
+    m.header.seed = seed;
     m.sensors.position_noise_m = 0.05;
     m.sensors.rate_noise_radps = 0.01;
     m.environment.wind.turbulence.enabled = true;

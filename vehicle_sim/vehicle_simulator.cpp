@@ -90,10 +90,10 @@ VehicleSimulator::VehicleSimulator(const VehicleParams& vehicle, const SimMissio
       mission_(mission),
       model_(MakeModelParams(vehicle, mission.environment, mission.dispersions)),
       // Independent streams for turbulence and sensors, both derived from the mission seed.
-      wind_(mission.environment.wind, TurbulenceSeed(mission.seed)),
-      sensor_rng_(SensorSeed(mission.seed)) {
+      wind_(mission.environment.wind, TurbulenceSeed(mission.header.seed)),
+      sensor_rng_(SensorSeed(mission.header.seed)) {
   ValidateVehicle(vehicle);
-  if (mission.pads.empty()) throw std::invalid_argument("SimMissionParams: no pad");
+  if (mission.header.pads.empty()) throw std::invalid_argument("SimMissionParams: no pad");
   const InitialStateParams& init = mission.initial;
   const double m0 = init.mass_kg > 0.0 ? init.mass_kg : vehicle.mass.mass_wet_kg;
   if (m0 < vehicle.mass.mass_dry_kg || m0 > vehicle.mass.mass_wet_kg) {
@@ -155,7 +155,7 @@ void VehicleSimulator::InitCvode() {
     check(CVodeSetLinearSolver(cv_->mem, cv_->ls, cv_->A), "dense linear solver");
   }
   check(CVodeSetMaxNumSteps(cv_->mem, ip.max_num_steps), "max steps");
-  const double period_s = 1.0 / mission_.gnc_rate_hz;
+  const double period_s = 1.0 / mission_.header.gnc_rate_hz;
   check(CVodeSetMaxStep(cv_->mem, ip.max_step_s > 0.0 ? ip.max_step_s : period_s), "max step");
   if (ip.max_order > 0) check(CVodeSetMaxOrd(cv_->mem, ip.max_order), "max order");
   check(CVodeSetMaxNonlinIters(cv_->mem, ip.max_nonlin_iters), "max nonlinear iterations");
@@ -290,8 +290,8 @@ void VehicleSimulator::RecordTouchdown(double t_s) {
   td.rate_norm_radps = Vec3(x_[kRate], x_[kRate + 1], x_[kRate + 2]).norm();
   td.mass_kg = x_[kMass];
   td.fuel_used_kg = mass_initial_kg_ - x_[kMass];
-  const PadParams* pad = mission_.FindPad(mission_.touchdown_pad);
-  if (pad == nullptr) pad = &mission_.pads[0];
+  const PadParams* pad = mission_.header.FindPad(mission_.touchdown_pad);
+  if (pad == nullptr) pad = &mission_.header.pads[0];
   td.pad_name = pad->name;
   td.pad_error_I_m = td.r_I_m - pad->r_I_m;
   td.position_error_m = std::hypot(td.pad_error_I_m[1], td.pad_error_I_m[2]);

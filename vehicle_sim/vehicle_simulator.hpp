@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/msg/messages.hpp"
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "common/params/vehicle_params.hpp"
 #include "common/time/time.hpp"
 #include "vehicle_sim/environment.hpp"

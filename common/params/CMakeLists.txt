@@ -1,6 +1,6 @@
-# Parameter loaders (vehicle, mission): see docs/vehicle_sim.md
+# Vehicle parameters and their loader; the mission header every reader shares (mission_header.hpp).
 fsvf_add_library(fsvf_params
   SOURCES
     vehicle_loader.cpp
-    mission_params.cpp
+    mission_header.cpp
   DEPS fsvf_common)

@@ -13,31 +13,21 @@
 
 #include "common/config/config_node.hpp"
 #include "common/msg/digest.hpp"
-#include "common/params/mission_params.hpp"
+#include "common/params/mission_header.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/core/flight_software.hpp"
 #include "flight_sw/core/plan_record.hpp"
 #include "flight_sw/executive/executive.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
 #include "link/link_endpoint.hpp"
+#include "link/link_stats_json.hpp"
+#include "common/run/run_record.hpp"
+#include "flight_sw/core/fsw_run_outputs.hpp"
 
 namespace fsvf::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json LinkJson(const link::LinkStats& s) {
-  return {{"frames_in", s.frames_in},           {"frames_out", s.frames_out},
-          {"bytes_in", s.bytes_in},             {"bytes_out", s.bytes_out},
-          {"crc_errors", s.crc_errors},         {"bad_length", s.bad_length},
-          {"bad_version", s.bad_version},       {"unknown_id", s.unknown_id},
-          {"bad_value", s.bad_value},           {"resyncs", s.resyncs},
-          {"bytes_discarded", s.bytes_discarded}, {"sequence_gaps", s.sequence_gaps},
-          {"frames_lost", s.frames_lost},       {"frames_dropped_out", s.frames_dropped_out},
-          {"write_errors", s.write_errors},     {"read_errors", s.read_errors},
-          {"peer_loss_events", s.peer_loss_events}, {"peer_closed_events", s.peer_closed_events},
-          {"max_interarrival_ms", NsToSeconds(s.max_interarrival_ns) * 1e3}};
-}
 
 /// VmRSS of this process [kB] (0 if /proc is not there).
 long ResidentKb() {
@@ -59,8 +49,8 @@ long ResidentKb() {
 class RecordingPlanSolver : public exec::PlanSolver {
  public:
   explicit RecordingPlanSolver(exec::PlanSolver& inner) : inner_(inner) {}
-  fsw::PlanResult Solve(const fsw::PlanRequest& request) override {
-    fsw::PlanResult result = inner_.Solve(request);
+  guidance::PlanResult Solve(const guidance::PlanRequest& request) override {
+    guidance::PlanResult result = inner_.Solve(request);
     const std::lock_guard<std::mutex> lock(mutex_);
     records_.push_back(fsw::MakePlanRecord(request, result));
     return result;
@@ -76,12 +66,6 @@ class RecordingPlanSolver : public exec::PlanSolver {
   std::vector<fsw::PlanRecord> records_;
 };
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  out << text;
-}
-
 /// Non-empty bins of a histogram: "bin_start {us},count {-}" (the soak report sums them over runs).
 void WriteHistogram(const fs::path& path, const exec::Histogram& h) {
   std::ofstream f(path);
@@ -93,23 +77,15 @@ void WriteHistogram(const fs::path& path, const exec::Histogram& h) {
   }
 }
 
-/// Flight log rows to CSV on the logger thread (real time) or inline (lockstep).
+/// Flight log rows to flight_log.csv (CsvLogWriter) on the logger thread (real time) or inline (lockstep).
 class CsvLogSink : public exec::LogSink {
  public:
-  explicit CsvLogSink(const fs::path& path) : out_(path) {
-    if (!out_) throw std::runtime_error(path.string() + ": cannot open for writing");
-    out_ << fsw::CsvHeader() << '\n';
-    line_.reserve(2048);
-  }
-  void Write(std::uint64_t /*seq*/, const fsw::FlightLogRow& row) override {
-    line_.clear();
-    fsw::AppendCsvRow(row, line_);
-    out_ << line_;
-  }
+  explicit CsvLogSink(const fs::path& path) : file_(path) {}
+  void Write(std::uint64_t /*seq*/, const fsw::FlightLogRow& row) override { file_.Write(row); }
+  void Close() { file_.Close(); }
 
  private:
-  std::ofstream out_;
-  std::string line_;
+  fsw::FlightLogFile file_;
 };
 
 /// The link as the executive's frame source and command sink (both on the G&C thread).
@@ -156,32 +132,16 @@ class LinkIo : public exec::FrameSource, public exec::CommandSink {
   msg::StreamDigest digest_;
 };
 
-nlohmann::json EventsJson(const fsw::FlightSoftware& core) {
-  nlohmann::json plans = nlohmann::json::array();
-  std::vector<int> modes = {-1};
-  for (const auto& e : core.Events()) {
-    if (e.kind == fsw::MvmEventKind::kTransition) modes.push_back(e.to_mode);
-    if (e.kind == fsw::MvmEventKind::kPlanApplied || e.kind == fsw::MvmEventKind::kPlanFailed) {
-      plans.push_back({{"id", e.plan_id}, {"t_s", NsToSeconds(e.t_ns)},
-                       {"event", fsw::MvmEventKindName(e.kind)}, {"what", e.what},
-                       {"reason", e.detail}, {"solve_ms", e.value}, {"iterations", e.iterations}});
-    }
-  }
-  bool emergency = false;
-  for (const auto& e : core.Events()) emergency |= e.kind == fsw::MvmEventKind::kEmergency;
-  return {{"plans", plans}, {"mode_sequence", modes}, {"emergency", emergency},
-          {"final_mode", static_cast<int>(core.Mode())}};
-}
-
 }  // namespace
 
 int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   // --- Configuration (start-up errors: exit 2) ---
-  LoadedMission mission;
+  // The header and the flight_sw section; the simulator's part is the simulator's to validate.
+  MissionDocument mission;
   fsw::FlightSwParams params;
   try {
-    mission = LoadSimMission(cfg.mission_path, cfg.vehicle_override);
-    params = fsw::ParseMissionFlightSw(mission.mission_root);
+    mission = LoadMissionDocument(cfg.mission_path, cfg.vehicle_override);
+    params = fsw::ParseMissionFlightSw(mission.root, mission.header);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
     return 2;
@@ -206,11 +166,14 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   fsw::FlightSoftware core(mission.vehicle, params);
   exec::OptimalPlanSolver optimal(params.guidance.solver);
   RecordingPlanSolver solver(optimal);
-  nlohmann::json summary;
-  summary["mode"] = cfg.realtime ? "realtime" : "lockstep";
-  summary["link"] = ep->Describe();
-  summary["mission"] = mission.mission.name;
-  summary["git_revision"] = FSVF_GIT_REVISION;
+  // The flight software's half of the run record (svf_verdict joins it with the simulator's).
+  run::RunRecord record;
+  record.kind = cfg.realtime ? run::RunKind::kSvfRealtime : run::RunKind::kSvfLockstep;
+  record.producer = "flight_sw";
+  record.mission = mission.header.name;
+  record.expected_outcome = mission.header.expected_outcome;
+  record.provenance = run::MakeProvenance(cfg.mission_path, mission.header.vehicle_path, mission.header.seed);
+  record.details["link"] = ep->Describe();
 
   // --- Handshake (schema hash, mode, period) ---
   link::HandshakeParams hp;
@@ -226,9 +189,9 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   const link::HandshakeOutcome hs = ep->Handshake(hp, local);
   if (!hs.Ok()) {
     std::cerr << "flight_sw: link handshake failed: " << hs.reason << '\n';
-    summary["valid"] = false;
-    summary["invalid_reason"] = "handshake: " + hs.reason;
-    WriteText(out / "summary.json", summary.dump(2) + "\n");
+    record.valid = false;
+    record.invalid_reason = "handshake: " + hs.reason;
+    run::WriteSummary(out, record);
     return hs.state == link::HandshakeState::kRefused ? 2 : 3;
   }
   std::fprintf(stderr, "flight_sw: link up (%s, %s)\n", ep->Describe().c_str(),
@@ -301,7 +264,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     }
     // Growth after the start-up transient (first plans, log buffers): from the 5 s sample on.
     if (rss.size() > 6) {
-      summary["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
+      record.details["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
                            {"growth_after_5s", rss.back().second - rss[5].second}};
     }
     if (io.Lost()) {
@@ -309,7 +272,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
       invalid_reason = "link: peer lost";
     }
     const exec::ExecutiveStats s = executive.Stats();
-    summary["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
+    record.details["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
                             {"frames_missing", s.frames_missing}, {"overruns", s.overruns},
                             {"slips", s.slips}, {"slips_during_solve", s.slips_during_solve},
                             {"solves", s.solves},
@@ -322,9 +285,9 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     auto us = [](TimeNs ns) { return static_cast<double>(ns) * 1e-3; };
     const exec::Histogram& lat = executive.WakeupLatency();
     const exec::Histogram& exe = executive.ExecutionTime();
-    summary["wakeup_latency_us"] = {{"p50", us(lat.Quantile(0.5))}, {"p99", us(lat.Quantile(0.99))},
+    record.details["wakeup_latency_us"] = {{"p50", us(lat.Quantile(0.5))}, {"p99", us(lat.Quantile(0.99))},
                                     {"p999", us(lat.Quantile(0.999))}, {"max", us(lat.Max())}};
-    summary["execution_time_us"] = {{"p50", us(exe.Quantile(0.5))}, {"p99", us(exe.Quantile(0.99))},
+    record.details["execution_time_us"] = {{"p50", us(exe.Quantile(0.5))}, {"p99", us(exe.Quantile(0.99))},
                                     {"max", us(exe.Max())}};
     digest = io.Digest().Hex();
     commands = io.Digest().Count();
@@ -334,22 +297,17 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   }
 
   // --- Outputs ---
-  summary["valid"] = valid;
-  if (!valid) summary["invalid_reason"] = invalid_reason;
-  summary["command_digest"] = digest;
-  summary["commands"] = commands;
-  summary["wall_time_s"] =
+  log.Close();
+  record.valid = valid;
+  record.invalid_reason = invalid_reason;
+  record.command_digest = digest;
+  record.commands = commands;
+  record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  summary["flight"] = EventsJson(core);
   std::vector<fsw::PlanRecord> plans = solver.Records();
-  fsw::MarkApplied(core.Events(), plans);
-  summary["solves"] = fsw::PlanRecordsJson(plans);
-  summary["link_stats"] = LinkJson(ep->Stats());
-  std::string events = fsw::EventsCsvHeader() + "\n";
-  for (const auto& e : core.Events()) fsw::AppendEventCsv(e, events);
-  WriteText(out / "events.csv", events);
-  WriteText(out / "plans.json", fsw::PlansJson(mission.mission.name, params, plans).dump(1) + "\n");
-  WriteText(out / "summary.json", summary.dump(2) + "\n");
+  fsw::WriteFlightSwOutputs(out, mission.header.name, core, plans, record);
+  record.details["counters"]["link"] = link::ToJson(ep->Stats());
+  run::WriteSummary(out, record);
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),
                static_cast<unsigned long long>(commands), digest.c_str());

@@ -29,21 +29,6 @@ int FindPad(const std::vector<Pad>& pads, const std::string& name) {
   return -1;
 }
 
-std::vector<Pad> ParsePads(ConfigNode& mission_root) {
-  std::vector<Pad> pads;
-  for (ConfigNode& n : mission_root.List("pads")) {
-    Pad p;
-    p.name = n.String("name");
-    p.r_I_m = n.Vector3("r_I_m");
-    if (FindPad(pads, p.name) >= 0) n.Fail("name", "duplicate pad name '" + p.name + "'");
-    n.Finish();
-    pads.push_back(p);
-  }
-  // Same default as the simulator's mission loader: one takeoff pad at the origin.
-  if (pads.empty()) pads.push_back(Pad{"takeoff", Vec3::Zero()});
-  return pads;
-}
-
 FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double gnc_rate_hz) {
   FlightSwParams p;
   if (!(gnc_rate_hz > 0.0 && std::isfinite(gnc_rate_hz))) n.Fail("gnc_rate_hz", "must be > 0");
@@ -174,11 +159,9 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
   return p;
 }
 
-FlightSwParams ParseMissionFlightSw(ConfigNode& root) {
-  const double rate = root.Number("gnc_rate_hz", 100.0, Range::Positive());
-  std::vector<Pad> pads = ParsePads(root);
+FlightSwParams ParseMissionFlightSw(ConfigNode& root, const MissionHeader& header) {
   ConfigNode fsw = root.Child("flight_sw");
-  return ParseFlightSwParams(fsw, std::move(pads), rate);
+  return ParseFlightSwParams(fsw, header.pads, header.gnc_rate_hz);
 }
 
 }  // namespace fsvf::fsw

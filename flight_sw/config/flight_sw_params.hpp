@@ -1,6 +1,6 @@
 #pragma once
-// Flight-software parameters: the `flight_sw:` section of a mission file (plus the top-level
-// `gnc_rate_hz` and `pads:` it refers to). Strict: unknown keys rejected, errors "file:line:col: key:
+// Flight-software parameters: the `flight_sw:` section of a mission file (plus the mission header's
+// `gnc_rate_hz` and `pads:` it refers to, common/params/mission_header.hpp). Strict: unknown keys rejected, errors "file:line:col: key:
 // reason" (fsvf::ConfigError). The `control:` sub-section is parsed by control::ParseControlParams.
 // Example and key reference: docs/flight_sw.md.
 #include <string>
@@ -8,17 +8,15 @@
 
 #include "common/config/config_node.hpp"
 #include "common/math/types.hpp"
+#include "common/params/mission_header.hpp"
 #include "common/time/time.hpp"
 #include "flight_sw/control/control_params.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 
 namespace fsvf::fsw {
 
-/// A named pad from the mission's top-level `pads:` list (inertial UEN, origin at the takeoff pad).
-struct Pad {
-  std::string name;
-  Vec3 r_I_m = Vec3::Zero();
-};
+/// A named pad from the mission header's `pads:` list (inertial UEN, origin at the takeoff pad).
+using fsvf::Pad;
 
 /// "Fly to `pad_index` from mission time t_ns on."
 struct RetargetCommand {
@@ -98,18 +96,14 @@ struct FlightSwParams {
   TimeNs inject_solver_failure_ns = 0;
 };
 
-/// Reads the pads list `pads: [{name, r_I_m}, ...]` of a mission root (names unique). Absent or
-/// empty: one pad "takeoff" at the origin (as the simulator's mission loader).
-[[nodiscard]] std::vector<Pad> ParsePads(ConfigNode& mission_root);
-
-/// Reads `flight_sw:` (calls Finish on it and its children). `pads` from ParsePads, rate from the
-/// top-level `gnc_rate_hz`. Throws ConfigError.
+/// Reads `flight_sw:` (calls Finish on it and its children). `pads` and the rate from the mission
+/// header. Throws ConfigError.
 [[nodiscard]] FlightSwParams ParseFlightSwParams(ConfigNode& flight_sw, std::vector<Pad> pads,
                                                  double gnc_rate_hz);
 
-/// Convenience for a whole mission root: reads `gnc_rate_hz` (default 100), `pads` and `flight_sw`.
-/// Does not Finish the root (other sections belong to the simulator).
-[[nodiscard]] FlightSwParams ParseMissionFlightSw(ConfigNode& mission_root);
+/// The `flight_sw:` section of a mission root whose header is already parsed. Does not Finish the
+/// root (other sections belong to the simulator and the facility).
+[[nodiscard]] FlightSwParams ParseMissionFlightSw(ConfigNode& mission_root, const MissionHeader& header);
 
 /// Index of the pad called `name`, or -1.
 [[nodiscard]] int FindPad(const std::vector<Pad>& pads, const std::string& name);

@@ -25,9 +25,14 @@ std::string DocExample() {
   return text.substr(a + open.size(), b - a - open.size());
 }
 
+// The mission header's keys are appended (line numbers of the text stay), and the text stands in for
+// a file of config/missions/ so that its vehicle path resolves.
 FlightSwParams Parse(const std::string& yaml) {
-  ConfigNode root = ConfigNode::LoadString(yaml, "mission.yaml");
-  return ParseMissionFlightSw(root);
+  const std::string header = "\nname: test\nvehicle: ../vehicles/dtv_single.yaml\n";
+  ConfigNode root = ConfigNode::LoadString(yaml + header, "mission.yaml");
+  const MissionHeader h =
+      ParseMissionHeader(root, std::string(FSVF_SOURCE_DIR) + "/config/missions/mission.yaml");
+  return ParseMissionFlightSw(root, h);
 }
 
 std::string ErrorOf(const std::string& yaml) {

@@ -5,7 +5,8 @@ fsvf_add_library(fsvf_flight_log
 
 fsvf_add_library(fsvf_flight_software
   SOURCES flight_software.cpp
-  DEPS fsvf_flight_log fsvf_mvm fsvf_control fsvf_takeoff_landing fsvf_optimal_guidance)
+  DEPS fsvf_flight_log fsvf_mvm fsvf_control fsvf_takeoff_landing fsvf_optimal_guidance fsvf_planner
+       fsvf_gnc_types)
 
 fsvf_add_library(fsvf_plan_record
   SOURCES plan_record.cpp
@@ -19,3 +20,8 @@ fsvf_add_test(flight_log_test
 fsvf_add_test(flight_software_test
   SOURCES flight_software_test.cpp ../executive/alloc_counter.cpp
   DEPS fsvf_flight_software)
+
+# The flight software's half of a run record and its run-folder files (FES and flight_sw process).
+fsvf_add_library(fsvf_fsw_run_outputs
+  SOURCES fsw_run_outputs.cpp
+  DEPS fsvf_flight_software fsvf_plan_record fsvf_run_record nlohmann_json::nlohmann_json)

@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
     VehicleParams vehicle = vehicle_path.empty() ? fsw::test::DtvVehicle() : LoadVehicleFile(vehicle_path);
     fsw::FlightSwParams params = fsw::test::ThreePadParams();
     if (!mission_path.empty()) {
-      ConfigNode root = ConfigNode::LoadFile(mission_path);
-      params = fsw::ParseMissionFlightSw(root);
+      MissionDocument doc = LoadMissionDocument(mission_path, vehicle_path);
+      params = fsw::ParseMissionFlightSw(doc.root, doc.header);
     }
     if (deadline_s > 0.0) params.guidance.solver.deadline_s = deadline_s;
     fsw::FlightSoftware fsw(vehicle, params);
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
         auto req = fsw.TakePlanRequest();
         if (!req) break;
         const std::string reason = req->reason;
-        fsw::PlanResult r = solver.Solve(*req);
+        guidance::PlanResult r = solver.Solve(*req);
         solve_total_s += r.result.solve_ms * 1e-3;
         solves.push_back({{"t_request_s", NsToSeconds(req->t_request_ns)},
                           {"reason", reason},

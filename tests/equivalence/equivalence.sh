@@ -20,7 +20,7 @@ import json, sys
 out, mode = sys.argv[1], sys.argv[2]
 fes = json.load(open(f"{out}/fes/summary.json"))
 svf = json.load(open(f"{out}/svf/summary.json"))
-v, f = svf["vehicle_sim"], svf["flight_sw"]
+v, f = svf["details"]["vehicle_sim"], svf["details"]["flight_sw"]  # each process's own record
 ok = True
 def check(cond, what):
     global ok
@@ -31,16 +31,21 @@ if mode == "lockstep":
     check(v["command_digest"] == f["command_digest"], f"both SVF processes saw the same command stream ({f['command_digest']})")
     check(f["command_digest"] == fes["command_digest"],
           f"SVF command stream {f['command_digest']} == FES {fes['command_digest']} ({f['commands']} commands)")
-    check(f["commands"] == fes["steps"], f"same number of periods ({f['commands']} vs {fes['steps']})")
-    td_f, td_s = fes.get("touchdown"), v.get("touchdown")
+    check(f["commands"] == fes["commands"], f"same number of periods ({f['commands']} vs {fes['commands']})")
+    td_f, td_s = fes["sim"]["touchdown"], v["sim"]["touchdown"]
     check((td_f is None) == (td_s is None), "touchdown in both or in neither")
     if td_f and td_s:
-        for k in ["t_s", "r_I_m", "v_I_mps", "tilt_deg", "rate_norm_degps", "fuel_used_kg"]:
+        for k in ["t_s", "r_I_m", "v_I_mps", "tilt_deg", "rate_norm_dps", "mass_kg"]:
             check(td_f[k] == td_s[k], f"touchdown {k} identical: {td_s[k]}")
     # Every plan (id, reason, status, kind, t_apply, applied, node positions) bit for bit.
     pf = json.load(open(f"{out}/fes/plans.json"))
     ps = json.load(open(f"{out}/svf/flight_sw/plans.json"))
     check(pf == ps, f"flight_sw plans.json == FES plans.json ({len(ps['plans'])} plans)")
+    # The same facts under the same keys, from the same code (one run record).
+    for k in ["pass", "verdict", "touched_down", "touchdown_pad", "landing_error_m", "touchdown_vz_mps",
+              "tilt_deg", "rate_norm_dps", "fuel_used_kg", "max_altitude_m", "plans_applied",
+              "plan_reasons", "min_error_used", "emergency", "final_mode", "flight"]:
+        check(fes[k] == svf[k], f"SVF {k} == FES {k}: {svf[k] if k != 'flight' else '(modes, plans)'}")
 else:
     # Real time: the simulator applies the newest command at each release, so its applied stream
     # legitimately differs from the one flight_sw sent (a command may be applied twice or skipped).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Faults of the facility itself (issue 5): each process must detect the other's death or silence,
+# Faults of the facility itself : each process must detect the other's death or silence,
 # write its logs and a summary marked invalid, and exit 3 within a bounded time; a schema mismatch is
 # refused by both with exit code 2 and a message naming the message that differs.
 #   facility_faults.sh BIN_DIR CASE PORT OUT_DIR      CASE = kill_fsw_udp | kill_sim_pty | schema_mismatch

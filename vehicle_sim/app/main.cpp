@@ -1,5 +1,7 @@
-// vehicle_sim: runs a mission's open-loop command profile and writes the run folder
-// (log.csv, summary.json, config.resolved.yaml). The SVF link mode arrives with issue 5.
+// vehicle_sim: the vehicle simulator process. With --link it is the SVF's real-time (or lockstep)
+// simulator talking to the flight_sw process; without, it flies the mission's open-loop command
+// profile. Either way it writes a run folder (log.csv, summary.json, config.resolved.yaml).
+// Exit codes: 0 ok, 2 bad input or usage, 3 invalid run (link lost, peer gone) or output I/O fault.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,9 +15,11 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "vehicle_sim/open_loop.hpp"
 #include "vehicle_sim/run_folder.hpp"
+#include "vehicle_sim/sim_run_outputs.hpp"
+#include "common/run/run_record.hpp"
 #include "vehicle_sim/sim_log.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
@@ -33,9 +37,9 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
   vsim::VehicleSimulator sim(loaded.vehicle, m);
   vsim::SimLog log(out_dir + "/log.csv");
 
-  const TimeNs period = PeriodNs(m.gnc_rate_hz);
-  const auto n_steps = static_cast<std::int64_t>(std::llround(m.duration_s * m.gnc_rate_hz));
-  double max_height_m = 0.0;
+  const TimeNs period = m.header.period_ns;
+  const auto n_steps = static_cast<std::int64_t>(std::llround(m.header.duration_s * m.header.gnc_rate_hz));
+  vsim::SimFactsTracker facts(sim.Truth());
   std::int64_t status_not_ok = 0;
   msg::ActuatorCommand cmd;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -46,31 +50,29 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
     cmd.step = frame.step;
     log.Write(sim.Truth(), cmd);
     if (sim.Advance(t + period, cmd) != vsim::StepStatus::kOk) ++status_not_ok;
-    max_height_m = std::max(max_height_m, sim.Truth().r_I_m[0]);
+    facts.Update(sim.Truth());
   }
   log.Write(sim.Truth(), cmd);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  nlohmann::json s;
-  s["mission"] = m.name;
-  s["vehicle"] = loaded.vehicle.name;
-  s["expected_outcome"] = m.expected_outcome;
-  s["duration_s"] = NsToSeconds(sim.Now());
-  s["steps"] = n_steps;
-  s["seed"] = m.seed;
-  s["git_revision"] = FSVF_GIT_REVISION;
-  s["touchdown"] = sim.Touchdown() ? vsim::ToJson(*sim.Touchdown()) : nlohmann::json(nullptr);
-  s["final_state"] = vsim::ToJson(sim.Truth());
-  s["max_height_m"] = max_height_m;
-  s["counters"] = vsim::ToJson(sim.Counters());
-  s["steps_not_ok"] = status_not_ok;
-  s["wall_s"] = wall_s;
-  s["realtime_factor"] = wall_s > 0.0 ? NsToSeconds(sim.Now()) / wall_s : 0.0;
-  std::ofstream(out_dir + "/summary.json") << s.dump(2) << "\n";
+  run::RunRecord record;
+  record.kind = run::RunKind::kOpenLoop;
+  record.producer = "vehicle_sim";
+  record.mission = m.header.name;
+  record.expected_outcome = m.header.expected_outcome;
+  record.provenance = run::MakeProvenance(mission_path, m.header.vehicle_path, m.header.seed);
+  vsim::AddSimOutputs(sim, facts, record);
+  record.wall_time_s = wall_s;
+  record.realtime_factor = wall_s > 0.0 ? NsToSeconds(sim.Now()) / wall_s : 0.0;
+  record.details["vehicle"] = loaded.vehicle.name;
+  record.details["steps"] = n_steps;
+  record.details["steps_not_ok"] = status_not_ok;
+  record.details["final_state"] = vsim::ToJson(sim.Truth());
+  run::WriteSummary(out_dir, record);
   vsim::WriteResolvedConfig(out_dir + "/config.resolved.yaml", loaded, mission_path);
   std::printf("%s: %.2f s simulated in %.3f s wall (x%.0f), touchdown: %s, output in %s\n",
-              m.name.c_str(), NsToSeconds(sim.Now()), wall_s, s["realtime_factor"].get<double>(),
+              m.header.name.c_str(), NsToSeconds(sim.Now()), wall_s, *record.realtime_factor,
               sim.Touchdown() ? "yes" : "no", out_dir.c_str());
   return 0;
 }
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)")->required();
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, config.resolved.yaml)");
   app.add_option("--vehicle", vehicle, "vehicle file overriding the mission's 'vehicle'");
-  // SVF mode (issue 5): with --link the simulator talks to the flight_sw process.
+  // SVF mode: with --link the simulator talks to the flight_sw process.
   fsvf::vsim::SvfVehicleConfig svf;
   std::string mode = "lockstep";
   app.add_option("--link", svf.link_spec,
@@ -109,8 +111,8 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // parameters consistent per file but not together
     std::cerr << "vehicle_sim: " << e.what() << "\n";
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // output I/O: a facility fault, not a verdict
     std::cerr << "vehicle_sim: " << e.what() << "\n";
-    return 1;
+    return 3;
   }
 }

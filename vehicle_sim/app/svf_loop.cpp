@@ -11,9 +11,12 @@
 
 #include "common/config/config_node.hpp"
 #include "common/msg/digest.hpp"
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
+#include "link/link_stats_json.hpp"
+#include "common/run/run_record.hpp"
+#include "vehicle_sim/sim_run_outputs.hpp"
 #include "vehicle_sim/run_end.hpp"
 #include "vehicle_sim/run_folder.hpp"
 #include "vehicle_sim/sim_log.hpp"
@@ -24,22 +27,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Pad name and period: both sides read them from the same mission file.
-double GncRateHz(ConfigNode& root) { return root.Number("gnc_rate_hz", 100.0, Range::Positive()); }
-
 }  // namespace
 
 int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   LoadedMission mission;
-  double rate_hz = 100.0;
   try {
     mission = LoadSimMission(cfg.mission_path, cfg.vehicle_override);
-    rate_hz = GncRateHz(mission.mission_root);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
     return 2;
   }
-  const TimeNs dt_ns = PeriodNs(rate_hz);
+  const TimeNs dt_ns = mission.mission.header.period_ns;  // the header both sides read
   const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
   std::optional<link::LinkEndpoint> ep;
   try {
@@ -55,15 +53,14 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   }
   fs::create_directories(cfg.out_dir);
   const fs::path out(cfg.out_dir);
-  nlohmann::json summary;
-  summary["mode"] = cfg.realtime ? "realtime" : "lockstep";
-  summary["link"] = ep->Describe();
-  summary["mission"] = mission.mission.name;
-  summary["git_revision"] = FSVF_GIT_REVISION;
-  auto write_summary = [&] {
-    std::ofstream f(out / "summary.json");
-    f << summary.dump(2) << '\n';
-  };
+  // The simulator's half of the run record (svf_verdict joins it with the flight software's).
+  run::RunRecord record;
+  record.kind = cfg.realtime ? run::RunKind::kSvfRealtime : run::RunKind::kSvfLockstep;
+  record.producer = "vehicle_sim";
+  record.mission = mission.mission.header.name;
+  record.expected_outcome = mission.mission.header.expected_outcome;
+  record.provenance = run::MakeProvenance(cfg.mission_path, mission.mission.header.vehicle_path, mission.mission.header.seed);
+  record.details["link"] = ep->Describe();
 
   link::HandshakeParams hp;
   hp.role = link::Role::kVehicleSim;
@@ -73,9 +70,9 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   const link::HandshakeOutcome hs = ep->Handshake(hp);
   if (!hs.Ok()) {
     std::cerr << "vehicle_sim: link handshake failed: " << hs.reason << '\n';
-    summary["valid"] = false;
-    summary["invalid_reason"] = "handshake: " + hs.reason;
-    write_summary();
+    record.valid = false;
+    record.invalid_reason = "handshake: " + hs.reason;
+    run::WriteSummary(out, record);
     return hs.state == link::HandshakeState::kRefused ? 2 : 3;
   }
   std::fprintf(stderr, "vehicle_sim: link up (%s, %s)\n", ep->Describe().c_str(),
@@ -83,15 +80,14 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
 
   VehicleSimulator sim(mission.vehicle, mission.mission);
   SimLog log((out / "log.csv").string());
-  RunEndDetector run_end(SecondsToNs(mission.mission.duration_s), SecondsToNs(cfg.linger_s));
+  RunEndDetector run_end(SecondsToNs(mission.mission.header.duration_s), SecondsToNs(cfg.linger_s));
   msg::StreamDigest digest;
   msg::ActuatorCommand cmd{};
   bool valid = true;
   std::string invalid_reason;
   std::uint64_t late_commands = 0, resends = 0, slips = 0, stale_commands = 0;
   TimeNs max_lateness_ns = 0;
-  double max_altitude_m = 0.0;
-  bool ever_airborne = false;
+  SimFactsTracker sim_facts(sim.Truth());
   const auto wall0 = std::chrono::steady_clock::now();
   const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
 
@@ -173,8 +169,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
     digest.Add(cmd);
     log.Write(sim.Truth(), cmd);
     (void)sim.Advance(sim.Now() + dt_ns, cmd);
-    max_altitude_m = std::max(max_altitude_m, sim.Truth().r_I_m[0]);
-    ever_airborne |= !sim.Truth().on_ground;
+    sim_facts.Update(sim.Truth());
     if (run_end.Update(sim.Now(), sim.Truth().engine_state, cmd.mode)) break;
   }
   // Tell the flight software the run is over (several times: UDP may drop one).
@@ -183,29 +178,17 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   for (int i = 0; i < 3; ++i) (void)ep->Send(end);
   log.Flush();
 
-  const link::LinkStats ls = ep->Stats();
-  summary["valid"] = valid;
-  if (!valid) summary["invalid_reason"] = invalid_reason;
-  summary["sim_time_s"] = NsToSeconds(sim.Now());
-  summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  summary["command_digest"] = digest.Hex();
-  summary["commands"] = digest.Count();
-  summary["touched_down"] = sim.Touchdown().has_value();
-  summary["max_altitude_m"] = max_altitude_m;
-  summary["ever_airborne"] = ever_airborne;
-  if (sim.Touchdown()) summary["touchdown"] = ToJson(*sim.Touchdown());
-  summary["final_truth"] = ToJson(sim.Truth());
-  summary["sim_counters"] = ToJson(sim.Counters());
-  summary["timing"] = {{"late_commands", late_commands}, {"slips", slips},
-                       {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
-                       {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
-  summary["link_stats"] = {{"frames_in", ls.frames_in}, {"frames_out", ls.frames_out},
-                           {"crc_errors", ls.crc_errors}, {"resyncs", ls.resyncs},
-                           {"frames_lost", ls.frames_lost}, {"sequence_gaps", ls.sequence_gaps},
-                           {"frames_dropped_out", ls.frames_dropped_out},
-                           {"peer_loss_events", ls.peer_loss_events},
-                           {"max_interarrival_ms", NsToSeconds(ls.max_interarrival_ns) * 1e3}};
-  write_summary();
+  record.valid = valid;
+  record.invalid_reason = invalid_reason;
+  AddSimOutputs(sim, sim_facts, record);
+  record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  record.command_digest = digest.Hex();
+  record.commands = digest.Count();
+  record.details["timing"] = {{"late_commands", late_commands}, {"slips", slips},
+                              {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
+                              {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
+  record.details["counters"]["link"] = link::ToJson(ep->Stats());
+  run::WriteSummary(out, record);
   WriteResolvedConfig((out / "config.resolved.yaml").string(), mission, cfg.mission_path);
   std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),

@@ -85,10 +85,10 @@ int main(int argc, char** argv) {
   try {
     const fsvf::VehicleParams vehicle = fsvf::LoadVehicleFile(vehicle_path);
     fsvf::SimMissionParams m;
-    m.name = "bench_hover_turbulence";
-    m.duration_s = duration_s;
-    m.seed = 42;
-    m.gnc_rate_hz = 100.0;
+    m.header.name = "bench_hover_turbulence";
+    m.header.duration_s = duration_s;
+    m.header.seed = 42;
+    m.header.gnc_rate_hz = 100.0;
     m.integrator.method = method;
     m.integrator.rel_tol = rtol;
     m.integrator.abs_tol = atol;
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     m.integrator.nonlin_conv_coef = nonlin_conv_coef;
     m.integrator.max_order = max_order;
     m.integrator.init_step_from_last = !no_init_step;
-    m.pads.push_back({"takeoff", Vec3::Zero()});
+    m.header.pads.push_back({"takeoff", Vec3::Zero()});
     m.touchdown_pad = "takeoff";
     m.initial.r_I_m = Vec3(10.0, 0.0, 0.0);
     m.initial.engine_running = true;
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     m.environment.wind.turbulence.enabled = true;
     m.environment.wind.turbulence.wind_speed_20ft_mps = 7.7;  // 15 kt: "light" at low altitude
 
-    const fsvf::TimeNs period = fsvf::PeriodNs(m.gnc_rate_hz);
-    const auto n_steps = static_cast<std::int64_t>(std::llround(duration_s * m.gnc_rate_hz));
+    const fsvf::TimeNs period = fsvf::PeriodNs(m.header.gnc_rate_hz);
+    const auto n_steps = static_cast<std::int64_t>(std::llround(duration_s * m.header.gnc_rate_hz));
     struct Result {
       double wall_s = 1e300, cpu_s = 1e300, max_dev_m = 0.0;
       fsvf::vsim::SimCounters counters;
@@ -171,11 +171,11 @@ int main(int argc, char** argv) {
     m_fast.integrator.max_order = 3;
     const Result fast_res = run(m_fast, repeats);
 
-    nlohmann::json j = describe(m.name, m, main_res);
-    j["benchmark"] = m.name;
+    nlohmann::json j = describe(m.header.name, m, main_res);
+    j["benchmark"] = m.header.name;
     j["vehicle"] = vehicle.name;
     j["simulated_s"] = duration_s;
-    j["gnc_rate_hz"] = m.gnc_rate_hz;
+    j["gnc_rate_hz"] = m.header.gnc_rate_hz;
     j["steps"] = n_steps;
     j["counters"] = fsvf::vsim::ToJson(main_res.counters);
     j["airborne_at_end"] = !main_res.truth.on_ground;

@@ -14,7 +14,7 @@
 
 #include "common/cli/command_line.hpp"
 #include "common/config/config_node.hpp"
-#include "vehicle_sim/fes/fes_runner.hpp"
+#include "facility/fes/fes_runner.hpp"
 
 namespace {
 
@@ -37,9 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "JSON file to write (also printed)");
   fsvf::AddVersionFlag(app, "fes_bench");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
-  fsvf::fes::FesMission m;
+  fsvf::facility::MissionFile m;
   try {
-    m = fsvf::fes::LoadFesMission(mission);
+    m = fsvf::facility::LoadMissionFile(mission);
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';
     return 2;
@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
   double sim_time_s = 0;
   bool digests_equal = true;
   for (int i = 0; i < count; ++i) {
-    fsvf::fes::FesOptions opt;  // nothing written: the bench times the flight, not the disk
-    const fsvf::fes::FesResult r = fsvf::fes::RunFes(m, opt);
+    fsvf::facility::FesOptions opt;  // nothing written: the bench times the flight, not the disk
+    const fsvf::facility::FesResult r = fsvf::facility::RunFes(m, opt);
     rtf.push_back(r.realtime_factor);
     rtf_cpu.push_back(r.realtime_factor_cpu);
     wall.push_back(r.wall_time_s);
@@ -63,10 +63,10 @@ int main(int argc, char** argv) {
     double ms = 0;
     for (const auto& s : r.solves) ms += s.solve_ms;
     solve_ms_total.push_back(ms);
-    all_pass = all_pass && r.verdict.pass;
-    if (i == 0) digest = r.command_digest;
+    all_pass = all_pass && r.Pass();
+    if (i == 0) digest = r.CommandDigest();
     sim_time_s = r.sim_time_s;
-    digests_equal = digests_equal && digest == r.command_digest;
+    digests_equal = digests_equal && digest == r.CommandDigest();
     runs.push_back({{"realtime_factor", r.realtime_factor},
                     {"realtime_factor_cpu", r.realtime_factor_cpu},
                     {"wall_s", r.wall_time_s},
@@ -75,11 +75,11 @@ int main(int argc, char** argv) {
                     {"flight_software_s", r.fsw_wall_s},
                     {"solver_s", r.solver_wall_s},
                     {"solves", r.solves.size()},
-                    {"pass", r.verdict.pass}});
+                    {"pass", r.Pass()}});
   }
   const double med_wall = Median(wall);
   nlohmann::json j;
-  j["mission"] = m.sim.mission.name;
+  j["mission"] = m.sim.mission.header.name;
   j["count"] = count;
   j["sim_time_s"] = sim_time_s;
   j["median_realtime_factor"] = Median(rtf);

@@ -1,6 +1,8 @@
 #pragma once
-// The vehicle simulator's part of a mission file (config/missions/*.yaml). Keys owned by other
-// parsers (flight_sw, pass_criteria) are skipped here and validated by their owners.
+// The vehicle simulator's part of a mission file (config/missions/*.yaml): integrator, initial
+// state, environment, sensors, faults, dispersions, open-loop profile. The header (name, seed, rate,
+// pads) is common/params/mission_header.hpp; the flight_sw and pass_criteria sections are skipped
+// here and validated by their owners.
 // SI units in code; the file uses units in key names (deg converted to rad at load).
 #include <cstdint>
 #include <optional>
@@ -9,14 +11,10 @@
 
 #include "common/config/config_node.hpp"
 #include "common/math/types.hpp"
+#include "common/params/mission_header.hpp"
 #include "common/params/vehicle_params.hpp"
 
 namespace fsvf {
-
-struct PadParams {
-  std::string name;            ///< e.g. takeoff, landing, abort_1
-  Vec3 r_I_m = Vec3::Zero();   ///< pad position in I (Up component 0 for flat ground)
-};
 
 struct IntegratorParams {
   std::string method = "adams";  ///< adams (fixed-point iteration) or bdf (Newton, dense)
@@ -129,15 +127,8 @@ struct OpenLoopParams {
 };
 
 struct SimMissionParams {
-  std::string name = "unnamed";
-  std::string description;
-  std::string expected_outcome;
-  std::string vehicle_path;         ///< resolved (relative to the mission file's directory)
-  double duration_s = 10.0;
-  std::uint64_t seed = 1;
-  double gnc_rate_hz = 100.0;
+  MissionHeader header;             ///< name, seed, duration, rate, pads (parsed once, shared)
   IntegratorParams integrator;
-  std::vector<PadParams> pads;      ///< pads[0] is the takeoff pad (default one at the origin)
   std::string touchdown_pad;        ///< pad the touchdown error refers to ("" = landing, else takeoff)
   InitialStateParams initial;
   EnvironmentParams environment;
@@ -145,22 +136,24 @@ struct SimMissionParams {
   std::vector<FaultParams> faults;  ///< sorted by time
   DispersionParams dispersions;
   OpenLoopParams open_loop;
-
-  [[nodiscard]] const PadParams* FindPad(const std::string& pad_name) const;
 };
 
-/// Reads the simulator's keys of a mission file, ignores flight_sw and pass_criteria, rejects the rest.
-[[nodiscard]] SimMissionParams ParseSimMission(ConfigNode& root, const std::string& mission_path);
+/// Reads the simulator's keys of a mission file (the header already read), ignores flight_sw and
+/// pass_criteria, rejects every other key of the file.
+[[nodiscard]] SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header);
 
 struct LoadedMission {
   VehicleParams vehicle;
   SimMissionParams mission;
-  ConfigNode vehicle_root;   ///< for config.resolved.yaml
-  ConfigNode mission_root;
+  ConfigNode vehicle_root;   ///< for vehicle.resolved.yaml
+  ConfigNode mission_root;   ///< every owner's part is read from here (config.resolved.yaml)
+  std::string mission_path;
 };
 
-/// Loads a mission file and its vehicle file (or `vehicle_override` when not empty).
+/// Loads a mission file (with overrides) and its vehicle file (or `vehicle_override`), and parses
+/// the header and the simulator's part.
 [[nodiscard]] LoadedMission LoadSimMission(const std::string& mission_path,
-                                           const std::string& vehicle_override = "");
+                                           const std::string& vehicle_override = "",
+                                           const std::vector<ConfigOverride>& overrides = {});
 
 }  // namespace fsvf

@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
+#include "vehicle_sim/sim_mission.hpp"
+#include "common/run/run_record.hpp"
 
-namespace fsvf::fes {
+namespace fsvf::facility {
 
 enum class ExpectedOutcome {
   kLanding,           ///< touchdown on `landing_pad` within the touchdown limits
@@ -33,29 +35,20 @@ struct PassCriteria {
 [[nodiscard]] PassCriteria ParsePassCriteria(ConfigNode& criteria);
 [[nodiscard]] const char* ToString(ExpectedOutcome e);
 
-/// What the flight did, in the terms the criteria use.
-struct FlightFacts {
-  bool touched_down = false;
-  bool ever_airborne = false;
-  double max_altitude_m = 0.0;
-  std::string touchdown_pad;         ///< pad closest to the touchdown point
-  double landing_error_m = 0.0;      ///< to the criteria's pad
-  double touchdown_vz_mps = 0.0;     ///< descent speed, positive down
-  double tilt_deg = 0.0;
-  double rate_norm_dps = 0.0;
-  int plans_applied = 0;
-  std::vector<std::string> plan_reasons;  ///< reasons of applied plans
-  bool min_error_used = false;
-  bool emergency = false;
-  int final_mode = -1;
-};
+/// What the flight did, in the terms the criteria use (joined from both halves of a run record).
+using run::FlightFacts;
+using run::Verdict;
 
-struct Verdict {
-  bool pass = false;
-  std::vector<std::string> failures;  ///< one sentence per unmet criterion
-};
+/// Joins the simulator's and the flight software's facts; the landing error is measured to the
+/// criteria's pad, the touchdown pad is the pad closest to the touchdown point.
+[[nodiscard]] FlightFacts JoinFacts(const PassCriteria& c, const std::vector<PadParams>& pads,
+                                    const run::SimFacts& sim, const run::FswFacts& fsw);
 
 [[nodiscard]] Verdict Evaluate(const PassCriteria& c, const FlightFacts& f);
 [[nodiscard]] nlohmann::json ToJson(const PassCriteria& c);
 
-}  // namespace fsvf::fes
+/// Joins record.sim and record.fsw (both must be there), judges them and fills record.facts,
+/// record.verdict and record.criteria. The one verdict path of the FES and the SVF.
+void Judge(const PassCriteria& c, const std::vector<PadParams>& pads, run::RunRecord& record);
+
+}  // namespace fsvf::facility

@@ -1,11 +1,12 @@
-#include "vehicle_sim/fes/pass_criteria.hpp"
+#include "facility/verdict/pass_criteria.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
-namespace fsvf::fes {
+namespace fsvf::facility {
 
 const char* ToString(ExpectedOutcome e) {
   switch (e) {
@@ -56,24 +57,28 @@ Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
     v.pass = v.failures.empty();
     return v;
   }
-  if (!f.touched_down) {
+  if (!f.touched_down || !f.landing_error_m || !f.touchdown_vz_mps || !f.tilt_deg || !f.rate_norm_dps) {
     fail("no touchdown");
     v.pass = false;
     return v;
   }
-  if (f.landing_error_m > c.landing_error_max_m) {
-    fail(fmt::format("landing error {:.3f} m > {:.3f} m (pad {})", f.landing_error_m,
+  if (f.touchdown_pad && *f.touchdown_pad != c.landing_pad) {
+    fail(fmt::format("touched down nearest pad {}, the criteria's pad is {}", *f.touchdown_pad,
+                     c.landing_pad));
+  }
+  if (*f.landing_error_m > c.landing_error_max_m) {
+    fail(fmt::format("landing error {:.3f} m > {:.3f} m (pad {})", *f.landing_error_m,
                      c.landing_error_max_m, c.landing_pad));
   }
-  if (std::fabs(f.touchdown_vz_mps - c.touchdown_vz_mps) > c.touchdown_vz_tol_mps) {
+  if (std::fabs(*f.touchdown_vz_mps - c.touchdown_vz_mps) > c.touchdown_vz_tol_mps) {
     fail(fmt::format("touchdown vertical speed {:.3f} m/s outside {:.2f} +/- {:.2f} m/s",
-                     f.touchdown_vz_mps, c.touchdown_vz_mps, c.touchdown_vz_tol_mps));
+                     *f.touchdown_vz_mps, c.touchdown_vz_mps, c.touchdown_vz_tol_mps));
   }
-  if (f.tilt_deg > c.tilt_max_deg) {
-    fail(fmt::format("tilt at touchdown {:.2f} deg > {:.2f} deg", f.tilt_deg, c.tilt_max_deg));
+  if (*f.tilt_deg > c.tilt_max_deg) {
+    fail(fmt::format("tilt at touchdown {:.2f} deg > {:.2f} deg", *f.tilt_deg, c.tilt_max_deg));
   }
-  if (f.rate_norm_dps > c.rate_norm_max_dps) {
-    fail(fmt::format("angular rate norm at touchdown {:.2f} deg/s > {:.2f} deg/s", f.rate_norm_dps,
+  if (*f.rate_norm_dps > c.rate_norm_max_dps) {
+    fail(fmt::format("angular rate norm at touchdown {:.2f} deg/s > {:.2f} deg/s", *f.rate_norm_dps,
                      c.rate_norm_max_dps));
   }
   if (f.plans_applied < c.min_plans_applied) {
@@ -97,6 +102,49 @@ Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
   return v;
 }
 
+FlightFacts JoinFacts(const PassCriteria& c, const std::vector<PadParams>& pads,
+                      const run::SimFacts& sim, const run::FswFacts& fsw) {
+  FlightFacts f;
+  f.ever_airborne = sim.ever_airborne;
+  f.max_altitude_m = sim.max_altitude_m;
+  f.fuel_used_kg = sim.FuelUsedKg();
+  if (sim.touchdown) {
+    const run::TouchdownFacts& td = *sim.touchdown;
+    f.touched_down = true;
+    const PadParams* closest = nullptr;
+    double closest_m = 0.0;
+    for (const PadParams& p : pads) {
+      const double d = (p.r_I_m - td.r_I_m).tail<2>().norm();
+      if (closest == nullptr || d < closest_m) {
+        closest = &p;
+        closest_m = d;
+      }
+    }
+    if (closest != nullptr) f.touchdown_pad = closest->name;
+    for (const PadParams& p : pads) {
+      if (p.name == c.landing_pad) f.landing_error_m = (td.r_I_m - p.r_I_m).tail<2>().norm();
+    }
+    f.touchdown_vz_mps = -td.vertical_speed_mps;
+    f.tilt_deg = td.tilt_deg;
+    f.rate_norm_dps = td.rate_norm_dps;
+  }
+  f.plans_applied = fsw.PlansApplied();
+  f.plan_reasons = fsw.AppliedReasons();
+  f.min_error_used = fsw.MinErrorUsed();
+  f.emergency = fsw.emergency;
+  f.final_mode = fsw.final_mode;
+  return f;
+}
+
+void Judge(const PassCriteria& c, const std::vector<PadParams>& pads, run::RunRecord& record) {
+  if (!record.sim || !record.fsw) {
+    throw std::logic_error("Judge: the record lacks the simulator's or the flight software's facts");
+  }
+  record.facts = JoinFacts(c, pads, *record.sim, *record.fsw);
+  record.verdict = Evaluate(c, *record.facts);
+  record.criteria = ToJson(c);
+}
+
 nlohmann::json ToJson(const PassCriteria& c) {
   return {{"expect", ToString(c.expect)},
           {"landing_pad", c.landing_pad},
@@ -110,4 +158,4 @@ nlohmann::json ToJson(const PassCriteria& c) {
           {"ground_altitude_max_m", c.ground_altitude_max_m}};
 }
 
-}  // namespace fsvf::fes
+}  // namespace fsvf::facility

@@ -1,10 +1,9 @@
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
-#include "common/params/vehicle_loader.hpp"
 
 namespace fsvf {
 namespace {
@@ -145,48 +144,16 @@ void ParseOpenLoop(ConfigNode& n, OpenLoopParams& p) {
 
 }  // namespace
 
-const PadParams* SimMissionParams::FindPad(const std::string& pad_name) const {
-  for (const auto& p : pads) {
-    if (p.name == pad_name) return &p;
-  }
-  return nullptr;
-}
-
-SimMissionParams ParseSimMission(ConfigNode& root, const std::string& mission_path) {
+SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header) {
   SimMissionParams m;
-  m.name = root.String("name");
-  m.description = root.String("description", "");
-  m.expected_outcome = root.String("expected_outcome", "");
-  const std::string vehicle_rel = root.String("vehicle");
-  const std::filesystem::path dir = std::filesystem::path(mission_path).parent_path();
-  m.vehicle_path = (dir / vehicle_rel).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(m.vehicle_path)) {
-    root.Fail("vehicle", "cannot open '" + m.vehicle_path + "' (path relative to the mission file)");
-  }
-  m.duration_s = root.Number("duration_s", Range{0.0, 1.0e6, true, false});
-  m.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, Range::Between(0, 2.0e9)));
-  m.gnc_rate_hz = root.Number("gnc_rate_hz", 100.0, Range::Between(1.0, 10000.0));
-  const double period_ns = 1e9 / m.gnc_rate_hz;
-  if (period_ns != std::round(period_ns)) {
-    root.Fail("gnc_rate_hz", "the period 1e9 / rate must be a whole number of ns");
-  }
+  m.header = header;
   if (auto integ = root.OptionalChild("integrator")) ParseIntegrator(*integ, m.integrator);
 
-  for (ConfigNode& pad : root.List("pads")) {
-    PadParams p;
-    p.name = pad.String("name");
-    if (m.FindPad(p.name) != nullptr) pad.Fail("name", "duplicate pad name '" + p.name + "'");
-    p.r_I_m = pad.Vector3("r_I_m");
-    if (p.r_I_m[0] != 0.0) pad.Fail("r_I_m", "pads lie on flat ground: Up component must be 0");
-    pad.Finish();
-    m.pads.push_back(p);
-  }
-  if (m.pads.empty()) m.pads.push_back(PadParams{"takeoff", Vec3::Zero()});
-  m.touchdown_pad = root.String("touchdown_pad", m.FindPad("landing") ? "landing" : m.pads[0].name);
-  if (m.FindPad(m.touchdown_pad) == nullptr) {
+  m.touchdown_pad = root.String("touchdown_pad", header.FindPad("landing") ? "landing" : header.pads[0].name);
+  if (header.FindPad(m.touchdown_pad) == nullptr) {
     root.Fail("touchdown_pad", "no pad named '" + m.touchdown_pad + "'");
   }
-  m.initial.r_I_m = m.pads[0].r_I_m;
+  m.initial.r_I_m = header.pads[0].r_I_m;
   if (auto init = root.OptionalChild("initial")) ParseInitial(*init, m.initial);
   if (auto env = root.OptionalChild("environment")) ParseEnvironment(*env, m.environment);
   if (auto sens = root.OptionalChild("sensors")) ParseSensors(*sens, m.sensors);
@@ -209,13 +176,11 @@ SimMissionParams ParseSimMission(ConfigNode& root, const std::string& mission_pa
   return m;
 }
 
-LoadedMission LoadSimMission(const std::string& mission_path, const std::string& vehicle_override) {
-  ConfigNode mroot = ConfigNode::LoadFile(mission_path);
-  SimMissionParams mission = ParseSimMission(mroot, mission_path);
-  if (!vehicle_override.empty()) mission.vehicle_path = vehicle_override;
-  ConfigNode vroot = ConfigNode::LoadFile(mission.vehicle_path);
-  VehicleParams vehicle = LoadVehicle(vroot);
-  return LoadedMission{vehicle, mission, vroot, mroot};
+LoadedMission LoadSimMission(const std::string& mission_path, const std::string& vehicle_override,
+                             const std::vector<ConfigOverride>& overrides) {
+  MissionDocument doc = LoadMissionDocument(mission_path, vehicle_override, overrides);
+  SimMissionParams mission = ParseSimMission(doc.root, doc.header);
+  return LoadedMission{doc.vehicle, std::move(mission), doc.vehicle_root, doc.root, mission_path};
 }
 
 }  // namespace fsvf

@@ -1,11 +1,13 @@
 // The verdict of a flight against its mission's pass criteria: every criterion can fail on its own.
+#include <cmath>
+
 #include <catch2/catch.hpp>
 
-#include "vehicle_sim/fes/pass_criteria.hpp"
+#include "facility/verdict/pass_criteria.hpp"
 
 using fsvf::ConfigError;
 using fsvf::ConfigNode;
-using namespace fsvf::fes;
+using namespace fsvf::facility;
 
 namespace {
 
@@ -64,6 +66,7 @@ TEST_CASE("A nominal landing passes and each violated limit fails on its own", "
 TEST_CASE("Emergency, min-error and no-takeoff outcomes require what they name", "[fes][pass_criteria]") {
   const PassCriteria e = Parse("expect: emergency_landing\nlanding_pad: abort_west\n");
   FlightFacts f = GoodLanding();
+  f.touchdown_pad = "abort_west";
   CHECK_FALSE(Evaluate(e, f).pass);  // no emergency declared
   f.emergency = true;
   CHECK(Evaluate(e, f).pass);
@@ -99,4 +102,60 @@ TEST_CASE("Bad pass criteria are rejected with file:line:col", "[fes][pass_crite
   } catch (const ConfigError& err) {
     CHECK_THAT(err.what(), Catch::Contains("criteria.yaml:2:"));
   }
+}
+
+TEST_CASE("A touchdown beside the criteria's pad fails even within the error bound", "[verdict]") {
+  const PassCriteria c = Parse("expect: landing\nlanding_pad: retarget\n");
+  FlightFacts f = GoodLanding();
+  f.touchdown_pad = "landing";  // the closest pad is another one
+  const Verdict v = Evaluate(c, f);
+  CHECK_FALSE(v.pass);
+  REQUIRE(v.failures.size() == 1);
+  CHECK_THAT(v.failures[0], Catch::Contains("nearest pad landing"));
+  f.touchdown_pad = "retarget";
+  CHECK(Evaluate(c, f).pass);
+}
+
+TEST_CASE("The touchdown-speed bound is inclusive to the last bit", "[verdict]") {
+  // 0.5 and 0.125 are binary-exact, so 0.625 - 0.5 == 0.125 exactly: on the bound passes, one ulp
+  // beyond fails (a `>=` instead of `>` in the check fails the first CHECK).
+  const PassCriteria c = Parse("expect: landing\ntouchdown_vz_mps: 0.5\ntouchdown_vz_tol_mps: 0.125\n");
+  FlightFacts f = GoodLanding();
+  f.touchdown_vz_mps = 0.625;
+  CHECK(Evaluate(c, f).pass);
+  f.touchdown_vz_mps = 0.375;
+  CHECK(Evaluate(c, f).pass);
+  f.touchdown_vz_mps = std::nextafter(0.625, 1.0);
+  CHECK_FALSE(Evaluate(c, f).pass);
+  f.touchdown_vz_mps = std::nextafter(0.375, 0.0);
+  CHECK_FALSE(Evaluate(c, f).pass);
+}
+
+TEST_CASE("Joined facts measure to the criteria's pad and say nothing without a touchdown", "[verdict]") {
+  const PassCriteria c = Parse("expect: landing\nlanding_pad: landing\n");
+  const std::vector<fsvf::PadParams> pads = {{"takeoff", {0, 0, 0}}, {"landing", {0, -100, 50}}};
+  fsvf::run::SimFacts sim;
+  sim.initial_mass_kg = 61.6;
+  sim.final_mass_kg = 60.0;
+  sim.touchdown = fsvf::run::TouchdownFacts{40.0, {0.2, -97.0, 54.0}, {-0.5, 0, 0}, -0.5, 1.0, 2.0, 60.0};
+  fsvf::run::FswFacts fsw;
+  fsw.plans = {{1, 0.0, true, "min_fuel", "first_plan", 9.0, 12},
+               {2, 30.0, false, "infeasible", "phase_change", 50.0, 200}};
+  const FlightFacts f = JoinFacts(c, pads, sim, fsw);
+  REQUIRE(f.landing_error_m.has_value());
+  CHECK(*f.landing_error_m == Approx(5.0).epsilon(1e-12));  // 3-4-5 in East-North
+  CHECK(f.touchdown_pad == std::optional<std::string>("landing"));
+  CHECK(*f.touchdown_vz_mps == 0.5);
+  CHECK(*f.fuel_used_kg == Approx(1.6));
+  CHECK(f.plans_applied == 1);  // the failed plan does not count
+  CHECK(f.plan_reasons == std::vector<std::string>{"first_plan"});
+
+  sim.touchdown.reset();
+  const FlightFacts g = JoinFacts(c, pads, sim, fsw);
+  CHECK_FALSE(g.touched_down);
+  CHECK_FALSE(g.landing_error_m.has_value());
+  CHECK_FALSE(g.touchdown_pad.has_value());
+  const Verdict v = Evaluate(c, g);
+  CHECK_FALSE(v.pass);
+  CHECK(v.failures == std::vector<std::string>{"no touchdown"});
 }

@@ -1,0 +1,151 @@
+#pragma once
+// The run record: one struct for every run of the facility (FES, each SVF process, the SVF verdict,
+// later a campaign row), one writer and one reader of its `summary.json`.
+//
+// Both processes fill their half (the simulator's truth facts, the flight software's plan and mode
+// facts) without knowing each other; the facility joins the halves and adds the verdict. A fact
+// that does not exist (no touchdown, no verdict yet) is std::nullopt here and `null` in the file.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/math/types.hpp"
+
+namespace fsvf::run {
+
+enum class RunKind : std::uint8_t { kFes, kSvfLockstep, kSvfRealtime, kOpenLoop };
+/// "FES", "SVF lockstep", "SVF real time", "open loop" (plot titles, reports, summary.json).
+[[nodiscard]] const char* RunKindLabel(RunKind k);
+
+/// Where the numbers came from: enough to rerun the run.
+struct Provenance {
+  std::string git_revision;
+  std::string version;
+  std::string mission_file;
+  std::string vehicle_file;
+  std::uint64_t seed = 0;               ///< the mission's seed (sensors and turbulence derive from it)
+  std::vector<std::string> overrides;   ///< command-line --set/--seed, in order
+  std::string config_digest;            ///< FNV-1a of the resolved mission + vehicle text
+};
+
+/// Provenance of a run from its inputs: git revision and version of this build, the files, the seed,
+/// the overrides and a digest of the mission file, the vehicle file and the overrides as given.
+/// Throws std::runtime_error naming a file it cannot read.
+[[nodiscard]] Provenance MakeProvenance(const std::string& mission_file, const std::string& vehicle_file,
+                                        std::uint64_t seed, std::vector<std::string> overrides = {});
+
+/// The simulator's truth at touchdown.
+struct TouchdownFacts {
+  double t_s = 0.0;
+  Vec3 r_I_m = Vec3::Zero();
+  Vec3 v_I_mps = Vec3::Zero();
+  double vertical_speed_mps = 0.0;  ///< Up component, negative when descending
+  double tilt_deg = 0.0;
+  double rate_norm_dps = 0.0;
+  double mass_kg = 0.0;
+};
+
+/// What the simulator knows of the flight (truth).
+struct SimFacts {
+  std::optional<TouchdownFacts> touchdown;  ///< nullopt: never touched down after lift-off
+  bool ever_airborne = false;
+  double max_altitude_m = 0.0;              ///< CoM height above the ground, maximum over the run
+  double initial_mass_kg = 0.0;
+  double final_mass_kg = 0.0;               ///< at touchdown if there was one, else at the end
+  [[nodiscard]] double FuelUsedKg() const { return initial_mass_kg - final_mass_kg; }
+};
+
+/// One plan result as the flight software saw it (applied or failed).
+struct PlanOutcome {
+  std::uint32_t id = 0;
+  double t_s = 0.0;
+  bool applied = false;     ///< false: failed
+  std::string what;         ///< applied: the problem kind (min_fuel, min_landing_error); failed: status
+  std::string reason;       ///< why it was requested (first_plan, retarget, propulsion_fault, ...)
+  double solve_ms = 0.0;
+  int iterations = 0;
+};
+
+/// What the flight software knows of the flight.
+struct FswFacts {
+  std::vector<int> mode_sequence;   ///< every mode entered, from -1 (engine off)
+  int final_mode = -1;
+  bool emergency = false;
+  std::vector<PlanOutcome> plans;   ///< in the order the results were handled
+  [[nodiscard]] int PlansApplied() const;
+  [[nodiscard]] std::vector<std::string> AppliedReasons() const;
+  [[nodiscard]] bool MinErrorUsed() const;
+};
+
+/// The facts the pass criteria judge, joined from both halves (facility). Absent = nullopt.
+struct FlightFacts {
+  bool touched_down = false;
+  bool ever_airborne = false;
+  double max_altitude_m = 0.0;
+  std::optional<std::string> touchdown_pad;     ///< pad closest to the touchdown point
+  std::optional<double> landing_error_m;        ///< horizontal distance to the criteria's pad
+  std::optional<double> touchdown_vz_mps;       ///< descent speed, positive down
+  std::optional<double> tilt_deg;
+  std::optional<double> rate_norm_dps;
+  std::optional<double> fuel_used_kg;
+  int plans_applied = 0;
+  std::vector<std::string> plan_reasons;        ///< reasons of applied plans
+  bool min_error_used = false;
+  bool emergency = false;
+  int final_mode = -1;
+};
+
+struct Verdict {
+  bool pass = false;
+  std::vector<std::string> failures;  ///< one sentence per unmet criterion
+};
+
+struct RunRecord {
+  RunKind kind = RunKind::kFes;
+  std::string producer;              ///< fes, vehicle_sim, flight_sw, svf_verdict
+  std::string mission;
+  std::string expected_outcome;
+  Provenance provenance;
+
+  bool valid = true;                 ///< false: the facility failed (link, peer), the flight says nothing
+  std::string invalid_reason;
+
+  std::optional<SimFacts> sim;       ///< filled by whoever ran the simulator
+  std::optional<FswFacts> fsw;       ///< filled by whoever ran the flight software
+  std::optional<FlightFacts> facts;  ///< joined and judged by the facility
+  std::optional<Verdict> verdict;
+  nlohmann::json criteria;           ///< the pass criteria judged against (null if none)
+
+  std::optional<std::string> command_digest;  ///< FNV-1a of every ActuatorCommand's bytes
+  std::optional<std::uint64_t> commands;
+  std::optional<double> sim_time_s;
+  std::optional<double> wall_time_s;
+  std::optional<double> realtime_factor;
+
+  /// Producer-specific sections, each written by one ToJson of its own type: counters (simulator,
+  /// flight_software, link), solves, executive timing, time split...
+  nlohmann::json details = nlohmann::json::object();
+};
+
+/// "PASS", "FAIL", "INVALID: reason" or "no verdict".
+[[nodiscard]] std::string VerdictText(const RunRecord& r);
+/// Exit code of a judged run: 0 pass, 1 verdict fail, 3 invalid run (2 is bad input, earlier).
+[[nodiscard]] int ExitCode(const RunRecord& r);
+
+[[nodiscard]] nlohmann::json ToJson(const RunRecord& r);
+/// Reads a record written by ToJson. Throws std::runtime_error "`what`: key: reason".
+[[nodiscard]] RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what);
+
+/// Writes DIR/summary.json (throws std::runtime_error naming the file).
+void WriteSummary(const std::filesystem::path& dir, const RunRecord& r);
+/// Reads FILE (a summary.json). Throws std::runtime_error naming the file and the key.
+[[nodiscard]] RunRecord ReadSummary(const std::filesystem::path& file);
+
+/// Writes `text` to `path`; throws std::runtime_error naming the file on any failure.
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace fsvf::run

@@ -1,0 +1,136 @@
+#include "common/run/run_record.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace fsvf;
+using namespace fsvf::run;
+
+namespace {
+
+RunRecord FullRecord() {
+  RunRecord r;
+  r.kind = RunKind::kSvfLockstep;
+  r.producer = "svf_verdict";
+  r.mission = "m";
+  r.expected_outcome = "lands";
+  r.provenance = {"abc123", "0.1.0", "config/missions/m.yaml", "config/vehicles/v.yaml", 7,
+                  {"--seed 7"}, "00ff"};
+  SimFacts s;
+  // Values that need all 17 digits: the file must give them back bit for bit.
+  s.touchdown = TouchdownFacts{12.345678901234567, {0.0, 0.1, -0.30000000000000004},
+                               {-0.5, 1e-300, 5e-324}, -0.49999999999999994, 1.25, 3.5, 60.1};
+  s.ever_airborne = true;
+  s.max_altitude_m = 100.00000000000001;
+  s.initial_mass_kg = 61.6;
+  s.final_mass_kg = 60.1;
+  r.sim = s;
+  FswFacts f;
+  f.mode_sequence = {-1, 0, 1, 2, 3, 4, -1};
+  f.final_mode = -1;
+  f.plans = {{1, 0.01, true, "min_fuel", "first_plan", 9.5, 14},
+             {2, 25.0, false, "infeasible", "retarget", 180.0, 200},
+             {3, 25.5, true, "min_landing_error", "retarget", 12.0, 20}};
+  r.fsw = f;
+  FlightFacts ff;
+  ff.touched_down = true;
+  ff.touchdown_pad = "landing";
+  ff.landing_error_m = 0.1;
+  ff.touchdown_vz_mps = 0.5;
+  ff.tilt_deg = 1.0;
+  ff.rate_norm_dps = 2.0;
+  ff.fuel_used_kg = 1.5;
+  ff.plans_applied = 2;
+  ff.plan_reasons = {"first_plan", "retarget"};
+  r.facts = ff;
+  r.verdict = Verdict{false, {"landing error 1.2 m > 1 m"}};
+  r.criteria = {{"expect", "landing"}};
+  r.command_digest = "0123456789abcdef";
+  r.commands = 4242;
+  r.sim_time_s = 42.42;
+  r.wall_time_s = 0.1;
+  r.realtime_factor = 424.2;
+  r.details["counters"]["link"] = {{"crc_errors", 0}};
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("A run record survives summary.json bit for bit", "[run_record]") {
+  const RunRecord r = FullRecord();
+  const nlohmann::json j = ToJson(r);
+  const RunRecord back = RunRecordFromJson(nlohmann::json::parse(j.dump(2)), "summary.json");
+  CHECK(ToJson(back) == j);
+  REQUIRE(back.sim->touchdown.has_value());
+  CHECK(back.sim->touchdown->v_I_mps[2] == 5e-324);
+  CHECK(back.sim->touchdown->r_I_m[2] == -0.30000000000000004);
+  CHECK(back.fsw->PlansApplied() == 2);
+  CHECK(back.fsw->MinErrorUsed());
+  CHECK(back.fsw->AppliedReasons() == std::vector<std::string>{"first_plan", "retarget"});
+  CHECK(j["fuel_used_kg"] == 1.5);
+  CHECK(j["verdict"] == "FAIL");
+  CHECK(ExitCode(back) == 1);
+}
+
+TEST_CASE("Facts that do not exist are null, never 0", "[run_record]") {
+  RunRecord r;
+  r.producer = "fes";
+  SimFacts s;  // never touched down
+  s.initial_mass_kg = 61.6;
+  s.final_mass_kg = 60.0;
+  r.sim = s;
+  FlightFacts f;  // judged, but no touchdown: no landing error, no touchdown speed
+  r.facts = f;
+  r.verdict = Verdict{false, {"no touchdown"}};
+  const nlohmann::json j = ToJson(r);
+  CHECK(j["landing_error_m"].is_null());
+  CHECK(j["touchdown_vz_mps"].is_null());
+  CHECK(j["tilt_deg"].is_null());
+  CHECK(j["touchdown_pad"].is_null());
+  CHECK(j["sim"]["touchdown"].is_null());
+  CHECK(j["touched_down"] == false);
+  CHECK(j["command_digest"].is_null());
+  CHECK(j["flight"].is_null());
+
+  // A record nobody judged: every judged fact is null, and so is pass.
+  RunRecord half;
+  half.producer = "vehicle_sim";
+  const nlohmann::json h = ToJson(half);
+  CHECK(h["pass"].is_null());
+  CHECK(h["touched_down"].is_null());
+  CHECK(h["landing_error_m"].is_null());
+  CHECK(h["verdict"] == "no verdict");
+  CHECK(ExitCode(RunRecordFromJson(h, "x")) == 0);
+}
+
+TEST_CASE("An invalid run says why and exits 3 whatever the flight did", "[run_record]") {
+  RunRecord r = FullRecord();
+  r.verdict->pass = true;
+  r.valid = false;
+  r.invalid_reason = "link: peer lost";
+  const nlohmann::json j = ToJson(r);
+  CHECK(j["pass"].is_null());
+  CHECK(j["verdict"] == "INVALID: link: peer lost");
+  CHECK(ExitCode(r) == 3);
+  CHECK(RunRecordFromJson(j, "x").invalid_reason == "link: peer lost");
+}
+
+TEST_CASE("A bad summary.json is refused naming the file and the key", "[run_record]") {
+  nlohmann::json j = ToJson(FullRecord());
+  SECTION("missing key") {
+    j["sim"]["touchdown"].erase("tilt_deg");
+    CHECK_THROWS_WITH(RunRecordFromJson(j, "run/summary.json"),
+                      "run/summary.json: sim.touchdown.tilt_deg: missing");
+  }
+  SECTION("wrong type") {
+    j["flight"]["final_mode"] = "four";
+    CHECK_THROWS_WITH(RunRecordFromJson(j, "f.json"), Catch::StartsWith("f.json: flight.final_mode: wrong type"));
+  }
+  SECTION("unknown run kind") {
+    j["run_kind"] = "HIL";
+    CHECK_THROWS_WITH(RunRecordFromJson(j, "f.json"), "f.json: run_kind: unknown run kind 'HIL'");
+  }
+  SECTION("bad plan entry") {
+    j["flight"]["plans"][1].erase("reason");
+    CHECK_THROWS_WITH(RunRecordFromJson(j, "f.json"), "f.json: flight.plans: plans[1].reason: missing");
+  }
+}

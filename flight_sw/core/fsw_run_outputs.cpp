@@ -1,0 +1,71 @@
+#include "flight_sw/core/fsw_run_outputs.hpp"
+
+#include <stdexcept>
+
+namespace fsvf::fsw {
+
+FlightLogFile::FlightLogFile(const std::filesystem::path& path)
+    : path_(path), out_(path), writer_(out_) {
+  if (!out_) throw std::runtime_error(path.string() + ": cannot open for writing");
+}
+
+void FlightLogFile::Close() {
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_.string() + ": write failed");
+}
+
+run::FswFacts FswFactsOf(const std::vector<MvmEvent>& events, mvm::Mode final_mode) {
+  run::FswFacts f;
+  f.mode_sequence.push_back(mvm::ModeCode(mvm::Mode::kEngineOff));
+  for (const MvmEvent& e : events) {
+    switch (e.kind) {
+      case MvmEventKind::kTransition:
+        f.mode_sequence.push_back(e.to_mode);
+        break;
+      case MvmEventKind::kPlanApplied:
+      case MvmEventKind::kPlanFailed:
+        f.plans.push_back({.id = e.plan_id,
+                           .t_s = NsToSeconds(e.t_ns),
+                           .applied = e.kind == MvmEventKind::kPlanApplied,
+                           .what = e.what,
+                           .reason = e.detail,
+                           .solve_ms = e.value,
+                           .iterations = e.iterations});
+        break;
+      case MvmEventKind::kEmergency:
+        f.emergency = true;
+        break;
+      default:
+        break;
+    }
+  }
+  f.final_mode = mvm::ModeCode(final_mode);
+  return f;
+}
+
+nlohmann::json ToJson(const FlightSwCounters& c) {
+  return {{"steps", c.steps},
+          {"plans_requested", c.plans_requested},
+          {"plans_applied", c.plans_applied},
+          {"plans_failed", c.plans_failed},
+          {"plans_discarded", c.plans_discarded},
+          {"requests_overwritten", c.requests_overwritten},
+          {"events_dropped", c.events_dropped},
+          {"non_monotonic_frames", c.non_monotonic_frames}};
+}
+
+void WriteFlightSwOutputs(const std::filesystem::path& dir, const std::string& mission_name,
+                          const FlightSoftware& core, std::vector<PlanRecord>& plans,
+                          run::RunRecord& record) {
+  MarkApplied(core.Events(), plans);
+  record.fsw = FswFactsOf(core.Events(), core.Mode());
+  record.details["counters"]["flight_software"] = ToJson(core.Counters());
+  record.details["solves"] = PlanRecordsJson(plans);
+  if (dir.empty()) return;
+  std::string events = EventsCsvHeader() + "\n";
+  for (const auto& e : core.Events()) AppendEventCsv(e, events);
+  run::WriteTextFile(dir / "events.csv", events);
+  run::WriteTextFile(dir / "plans.json", PlansJson(mission_name, core.Params(), plans).dump(1) + "\n");
+}
+
+}  // namespace fsvf::fsw

@@ -1,0 +1,30 @@
+#include "link/link_stats_json.hpp"
+
+namespace fsvf::link {
+
+nlohmann::json ToJson(const LinkStats& s) {
+  return {{"frames_in", s.frames_in},
+          {"frames_out", s.frames_out},
+          {"bytes_in", s.bytes_in},
+          {"bytes_out", s.bytes_out},
+          {"crc_errors", s.crc_errors},
+          {"bad_length", s.bad_length},
+          {"bad_version", s.bad_version},
+          {"unknown_id", s.unknown_id},
+          {"bad_value", s.bad_value},
+          {"resyncs", s.resyncs},
+          {"bytes_discarded", s.bytes_discarded},
+          {"sequence_gaps", s.sequence_gaps},
+          {"frames_lost", s.frames_lost},
+          {"sequence_resets", s.sequence_resets},
+          {"frames_dropped_out", s.frames_dropped_out},
+          {"write_errors", s.write_errors},
+          {"read_errors", s.read_errors},
+          {"foreign_datagrams", s.foreign_datagrams},
+          {"peer_loss_events", s.peer_loss_events},
+          {"peer_closed_events", s.peer_closed_events},
+          {"max_interarrival_ms", NsToSeconds(s.max_interarrival_ns) * 1e3},
+          {"max_queued_bytes", s.max_queued_bytes}};
+}
+
+}  // namespace fsvf::link
