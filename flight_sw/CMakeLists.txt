@@ -1,5 +1,7 @@
 # Flight software: one library per folder (see docs/flight_sw.md). Order = dependency order.
+add_subdirectory(gnc_types)
 add_subdirectory(guidance/optimal)
+add_subdirectory(guidance/planner)
 # Control engineer: control (fsvf_control) and guidance/takeoff_landing (fsvf_takeoff_landing) go
 # here, before the MVM folders below, which link them.
 add_subdirectory(control)

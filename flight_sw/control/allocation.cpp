@@ -26,7 +26,7 @@ Vec3 VaneTorque_B(const VehicleParams& vehicle, double thrust_gross_N, double dp
 
 AllocationOutput Allocate(const VehicleParams& vehicle, double thrust_des_N,
                           const Vec3& torque_des_B_Nm, double thrust_effective_N,
-                          const EngineLimits& limits) {
+                          const gnc::EngineLimits& limits) {
   AllocationOutput out;
   const double t_lo = std::max(limits.thrust_min_N, 0.0);
   const double t_hi = std::max(limits.thrust_max_N, t_lo);

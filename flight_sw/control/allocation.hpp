@@ -15,7 +15,7 @@
 // |d_roll| <= vane_max - max(|dp|, |dy|). The thrust command is clamped to [thrust_min, thrust_max].
 #include "common/math/types.hpp"
 #include "common/params/vehicle_params.hpp"
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 
 namespace fsvf::control {
 
@@ -45,6 +45,6 @@ struct AllocationOutput {
 /// Pure, no allocation; the vane loss is solved by a fixed number of fixed-point steps.
 [[nodiscard]] AllocationOutput Allocate(const VehicleParams& vehicle, double thrust_des_N,
                                         const Vec3& torque_des_B_Nm, double thrust_effective_N,
-                                        const EngineLimits& limits);
+                                        const gnc::EngineLimits& limits);
 
 }  // namespace fsvf::control

@@ -18,7 +18,7 @@ Vec3 ModelTorque(const VehicleParams& p, double T, double dp, double dy, double 
   const testsim::Sim sim(p, {});
   return sim.GrossJetTorque_B(T, dp, dy, dr);
 }
-const EngineLimits kLimits{130.0, 900.0, 30.0 * kDegToRad};
+const gnc::EngineLimits kLimits{130.0, 900.0, 30.0 * kDegToRad};
 }  // namespace
 
 TEST_CASE("small positive vane deflections give the torque signs of the geometry",
@@ -53,12 +53,12 @@ TEST_CASE("the attitude controller's torque, allocated, rotates the vehicle back
   for (int axis = 1; axis <= 2; ++axis) {
     Vec3 ax = Vec3::Zero();
     ax(axis) = 1.0;
-    NavState nav;
+    gnc::NavState nav;
     nav.r_I_m = Vec3(10, 0, 0);
     nav.q_BI = QuatFromAxisAngle(ax, 5.0 * kDegToRad);
     nav.mass_kg = p.mass.mass_wet_kg;
     nav.thrust_N = 604.0;
-    PositionReference ref;
+    gnc::PositionReference ref;
     ref.r_I_m = nav.r_I_m;
     const ControlOutput u = ctrl.Step(ref, nav, kLimits);
     CHECK(u.torque_des_B_Nm(axis) < 0.0);
@@ -102,7 +102,7 @@ TEST_CASE("allocation saturation respects vane and thrust limits and keeps the t
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> uf(-1.0, 1.0);
   for (const double vmax_deg : {30.0, 10.0}) {
-    const EngineLimits lim{300.0, 700.0, vmax_deg * kDegToRad};
+    const gnc::EngineLimits lim{300.0, 700.0, vmax_deg * kDegToRad};
     for (int i = 0; i < 2000; ++i) {
       const double T_des = 1000.0 * std::abs(uf(rng));
       const Vec3 tau_des(100.0 * uf(rng), 800.0 * uf(rng), 800.0 * uf(rng));

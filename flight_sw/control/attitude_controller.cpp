@@ -42,7 +42,7 @@ AttitudeController::AttitudeController(const VehicleParams& design_model,
   }
 }
 
-Vec3 AttitudeController::Step(const Quat& q_target_BI, const NavState& nav,
+Vec3 AttitudeController::Step(const Quat& q_target_BI, const gnc::NavState& nav,
                               const Vec3& moment_ff_B_Nm) const {
   const Vec3 theta_B = AttitudeError_B(nav.q_BI, q_target_BI);
   const Vec3& w = nav.w_B_radps;

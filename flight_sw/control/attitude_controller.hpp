@@ -9,7 +9,7 @@
 #include "common/math/types.hpp"
 #include "common/params/vehicle_params.hpp"
 #include "flight_sw/control/control_params.hpp"
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 
 namespace fsvf::control {
 
@@ -25,7 +25,7 @@ class AttitudeController {
 
   /// q_target_BI: target attitude (e.g. ThrustAxisAttitude of the desired force);
   /// moment_ff_B_Nm: predicted external moment to cancel (e.g. aero drag about the CoM).
-  [[nodiscard]] Vec3 Step(const Quat& q_target_BI, const NavState& nav,
+  [[nodiscard]] Vec3 Step(const Quat& q_target_BI, const gnc::NavState& nav,
                           const Vec3& moment_ff_B_Nm) const;
 
   /// Row i = [k_angle N m/rad, k_rate N m s/rad] of body axis i (x roll, y pitch, z yaw).

@@ -194,19 +194,19 @@ struct Sample {
 /// Closed loop: controller at period_s, RK4 at 1 ms. ref_fn(t_s, nav) gives the reference.
 inline std::vector<Sample> RunClosedLoop(const VehicleParams& p, const Controller& ctrl,
                                          const SimOptions& o, SimState s, double duration_s,
-                                         const std::function<PositionReference(double, const NavState&)>& ref_fn,
+                                         const std::function<gnc::PositionReference(double, const gnc::NavState&)>& ref_fn,
                                          const Vec3& wind_est_I_mps = Vec3::Zero()) {
   const Sim sim(p, o);
   const double period_s = ctrl.Params().period_s;
   const int substeps = static_cast<int>(std::lround(period_s / 1e-3));
   const double h = period_s / substeps;
   const int n = static_cast<int>(std::lround(duration_s / period_s));
-  const EngineLimits lim{p.engine.thrust_min_N, p.engine.thrust_max_N, p.vanes.deflection_max_rad};
+  const gnc::EngineLimits lim{p.engine.thrust_min_N, p.engine.thrust_max_N, p.vanes.deflection_max_rad};
   std::vector<Sample> out;
   out.reserve(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const double t = k * period_s;
-    NavState nav;
+    gnc::NavState nav;
     nav.t_ns = SecondsToNs(t);
     nav.r_I_m = s.r_I_m;
     nav.v_I_mps = s.v_I_mps;

@@ -18,7 +18,7 @@ Controller::Controller(const VehicleParams& design_model, const ControlParams& p
 }
 
 namespace {
-bool Finite(const PositionReference& ref, const NavState& nav, const EngineLimits& l,
+bool Finite(const gnc::PositionReference& ref, const gnc::NavState& nav, const gnc::EngineLimits& l,
             const Vec3& wind) {
   return ref.r_I_m.allFinite() && ref.v_I_mps.allFinite() && ref.a_I_mps2.allFinite() &&
          nav.r_I_m.allFinite() && nav.v_I_mps.allFinite() && nav.q_BI.allFinite() &&
@@ -28,8 +28,8 @@ bool Finite(const PositionReference& ref, const NavState& nav, const EngineLimit
 }
 }  // namespace
 
-ControlOutput Controller::Step(const PositionReference& ref, const NavState& nav,
-                               const EngineLimits& limits, const Vec3& wind_est_I_mps) const {
+ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) const {
   ControlOutput out;
   if (!Finite(ref, nav, limits, wind_est_I_mps)) {
     // Cyclic path: no exception; a status flag and a command that cannot be NaN.
@@ -43,7 +43,7 @@ ControlOutput Controller::Step(const PositionReference& ref, const NavState& nav
   }
   // Maximum thrust falls with altitude, T_max(h) = T_max (1 - beta h) (eq. 18); the engine status
   // reports the sea-level range.
-  EngineLimits lim = limits;
+  gnc::EngineLimits lim = limits;
   lim.thrust_max_N *= std::max(0.0, 1.0 - vehicle_.engine.beta_per_m * std::max(nav.r_I_m.x(), 0.0));
   lim.thrust_max_N = std::max(lim.thrust_max_N, lim.thrust_min_N);
   const PositionOutput pos = position_.Step(ref, nav, lim, wind_est_I_mps);

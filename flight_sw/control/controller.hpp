@@ -6,6 +6,7 @@
 #include "flight_sw/control/attitude_controller.hpp"
 #include "flight_sw/control/control_params.hpp"
 #include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/control/position_controller.hpp"
 
 namespace fsvf::control {
@@ -15,8 +16,8 @@ class Controller {
   /// Computes the LQR gains (Riccati) from the design model; throws ConfigError/invalid_argument.
   Controller(const VehicleParams& design_model, const ControlParams& params);
 
-  [[nodiscard]] ControlOutput Step(const PositionReference& ref, const NavState& nav,
-                                   const EngineLimits& limits,
+  [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                   const gnc::EngineLimits& limits,
                                    const Vec3& wind_est_I_mps = Vec3::Zero()) const;
 
   [[nodiscard]] const PositionController& Position() const { return position_; }

@@ -45,17 +45,17 @@ TEST_CASE("Controller::Step performs no heap allocation", "[control][realtime]")
 #endif
   const VehicleParams p = testsim::DtvParams();
   const Controller ctrl(p, ControlParams{});
-  NavState nav;
+  gnc::NavState nav;
   nav.r_I_m = Vec3(10, 1, -2);
   nav.v_I_mps = Vec3(0.5, 3.0, -1.0);
   nav.q_BI = QuatFromAxisAngle(Vec3(0.2, 1.0, 0.5), 0.2);
   nav.w_B_radps = Vec3(0.1, -0.2, 0.3);
   nav.mass_kg = 60.0;
   nav.thrust_N = 610.0;
-  PositionReference ref;
+  gnc::PositionReference ref;
   ref.r_I_m = Vec3(12, 5, 0);
   ref.a_I_mps2 = Vec3(0.1, 0.2, 0.0);
-  const EngineLimits lim{130.0, 900.0, 0.5};
+  const gnc::EngineLimits lim{130.0, 900.0, 0.5};
   const long before = g_allocations.load();
   double sink = 0.0;
   for (int i = 0; i < 1000; ++i) {

@@ -17,8 +17,8 @@ using testsim::RunClosedLoop;
 using testsim::SimOptions;
 
 namespace {
-PositionReference Hold(const Vec3& r) {
-  PositionReference ref;
+gnc::PositionReference Hold(const Vec3& r) {
+  gnc::PositionReference ref;
   ref.r_I_m = r;
   return ref;
 }
@@ -29,7 +29,7 @@ TEST_CASE("hover at trim holds position within 1 mm for 20 s", "[control][closed
   const VehicleParams p = testsim::DtvParams();
   const Controller ctrl(p, ControlParams{});
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 20.0,
-                                 [](double, const NavState&) { return Hold(kStart); });
+                                 [](double, const gnc::NavState&) { return Hold(kStart); });
   double max_err = 0.0, max_tilt = 0.0;
   for (const auto& smp : log) {
     max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
@@ -49,7 +49,7 @@ TEST_CASE("hover holds position after a thrust and rate disturbance", "[control]
   testsim::SimState s0 = testsim::HoverState(p, kStart);
   s0.thrust_N *= 0.8;                      // engine 20 % below hover
   s0.w_B_radps = Vec3(0.1, 0.1, -0.1);     // body rates
-  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 12.0, [](double, const NavState&) { return Hold(kStart); });
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 12.0, [](double, const gnc::NavState&) { return Hold(kStart); });
   double max_err = 0.0;
   for (const auto& smp : log) max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
   const auto& end = log.back();
@@ -67,7 +67,7 @@ TEST_CASE("10 m lateral step settles without exceeding the tilt limit", "[contro
   const Controller ctrl(p, cp);
   const Vec3 target = kStart + Vec3(0.0, 10.0, 0.0);
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 15.0,
-                                 [&](double, const NavState&) { return Hold(target); });
+                                 [&](double, const gnc::NavState&) { return Hold(target); });
   double max_tilt = 0, max_tilt_cmd = 0, overshoot = 0, max_alt_dev = 0;
   bool saw_tilt_limit = false;
   for (const auto& smp : log) {
@@ -98,7 +98,7 @@ TEST_CASE("a 60 m lateral error is closed at the closing-speed limit without ove
   const Controller ctrl(p, cp);
   const Vec3 target = kStart + Vec3(0.0, 60.0, 0.0);
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 25.0,
-                                 [&](double, const NavState&) { return Hold(target); });
+                                 [&](double, const gnc::NavState&) { return Hold(target); });
   double overshoot = 0, v_max = 0, max_tilt = 0;
   for (const auto& smp : log) {
     overshoot = std::max(overshoot, smp.s.r_I_m.y() - target.y());
@@ -168,7 +168,7 @@ TEST_CASE("small lateral step follows the LQR closed-loop prediction of the line
     o.actuator_lags = lags;
     const Vec3 target = kStart + Vec3(0.0, 0.0, step_m);
     const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), n * 0.01,
-                                   [&](double, const NavState&) { return Hold(target); });
+                                   [&](double, const gnc::NavState&) { return Hold(target); });
     REQUIRE(log.size() == cascade.size());
     Eigen::Vector2d x(-step_m, 0.0);  // error coordinates: position - target
     double dev_di = 0, dev_cascade = 0, dev_lo = 0, dev_hi = 0, dev_di_rk4 = 0, max_move = 0;
@@ -201,7 +201,7 @@ TEST_CASE("attitude recovers from a 10 deg initial tilt", "[control][closed_loop
   const Controller ctrl(p, ControlParams{});
   testsim::SimState s0 = testsim::HoverState(p, kStart);
   s0.q_BI = QuatFromAxisAngle(Vec3(0.0, 1.0, -1.0), 10.0 * kDegToRad);
-  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 8.0, [](double, const NavState&) { return Hold(kStart); });
+  const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 8.0, [](double, const gnc::NavState&) { return Hold(kStart); });
   double max_err = 0.0;
   for (const auto& smp : log) {
     max_err = std::max(max_err, (smp.s.r_I_m - kStart).norm());
@@ -228,7 +228,7 @@ TEST_CASE("drag feed-forward removes the steady-state error in a 5 m/s wind",
     cp.aero_moment_feedforward = feedforward;
     const Controller ctrl(p, cp);
     const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), 20.0,
-                                   [](double, const NavState&) { return Hold(kStart); }, o.wind_I_mps);
+                                   [](double, const gnc::NavState&) { return Hold(kStart); }, o.wind_I_mps);
     return log.back().s.r_I_m - kStart;
   };
   const Vec3 e_ff = steady_error(true);
@@ -255,11 +255,11 @@ TEST_CASE("commands stay within the engine limits, also after a propulsion fault
           "[control][closed_loop]") {
   const VehicleParams p = testsim::DtvParams();
   const Controller ctrl(p, ControlParams{});
-  NavState nav;
+  gnc::NavState nav;
   nav.r_I_m = kStart;
   nav.mass_kg = 61.6;
   nav.thrust_N = 600;
-  const EngineLimits fault{300.0, 700.0, 10.0 * kDegToRad};
+  const gnc::EngineLimits fault{300.0, 700.0, 10.0 * kDegToRad};
   for (const double dy : {0.0, 5.0, 50.0, -80.0}) {
     for (const double dup : {-20.0, 0.0, 30.0}) {
       nav.q_BI = QuatFromAxisAngle(Vec3(0, 1, 0.3), 0.3);
@@ -281,15 +281,15 @@ TEST_CASE("non-finite inputs give a finite safe command and a status flag, never
           "[control][robustness]") {
   const VehicleParams p = testsim::DtvParams();
   const Controller ctrl(p, ControlParams{});
-  const EngineLimits lim{130.0, 900.0, 30.0 * kDegToRad};
-  NavState nav;
+  const gnc::EngineLimits lim{130.0, 900.0, 30.0 * kDegToRad};
+  gnc::NavState nav;
   nav.r_I_m = kStart;
   nav.mass_kg = 61.6;
   const double nan = std::nan("");
   for (int which = 0; which < 4; ++which) {
-    NavState n = nav;
-    PositionReference ref = Hold(kStart);
-    EngineLimits l = lim;
+    gnc::NavState n = nav;
+    gnc::PositionReference ref = Hold(kStart);
+    gnc::EngineLimits l = lim;
     if (which == 0) n.r_I_m.y() = nan;
     if (which == 1) n.q_BI = Quat(nan, 0, 0, 0);
     if (which == 2) ref.v_I_mps.z() = std::numeric_limits<double>::infinity();
@@ -318,7 +318,7 @@ TEST_CASE("sensor frame conversion keeps every field", "[control]") {
   f.thrust_min_N = 300.0;
   f.thrust_max_N = 700.0;
   f.vane_max_rad = 0.17;
-  const NavState n = FromSensorFrame(f);
+  const gnc::NavState n = gnc::FromSensorFrame(f);
   CHECK(n.t_ns == 123456789);
   CHECK(n.r_I_m == Vec3(1, 2, 3));
   CHECK(n.v_I_mps == Vec3(4, 5, 6));
@@ -326,7 +326,7 @@ TEST_CASE("sensor frame conversion keeps every field", "[control]") {
   CHECK(n.w_B_radps == Vec3(7, 8, 9));
   CHECK(n.mass_kg == 60.5);
   CHECK(n.thrust_N == 612.0);
-  const EngineLimits l = LimitsFromSensorFrame(f);
+  const gnc::EngineLimits l = gnc::LimitsFromSensorFrame(f);
   CHECK(l.thrust_min_N == 300.0);
   CHECK(l.thrust_max_N == 700.0);
   CHECK(l.vane_max_rad == 0.17);

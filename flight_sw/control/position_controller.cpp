@@ -22,7 +22,7 @@ PositionController::PositionController(const VehicleParams& design_model,
       DoubleIntegratorLqrGain(params_.period_s, 1.0, v.r_scale_m, v.v_scale_mps, v.a_scale_mps2);
 }
 
-double PositionController::Mass(const NavState& nav) const {
+double PositionController::Mass(const gnc::NavState& nav) const {
   return nav.mass_kg > 0.0 ? nav.mass_kg : vehicle_.mass.mass_wet_kg;
 }
 
@@ -67,8 +67,8 @@ Vec3 LimitForce(const Vec3& force_I_N, double tilt_max_rad, double thrust_min_N,
   return f;
 }
 
-PositionOutput PositionController::Step(const PositionReference& ref, const NavState& nav,
-                                        const EngineLimits& limits,
+PositionOutput PositionController::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                        const gnc::EngineLimits& limits,
                                         const Vec3& wind_est_I_mps) const {
   PositionOutput out;
   const double m = Mass(nav);

@@ -12,7 +12,7 @@
 #include "common/math/types.hpp"
 #include "common/params/vehicle_params.hpp"
 #include "flight_sw/control/control_params.hpp"
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 
 namespace fsvf::control {
 
@@ -29,13 +29,13 @@ class PositionController {
   /// Computes the gains; throws ConfigError / std::invalid_argument on bad parameters.
   PositionController(const VehicleParams& design_model, const ControlParams& params);
 
-  [[nodiscard]] PositionOutput Step(const PositionReference& ref, const NavState& nav,
-                                    const EngineLimits& limits, const Vec3& wind_est_I_mps) const;
+  [[nodiscard]] PositionOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                    const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) const;
 
   /// Gains [k_r 1/s^2, k_v 1/s] of the horizontal (East, North) and vertical (Up) axes.
   [[nodiscard]] const Eigen::RowVector2d& GainHorizontal() const { return k_horizontal_; }
   [[nodiscard]] const Eigen::RowVector2d& GainVertical() const { return k_vertical_; }
-  [[nodiscard]] double Mass(const NavState& nav) const;
+  [[nodiscard]] double Mass(const gnc::NavState& nav) const;
 
  private:
   VehicleParams vehicle_;

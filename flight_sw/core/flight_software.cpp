@@ -8,12 +8,6 @@
 namespace fsvf::fsw {
 namespace {
 
-bool Flyable(const guidance::SolveResult& r) {
-  return (r.status == guidance::SolveStatus::kSuccess ||
-          r.status == guidance::SolveStatus::kAcceptable) &&
-         r.trajectory.points.size() >= 2;
-}
-
 guidance::TakeoffParams ToTakeoff(const TakeoffConfig& c) {
   guidance::TakeoffParams p;
   p.climb_rate_mps = c.climb_rate_mps;
@@ -56,7 +50,7 @@ void FlightSoftware::Event(const MvmEvent& e) {
 }
 
 void FlightSoftware::Issue(const mvm::PlanSpec& spec, TimeNs t_ns) {
-  PlanRequest req;
+  guidance::PlanRequest req;
   req.id = ++next_id_;
   req.t_request_ns = t_ns;
   req.t_apply_ns = spec.t_apply_ns;
@@ -83,13 +77,13 @@ void FlightSoftware::Issue(const mvm::PlanSpec& spec, TimeNs t_ns) {
   Event(e);
 }
 
-std::optional<PlanRequest> FlightSoftware::TakePlanRequest() {
-  std::optional<PlanRequest> r;
+std::optional<guidance::PlanRequest> FlightSoftware::TakePlanRequest() {
+  std::optional<guidance::PlanRequest> r;
   r.swap(outbox_);
   return r;
 }
 
-void FlightSoftware::OfferPlanResult(PlanResult&& result) {
+void FlightSoftware::OfferPlanResult(guidance::PlanResult&& result) {
   if (!outstanding_.active || result.id != outstanding_.id || have_result_) {
     ++counters_.plans_discarded;
     MvmEvent e;
@@ -140,7 +134,7 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
     targets_.OnPlanRejected(spec);
     return;
   }
-  if (injected || !Flyable(r)) {
+  if (injected || !guidance::IsFlyable(r)) {
     ++counters_.plans_failed;
     e.kind = MvmEventKind::kPlanFailed;
     e.what = injected ? "injected_failure" : guidance::ToString(r.status);
@@ -250,10 +244,10 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
   log_.solver_event = SolverEvent::kNone;
   log_.solver_event_plan_id = 0;
 
-  nav_ = control::FromSensorFrame(f);
-  limits_ = control::LimitsFromSensorFrame(f);
+  nav_ = gnc::FromSensorFrame(f);
+  limits_ = gnc::LimitsFromSensorFrame(f);
   if (nav_.mass_kg <= 0.0) nav_.mass_kg = vehicle_.mass.mass_wet_kg;
-  control::EngineLimits lim = limits_;
+  gnc::EngineLimits lim = limits_;
   if (!(lim.thrust_max_N > lim.thrust_min_N && lim.thrust_max_N > 0.0)) {
     lim = {vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N,
            vehicle_.vanes.deflection_max_rad};
@@ -333,7 +327,7 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
   cmd.t_ns = t;
   cmd.step = f.step;
   cmd.mode = static_cast<std::int8_t>(mvm::ModeCode(mode));
-  control::PositionReference ref;
+  gnc::PositionReference ref;
   ref.r_I_m = nav_.r_I_m;
   bool controlled = false;
   log_.plan_time_s = 0.0;

@@ -21,7 +21,8 @@
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/control/controller.hpp"
 #include "flight_sw/core/flight_log.hpp"
-#include "flight_sw/core/plan_types.hpp"
+#include "flight_sw/guidance/planner/plan_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 #include "flight_sw/guidance/takeoff_landing/takeoff_landing.hpp"
 #include "flight_sw/mvm/mode_selector.hpp"
@@ -52,9 +53,9 @@ class FlightSoftware {
   [[nodiscard]] msg::ActuatorCommand Step(const msg::SensorFrame& frame) noexcept;
 
   /// At most one outstanding request; the executive (or the FES) takes it, solves it, offers the result.
-  [[nodiscard]] std::optional<PlanRequest> TakePlanRequest();
+  [[nodiscard]] std::optional<guidance::PlanRequest> TakePlanRequest();
   /// Applied at its t_apply_ns (the core switches exactly there). Results for another id are dropped.
-  void OfferPlanResult(PlanResult&& result);
+  void OfferPlanResult(guidance::PlanResult&& result);
   /// True if a plan due at/before t is outstanding and no result has been offered for it yet.
   [[nodiscard]] bool WaitingForPlanAt(TimeNs t_ns) const;
 
@@ -99,10 +100,10 @@ class FlightSoftware {
   guidance::LandingParams landing_;
 
   // Plans: the request not yet taken, the one being solved, the result waiting for t_apply, the plan flown.
-  std::optional<PlanRequest> outbox_;
+  std::optional<guidance::PlanRequest> outbox_;
   Outstanding outstanding_;
   bool have_result_ = false;
-  PlanResult result_;
+  guidance::PlanResult result_;
   Plan active_;
   Plan retired_;  // previous plan, kept so that its memory is released outside Step()
   std::uint32_t next_id_ = 0;
@@ -117,8 +118,8 @@ class FlightSoftware {
   bool airborne_seen_ = false;
   bool engine_failure_logged_ = false;
   msg::EngineRequest engine_request_ = msg::EngineRequest::kNone;
-  control::NavState nav_;
-  control::EngineLimits limits_;
+  gnc::NavState nav_;
+  gnc::EngineLimits limits_;
   TimeNs last_t_ns_ = 0;
 
   FlightLogRow log_;

@@ -69,7 +69,7 @@ struct Harness {
     while (fsw.WaitingForPlanAt(f.t_ns) || solve) {
       auto req = fsw.TakePlanRequest();
       if (!req) break;
-      PlanResult res;
+      guidance::PlanResult res;
       res.id = req->id;
       res.t_apply_ns = req->t_apply_ns;
       res.result = LinePlan(req->problem, plan_tf_s,
@@ -325,7 +325,7 @@ TEST_CASE("A result offered early is switched in exactly at its t_apply; a stale
   CHECK(h.fsw.LastLog().active_plan_id == 0);
   (void)h.Tick();
   CHECK(h.EventsOf(MvmEventKind::kPlanApplied).size() == 1);
-  PlanResult stale;
+  guidance::PlanResult stale;
   stale.id = 999;
   h.fsw.OfferPlanResult(std::move(stale));
   CHECK(h.fsw.Counters().plans_discarded == 1);
@@ -342,7 +342,7 @@ TEST_CASE("Fuel-starved descent plan: landing guidance only nulls the lateral ve
   while (!h.fsw.WaitingForPlanAt(h.f.t_ns)) (void)h.Tick();
   auto req = h.fsw.TakePlanRequest();
   REQUIRE(req.has_value());
-  PlanResult res;
+  guidance::PlanResult res;
   res.id = req->id;
   res.t_apply_ns = req->t_apply_ns;
   res.result = LinePlan(req->problem, 10.0, guidance::SolveStatus::kSuccess,

@@ -4,7 +4,7 @@
 
 namespace fsvf::fsw {
 
-PlanRecord MakePlanRecord(const PlanRequest& request, const PlanResult& result) {
+PlanRecord MakePlanRecord(const guidance::PlanRequest& request, const guidance::PlanResult& result) {
   PlanRecord s;
   const guidance::SolveResult& r = result.result;
   s.id = request.id;

@@ -10,7 +10,7 @@
 
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/core/flight_log.hpp"
-#include "flight_sw/core/plan_types.hpp"
+#include "flight_sw/guidance/planner/plan_types.hpp"
 
 namespace fsvf::fsw {
 
@@ -27,7 +27,7 @@ struct PlanRecord {
   std::vector<std::array<double, 3>> r_I_m;  ///< node positions (plot)
 };
 
-[[nodiscard]] PlanRecord MakePlanRecord(const PlanRequest& request, const PlanResult& result);
+[[nodiscard]] PlanRecord MakePlanRecord(const guidance::PlanRequest& request, const guidance::PlanResult& result);
 /// Sets `applied` on the records whose plan the flight software switched to (kPlanApplied events).
 void MarkApplied(const std::vector<MvmEvent>& events, std::vector<PlanRecord>& records);
 /// summary.json's "solves" list (no trajectories).

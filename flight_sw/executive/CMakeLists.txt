@@ -1,12 +1,12 @@
 # Real-time executive: periodic G&C task, solver worker, logger; mailboxes, ring buffer, histograms.
 fsvf_add_library(fsvf_executive
   SOURCES executive.cpp
-  DEPS fsvf_flight_log Threads::Threads)
+  DEPS fsvf_flight_log fsvf_planner Threads::Threads)
 
-# Adapters to the real core (FlightSoftware) and solver (OptimalGuidance).
+# Adapters of the real core (FlightSoftware) and plan solver (guidance::WarmStartSolver).
 fsvf_add_library(fsvf_executive_fsw
   SOURCES fsw_adapters.cpp
-  DEPS fsvf_executive fsvf_flight_software fsvf_optimal_guidance)
+  DEPS fsvf_executive fsvf_flight_software fsvf_planner)
 
 # alloc_counter.cpp replaces the global operator new of the test executables (allocation count).
 fsvf_add_test(executive_test

@@ -95,7 +95,7 @@ void Executive::GncLoop() {
   const TimeNs period = params_.period_ns;
   TimeNs release = MonotonicNowNs() + period;
   msg::SensorFrame frame;
-  fsw::PlanResult result;
+  guidance::PlanResult result;
   std::uint64_t cycles = 0;
   while (!stop_.load(std::memory_order_acquire) &&
          (params_.max_cycles == 0 || cycles < params_.max_cycles)) {
@@ -146,7 +146,7 @@ void Executive::GncLoop() {
 }
 
 void Executive::SolverLoop() {
-  fsw::PlanRequest req;
+  guidance::PlanRequest req;
   std::uint32_t seen = request_signal_.load(std::memory_order_acquire);
   while (!stop_.load(std::memory_order_acquire)) {
     if (!requests_.Read(req)) {
@@ -156,7 +156,7 @@ void Executive::SolverLoop() {
     }
     const TimeNs t0 = MonotonicNowNs();
     solver_busy_.store(true, std::memory_order_relaxed);
-    fsw::PlanResult res = solver_.Solve(req);
+    guidance::PlanResult res = solver_.Solve(req);
     solver_busy_.store(false, std::memory_order_relaxed);
     solve_time_.Add(MonotonicNowNs() - t0);
     solves_.fetch_add(1, std::memory_order_relaxed);

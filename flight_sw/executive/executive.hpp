@@ -18,7 +18,7 @@
 #include "common/msg/messages.hpp"
 #include "common/time/time.hpp"
 #include "flight_sw/core/flight_log.hpp"
-#include "flight_sw/core/plan_types.hpp"
+#include "flight_sw/guidance/planner/plan_types.hpp"
 #include "flight_sw/executive/histogram.hpp"
 #include "flight_sw/executive/mailbox.hpp"
 #include "flight_sw/executive/ring_buffer.hpp"
@@ -44,7 +44,7 @@ class CommandSink {
 class PlanSolver {
  public:
   virtual ~PlanSolver() = default;
-  virtual fsw::PlanResult Solve(const fsw::PlanRequest& request) = 0;
+  virtual guidance::PlanResult Solve(const guidance::PlanRequest& request) = 0;
 };
 
 /// Receives log rows on the logger thread (file I/O belongs here).
@@ -59,8 +59,8 @@ class GncCore {
  public:
   virtual ~GncCore() = default;
   virtual msg::ActuatorCommand Step(const msg::SensorFrame& frame) = 0;
-  virtual std::optional<fsw::PlanRequest> TakePlanRequest() = 0;
-  virtual void OfferPlanResult(fsw::PlanResult&& result) = 0;
+  virtual std::optional<guidance::PlanRequest> TakePlanRequest() = 0;
+  virtual void OfferPlanResult(guidance::PlanResult&& result) = 0;
   [[nodiscard]] virtual const fsw::FlightLogRow& LastLog() const = 0;
 };
 
@@ -131,8 +131,8 @@ class Executive {
   LogSink& log_;
   ExecutiveParams params_;
 
-  Mailbox<fsw::PlanRequest> requests_;
-  Mailbox<fsw::PlanResult> results_;
+  Mailbox<guidance::PlanRequest> requests_;
+  Mailbox<guidance::PlanResult> results_;
   SpscRing<fsw::FlightLogRow> ring_;
   Histogram wakeup_latency_;
   Histogram execution_time_;

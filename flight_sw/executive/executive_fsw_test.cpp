@@ -72,8 +72,8 @@ class KinematicVehicle : public exec::FrameSource, public exec::CommandSink {
 // Straight line at constant velocity from r0 to rf in 10 s (allocates: it runs on the solver thread).
 class LineSolver : public exec::PlanSolver {
  public:
-  fsw::PlanResult Solve(const fsw::PlanRequest& req) override {
-    fsw::PlanResult r;
+  guidance::PlanResult Solve(const guidance::PlanRequest& req) override {
+    guidance::PlanResult r;
     r.id = req.id;
     r.t_apply_ns = req.t_apply_ns;
     r.result.status = guidance::SolveStatus::kSuccess;
@@ -138,19 +138,18 @@ TEST_CASE("OptimalPlanSolver solves the target manager's first plan with Ipopt",
           "[executive][ipopt]") {
   const fsw::FlightSwParams p = fsw::test::ThreePadParams();
   mvm::TargetManager tm(fsw::test::DtvVehicle(), p);
-  const mvm::PlanSpec spec = tm.FirstPlan(0, 61.6, control::EngineLimits{130, 900, 0.5});
+  const mvm::PlanSpec spec = tm.FirstPlan(0, 61.6, gnc::EngineLimits{130, 900, 0.5});
   exec::OptimalPlanSolver solver(p.guidance.solver);
-  fsw::PlanRequest req;
+  guidance::PlanRequest req;
   req.id = 7;
   req.t_apply_ns = spec.t_apply_ns;
   req.problem = spec.problem;
-  const fsw::PlanResult r = solver.Solve(req);
+  const guidance::PlanResult r = solver.Solve(req);
   INFO(guidance::ToString(r.result.status) << " " << r.result.message << " iterations "
                                            << r.result.iterations << " " << r.result.solve_ms
                                            << " ms");
   CHECK(r.id == 7);
-  REQUIRE((r.result.status == guidance::SolveStatus::kSuccess ||
-           r.result.status == guidance::SolveStatus::kAcceptable));
+  REQUIRE(guidance::IsFlyable(r.result.status));
   REQUIRE(r.result.trajectory.points.size() >= 2);
   CHECK((r.result.trajectory.points.front().r_I_m - spec.problem.r0_I_m).norm() < 1e-6);
   CHECK((r.result.trajectory.points.back().r_I_m - spec.problem.rf_I_m).lpNorm<Eigen::Infinity>() <=
@@ -181,7 +180,7 @@ TEST_CASE("FES-style synchronous flight with real Ipopt plans: every mission pha
       auto req = fsw.TakePlanRequest();
       if (!req) break;
       reasons.emplace_back(req->reason);
-      fsw::PlanResult r = solver.Solve(*req);
+      guidance::PlanResult r = solver.Solve(*req);
       solve_ms.push_back(r.result.solve_ms);
       reasons.back() += std::string("/") + guidance::ToString(r.result.status) + "/" +
                         guidance::ToString(r.result.kind) + "/" +

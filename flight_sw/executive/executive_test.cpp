@@ -59,7 +59,7 @@ class FakeCore : public exec::GncCore {
     row_.t_ns = f.t_ns;
     row_.step = f.step;
     if (f.step % 10 == 0) {
-      fsw::PlanRequest r;
+      guidance::PlanRequest r;
       r.id = ++next_id_;
       r.t_request_ns = f.t_ns;
       r.t_apply_ns = f.t_ns + 5 * kPeriod;
@@ -68,12 +68,12 @@ class FakeCore : public exec::GncCore {
     }
     return c;
   }
-  std::optional<fsw::PlanRequest> TakePlanRequest() override {
-    std::optional<fsw::PlanRequest> r;
+  std::optional<guidance::PlanRequest> TakePlanRequest() override {
+    std::optional<guidance::PlanRequest> r;
     r.swap(pending_);
     return r;
   }
-  void OfferPlanResult(fsw::PlanResult&& r) override {
+  void OfferPlanResult(guidance::PlanResult&& r) override {
     ++results_;
     last_id_ = r.id;
     if (r.result.trajectory.points.size() != 2 || r.t_apply_ns <= 0) bad_results_++;
@@ -86,16 +86,16 @@ class FakeCore : public exec::GncCore {
 
  private:
   fsw::FlightLogRow row_;
-  std::optional<fsw::PlanRequest> pending_;
+  std::optional<guidance::PlanRequest> pending_;
   std::uint32_t next_id_ = 0;
 };
 
 // Takes 3 ms and allocates freely (it is not the G&C thread).
 class FakeSolver : public exec::PlanSolver {
  public:
-  fsw::PlanResult Solve(const fsw::PlanRequest& req) override {
+  guidance::PlanResult Solve(const guidance::PlanRequest& req) override {
     std::this_thread::sleep_for(std::chrono::milliseconds(3));
-    fsw::PlanResult r;
+    guidance::PlanResult r;
     r.id = req.id;
     r.t_apply_ns = req.t_apply_ns;
     r.result.status = guidance::SolveStatus::kSuccess;

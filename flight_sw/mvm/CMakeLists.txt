@@ -5,7 +5,7 @@ fsvf_add_library(fsvf_mode_selector
 
 fsvf_add_library(fsvf_mvm
   SOURCES target_manager.cpp
-  DEPS fsvf_mode_selector fsvf_fsw_config fsvf_control fsvf_optimal_guidance)
+  DEPS fsvf_mode_selector fsvf_fsw_config fsvf_gnc_types fsvf_params fsvf_optimal_guidance)
 
 fsvf_add_test(mode_selector_test
   SOURCES mode_selector_test.cpp
@@ -13,4 +13,4 @@ fsvf_add_test(mode_selector_test
 
 fsvf_add_test(target_manager_test
   SOURCES target_manager_test.cpp
-  DEPS fsvf_mvm)
+  DEPS fsvf_mvm fsvf_control)

@@ -33,14 +33,14 @@ const Vec3& TargetManager::TakeoffPad_I_m() const {
   return params_.targets.pads[static_cast<std::size_t>(params_.targets.takeoff_pad)].r_I_m;
 }
 
-control::EngineLimits TargetManager::Effective(const control::EngineLimits& l) const {
+gnc::EngineLimits TargetManager::Effective(const gnc::EngineLimits& l) const {
   // Before the engine reports its ranges (engine off, starting) plan with the design model's.
   if (l.thrust_max_N > 0.0 && l.thrust_max_N > l.thrust_min_N) return l;
   return {vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N, vehicle_.vanes.deflection_max_rad};
 }
 
-bool TargetManager::LimitsChanged(const control::EngineLimits& a,
-                                  const control::EngineLimits& b) const {
+bool TargetManager::LimitsChanged(const gnc::EngineLimits& a,
+                                  const gnc::EngineLimits& b) const {
   const double f = params_.replan.thrust_change_fraction;
   auto differs = [f](double x, double y) {
     return std::fabs(x - y) > f * std::max(std::fabs(x), std::fabs(y));
@@ -52,9 +52,9 @@ bool TargetManager::LimitsChanged(const control::EngineLimits& a,
 guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0_I_m,
                                                      const Vec3& v0_I_mps, const Vec3& thrust0_I_N,
                                                      double mass_kg,
-                                                     const control::EngineLimits& limits) const {
+                                                     const gnc::EngineLimits& limits) const {
   const fsw::GuidanceParams& g = params_.guidance;
-  const control::EngineLimits lim = Effective(limits);
+  const gnc::EngineLimits lim = Effective(limits);
   guidance::OptimalProblem p;
   p.gravity_I_mps2 = Vec3(-params_.control.gravity_mps2, 0.0, 0.0);
   p.alpha_s_per_m = vehicle_.engine.alpha_s_per_m;
@@ -121,7 +121,7 @@ TargetManager::Predicted TargetManager::Predict(const guidance::Trajectory& plan
 }
 
 PlanSpec TargetManager::FirstPlan(TimeNs now_ns, double mass_kg,
-                                  const control::EngineLimits& limits) {
+                                  const gnc::EngineLimits& limits) {
   const fsw::TakeoffConfig& to = params_.takeoff;
   const double g0 = params_.control.gravity_mps2;
   // Takeoff guidance ends over the pad at end altitude, climbing at the climb rate, near hover.

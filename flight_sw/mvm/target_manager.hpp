@@ -17,7 +17,7 @@
 #include "common/params/vehicle_params.hpp"
 #include "common/time/time.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 
 namespace fsvf::mvm {
@@ -40,7 +40,7 @@ struct PlanSpec {
   ReplanReason reason = ReplanReason::kFirstPlan;
   Phase phase = Phase::kAscent;
   TimeNs t_apply_ns = 0;
-  control::EngineLimits limits;   ///< engine ranges the problem was built with
+  gnc::EngineLimits limits;   ///< engine ranges the problem was built with
   guidance::OptimalProblem problem;
 };
 
@@ -50,7 +50,7 @@ struct TargetManagerInput {
   Vec3 r_I_m = Vec3::Zero();
   Vec3 v_I_mps = Vec3::Zero();
   double mass_kg = 0;
-  control::EngineLimits limits;
+  gnc::EngineLimits limits;
   bool request_outstanding = false;        ///< a plan was requested and is not resolved yet
   const guidance::Trajectory* plan = nullptr;  ///< the plan being flown
   TimeNs plan_t0_ns = 0;                   ///< its start time (t_s = 0)
@@ -61,7 +61,7 @@ class TargetManager {
   TargetManager(const VehicleParams& design_model, const fsw::FlightSwParams& params);
 
   /// The first plan, requested at the engine start: from the end of takeoff guidance over the pad.
-  [[nodiscard]] PlanSpec FirstPlan(TimeNs now_ns, double mass_kg, const control::EngineLimits& limits);
+  [[nodiscard]] PlanSpec FirstPlan(TimeNs now_ns, double mass_kg, const gnc::EngineLimits& limits);
   /// One period of optimal guidance: a plan request, or nothing. Never allocates.
   [[nodiscard]] std::optional<PlanSpec> Update(const TargetManagerInput& in);
 
@@ -88,7 +88,7 @@ class TargetManager {
   [[nodiscard]] guidance::OptimalProblem BuildProblem(Phase phase, const Vec3& r0_I_m,
                                                       const Vec3& v0_I_mps, const Vec3& thrust0_I_N,
                                                       double mass_kg,
-                                                      const control::EngineLimits& limits) const;
+                                                      const gnc::EngineLimits& limits) const;
 
   /// The state predicted at t_apply: along the plan, plus the deviation (e_r + e_v * dt, e_v).
   struct Predicted {
@@ -100,8 +100,8 @@ class TargetManager {
                                          const Vec3& v_I_mps, double mass_kg);
 
  private:
-  [[nodiscard]] bool LimitsChanged(const control::EngineLimits& a, const control::EngineLimits& b) const;
-  [[nodiscard]] control::EngineLimits Effective(const control::EngineLimits& l) const;
+  [[nodiscard]] bool LimitsChanged(const gnc::EngineLimits& a, const gnc::EngineLimits& b) const;
+  [[nodiscard]] gnc::EngineLimits Effective(const gnc::EngineLimits& l) const;
   PlanSpec Make(ReplanReason reason, Phase phase, TimeNs t_apply_ns, const TargetManagerInput& in);
 
   VehicleParams vehicle_;
@@ -112,7 +112,7 @@ class TargetManager {
   bool pad_reachable_ = true;
   bool emergency_ = false;
   bool retarget_replan_pending_ = false;
-  control::EngineLimits plan_limits_{};   // limits the flown plan was computed with
+  gnc::EngineLimits plan_limits_{};   // limits the flown plan was computed with
   TimeNs plan_applied_ns_ = 0;
   TimeNs plan_end_ns_ = 0;
   bool have_plan_ = false;

@@ -11,7 +11,7 @@ using fsw::test::ThreePadParams;
 
 namespace {
 
-const control::EngineLimits kNominal{130.0, 900.0, 30.0 * kDegToRad};
+const gnc::EngineLimits kNominal{130.0, 900.0, 30.0 * kDegToRad};
 
 // Analytic straight-line plan: r(t) = r0 + v t, constant v, hover thrust, mass burning at 0.1 kg/s.
 guidance::Trajectory Line(const Vec3& r0, const Vec3& v, double tf_s) {
@@ -73,7 +73,7 @@ TEST_CASE("First plan starts over the pad at the takeoff end state and goes to t
   const fsw::FlightSwParams p = ThreePadParams();
   TargetManager tm(DtvVehicle(), p);
   // Engine still off: the frame reports no ranges; the design model's are used.
-  const PlanSpec s = tm.FirstPlan(kNsPerSecond, 61.6, control::EngineLimits{0, 0, 0});
+  const PlanSpec s = tm.FirstPlan(kNsPerSecond, 61.6, gnc::EngineLimits{0, 0, 0});
   CHECK(s.reason == ReplanReason::kFirstPlan);
   CHECK(s.phase == Phase::kAscent);
   CHECK(s.t_apply_ns == kNsPerSecond + 3 * kNsPerSecond);  // + engine startup time
@@ -144,9 +144,9 @@ TEST_CASE("A propulsion fault (changed engine ranges in the frame) replans with 
           "[mvm][target_manager]") {
   Flying f(ThreePadParams());
   auto in = f.At(8.0);
-  in.limits = control::EngineLimits{130.0, 895.0, 30.0 * kDegToRad};  // 0.6 %: not a fault
+  in.limits = gnc::EngineLimits{130.0, 895.0, 30.0 * kDegToRad};  // 0.6 %: not a fault
   CHECK_FALSE(f.tm.Update(in).has_value());
-  in.limits = control::EngineLimits{300.0, 700.0, 10.0 * kDegToRad};
+  in.limits = gnc::EngineLimits{300.0, 700.0, 10.0 * kDegToRad};
   const auto s = f.tm.Update(in);
   REQUIRE(s.has_value());
   CHECK(s->reason == ReplanReason::kPropulsionFault);

@@ -44,8 +44,6 @@ double ElapsedMs(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-bool IsGood(SolveStatus s) { return s == SolveStatus::kSuccess || s == SolveStatus::kAcceptable; }
-
 // Upper thrust bound of eq. 31 (or eq. 28 when eq. 31 is off) at altitude h_up.
 double ThrustUpper(const OptimalProblem& p, double h_up) {
   if (!p.enable_altitude_thrust) return p.thrust_max_N;
@@ -371,7 +369,7 @@ struct OptimalGuidance::Impl {
     const TrajectoryPoint& last = run.trajectory.points.back();
     run.fuel_kg = p.mass_kg - last.mass_kg;
     run.landing_error_m = std::hypot(last.r_I_m[1] - p.rf_I_m[1], last.r_I_m[2] - p.rf_I_m[2]);
-    if (IsGood(run.status)) {
+    if (IsFlyable(run.status)) {
       has_mult = true;
       mult_sig = nlp->Signature();
       z_l = nlp->z_l_sol;
@@ -510,9 +508,9 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
   } else if (marginal && options_.auto_min_error) {
     // Min-error first: feasible by construction; if it reaches the target, refine to min-fuel from it.
     Impl::Run e = run(ProblemKind::kMinLandingError, warm_start);
-    if (IsGood(e.status) && e.landing_error_m <= 1.5 * p.r_tol_m + 1e-6) {
+    if (IsFlyable(e.status) && e.landing_error_m <= 1.5 * p.r_tol_m + 1e-6) {
       Impl::Run f = run(ProblemKind::kMinFuel, &e.trajectory);
-      if (IsGood(f.status)) {
+      if (IsFlyable(f.status)) {
         finish(f, ProblemKind::kMinFuel);
       } else {
         finish(e, ProblemKind::kMinLandingError);
@@ -522,7 +520,7 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     }
   } else {
     Impl::Run f = run(ProblemKind::kMinFuel, warm_start);
-    if (warm_start != nullptr && !IsGood(f.status) && f.status != SolveStatus::kDeadline &&
+    if (warm_start != nullptr && !IsFlyable(f.status) && f.status != SolveStatus::kDeadline &&
         Clock::now() < deadline) {
       f = run(ProblemKind::kMinFuel, nullptr);  // a poor warm start: retry from the cold guess
     }

@@ -17,6 +17,10 @@
 namespace fsvf::guidance {
 
 enum class SolveStatus { kSuccess, kAcceptable, kInfeasible, kDeadline, kNumericalFailure, kInvalidInput };
+/// The one definition of a usable solve: converged, or stopped at an acceptable point.
+[[nodiscard]] constexpr bool IsFlyable(SolveStatus status) {
+  return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
+}
 enum class ProblemKind { kMinFuel, kMinLandingError };  // eq. 19-31 / eq. 32
 
 const char* ToString(SolveStatus status);  // "success", "acceptable", "infeasible", ...
@@ -109,6 +113,11 @@ struct SolveResult {
   double landing_error_m = 0.0;              ///< horizontal distance of r(tf) to the target
   std::string message;                       ///< short reason (pre-check, Ipopt status)
 };
+
+/// A result the flight software may fly: a flyable status and at least two points to interpolate.
+[[nodiscard]] inline bool IsFlyable(const SolveResult& result) {
+  return IsFlyable(result.status) && result.trajectory.points.size() >= 2;
+}
 
 /// Result of Ipopt's finite-difference derivative checker at a given point.
 struct DerivativeCheckReport {

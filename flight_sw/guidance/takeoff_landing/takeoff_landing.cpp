@@ -2,9 +2,9 @@
 
 namespace fsvf::guidance {
 
-control::PositionReference TakeoffReference(const TakeoffParams& params, const Vec3& pad_I_m,
-                                            const control::NavState& nav) {
-  control::PositionReference ref;
+gnc::PositionReference TakeoffReference(const TakeoffParams& params, const Vec3& pad_I_m,
+                                            const gnc::NavState& nav) {
+  gnc::PositionReference ref;
   ref.r_I_m = Vec3(nav.r_I_m.x(), pad_I_m.y(), pad_I_m.z());
   ref.v_I_mps = Vec3(params.climb_rate_mps, 0.0, 0.0);
   ref.a_I_mps2 = Vec3::Zero();
@@ -16,9 +16,9 @@ control::PositionReference TakeoffReference(const TakeoffParams& params, const V
   return ref;
 }
 
-control::PositionReference LandingReference(const LandingParams& params, const Vec3& pad_I_m,
-                                            const control::NavState& nav, bool pad_reachable) {
-  control::PositionReference ref;
+gnc::PositionReference LandingReference(const LandingParams& params, const Vec3& pad_I_m,
+                                            const gnc::NavState& nav, bool pad_reachable) {
+  gnc::PositionReference ref;
   ref.v_I_mps = Vec3(-params.descent_rate_mps, 0.0, 0.0);
   ref.a_I_mps2 = Vec3::Zero();
   if (pad_reachable) {

@@ -4,7 +4,7 @@
 // vehicle, so there is no vertical position error), the lateral axes hold the pad (or, when the pad is
 // out of reach, only null the lateral velocity).
 #include "common/math/types.hpp"
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 
 namespace fsvf::guidance {
 
@@ -20,15 +20,15 @@ struct LandingParams {
 
 /// Climb at climb_rate over the pad (East/North of pad_I_m), zero lateral velocity. At or above
 /// end_altitude the reference holds end_altitude (zero vertical speed) until the mode changes.
-[[nodiscard]] control::PositionReference TakeoffReference(const TakeoffParams& params,
+[[nodiscard]] gnc::PositionReference TakeoffReference(const TakeoffParams& params,
                                                           const Vec3& pad_I_m,
-                                                          const control::NavState& nav);
+                                                          const gnc::NavState& nav);
 
 /// Descend at descent_rate. pad_reachable: hold the pad's East/North; otherwise only null the
 /// lateral velocity (the lateral position reference follows the vehicle).
-[[nodiscard]] control::PositionReference LandingReference(const LandingParams& params,
+[[nodiscard]] gnc::PositionReference LandingReference(const LandingParams& params,
                                                           const Vec3& pad_I_m,
-                                                          const control::NavState& nav,
+                                                          const gnc::NavState& nav,
                                                           bool pad_reachable);
 
 }  // namespace fsvf::guidance

@@ -11,12 +11,12 @@
 
 using namespace fsvf;
 using namespace fsvf::guidance;
-using control::NavState;
-using control::PositionReference;
+using gnc::NavState;
+using gnc::PositionReference;
 
 namespace {
-NavState At(const Vec3& r, const Vec3& v = Vec3::Zero()) {
-  NavState n;
+gnc::NavState At(const Vec3& r, const Vec3& v = Vec3::Zero()) {
+  gnc::NavState n;
   n.r_I_m = r;
   n.v_I_mps = v;
   n.mass_kg = 61.6;
@@ -28,7 +28,7 @@ const Vec3 kPad(0.0, -100.0, 50.0);
 TEST_CASE("takeoff reference: climb rate over the pad, no vertical position error",
           "[takeoff_landing]") {
   const TakeoffParams tp;  // 3 m/s up to 4.5 m
-  const PositionReference ref = TakeoffReference(tp, kPad, At(Vec3(1.2, -100.3, 50.4)));
+  const gnc::PositionReference ref = TakeoffReference(tp, kPad, At(Vec3(1.2, -100.3, 50.4)));
   CHECK(ref.v_I_mps.x() == 3.0);
   CHECK(ref.v_I_mps.y() == 0.0);
   CHECK(ref.v_I_mps.z() == 0.0);
@@ -37,7 +37,7 @@ TEST_CASE("takeoff reference: climb rate over the pad, no vertical position erro
   CHECK(ref.r_I_m.z() == 50.0);
   CHECK(ref.a_I_mps2.norm() == 0.0);
   // At the end altitude the reference holds it.
-  const PositionReference top = TakeoffReference(tp, kPad, At(Vec3(4.6, -100.0, 50.0)));
+  const gnc::PositionReference top = TakeoffReference(tp, kPad, At(Vec3(4.6, -100.0, 50.0)));
   CHECK(top.r_I_m.x() == 4.5);
   CHECK(top.v_I_mps.x() == 0.0);
 }
@@ -45,11 +45,11 @@ TEST_CASE("takeoff reference: climb rate over the pad, no vertical position erro
 TEST_CASE("landing reference: hold the pad and descend; only null lateral velocity if unreachable",
           "[takeoff_landing]") {
   const LandingParams lp;  // 0.5 m/s
-  const NavState nav = At(Vec3(3.0, -98.0, 51.0), Vec3(-0.4, 0.3, -0.2));
-  const PositionReference hold = LandingReference(lp, kPad, nav, true);
+  const gnc::NavState nav = At(Vec3(3.0, -98.0, 51.0), Vec3(-0.4, 0.3, -0.2));
+  const gnc::PositionReference hold = LandingReference(lp, kPad, nav, true);
   CHECK(hold.v_I_mps == Vec3(-0.5, 0.0, 0.0));
   CHECK(hold.r_I_m == Vec3(3.0, -100.0, 50.0));
-  const PositionReference free = LandingReference(lp, kPad, nav, false);
+  const gnc::PositionReference free = LandingReference(lp, kPad, nav, false);
   CHECK(free.v_I_mps == Vec3(-0.5, 0.0, 0.0));
   CHECK(free.r_I_m == nav.r_I_m);  // no position error on any axis
 }
@@ -63,7 +63,7 @@ TEST_CASE("closed loop from idle: takeoff climbs at the reference rate over the 
   s.thrust_N = s.mass_kg * 9.80665;  // engine at lift-off thrust
   const TakeoffParams tp;
   const auto log = control::testsim::RunClosedLoop(
-      p, ctrl, {}, s, 3.0, [&](double, const NavState& nav) { return TakeoffReference(tp, pad, nav); });
+      p, ctrl, {}, s, 3.0, [&](double, const gnc::NavState& nav) { return TakeoffReference(tp, pad, nav); });
   // Spool lag (0.35 s, 600 N/s) and the 900 N limit: the climb rate is reached after ~1.2 s with a
   // ~12 % overshoot, then the end altitude (4.5 m, ~2.05 s) is held, laterally over the pad.
   double max_lateral = 0.0, max_vz = 0.0;
@@ -92,7 +92,7 @@ TEST_CASE("closed loop: landing from 4 m with a 1 m offset touches down on the p
     s.v_I_mps = Vec3(0.0, 0.3, 0.0);  // drifting East
     const auto log = control::testsim::RunClosedLoop(
         p, ctrl, {}, s, 12.0,
-        [&](double, const NavState& nav) { return LandingReference(lp, kPad, nav, reachable); });
+        [&](double, const gnc::NavState& nav) { return LandingReference(lp, kPad, nav, reachable); });
     // Touchdown: first sample at or below the ground.
     auto it = std::find_if(log.begin(), log.end(), [](const auto& smp) { return smp.s.r_I_m.x() <= 0.0; });
     REQUIRE(it != log.end());

@@ -28,8 +28,6 @@ GuidanceCase Load(const std::string& name) {
   return c;
 }
 
-bool Good(const SolveResult& r) { return r.status == SolveStatus::kSuccess || r.status == SolveStatus::kAcceptable; }
-
 struct State {
   Vec3 r, v;
   double m;
@@ -121,7 +119,7 @@ Margins Reintegrate(const OptimalProblem& p, const Trajectory& tr, double dt = 1
 // 0.5 % of T_max between nodes (the plan interpolates thrust linearly: chords of the ring); tilt within
 // 0.3 deg; glide cone within 0.3 m; thrust rate exact; final state in the tolerance box + 5 cm, 1 cm/s.
 void CheckPlan(const OptimalProblem& p, const SolveResult& r, bool min_error = false) {
-  REQUIRE(Good(r));
+  REQUIRE(IsFlyable(r.status));
   REQUIRE(r.trajectory.points.size() >= 3);
   const Margins g = Reintegrate(p, r.trajectory);
   CHECK(g.max_pos_err_m < 0.05);
@@ -175,8 +173,8 @@ TEST_CASE("the stage KKT solver and MUMPS give the same plans", "[optimal_guidan
     OptimalGuidance gs(so), gm(sm);
     const SolveResult rs = gs.Solve(c.problem);
     const SolveResult rm = gm.Solve(c.problem);
-    REQUIRE(Good(rs));
-    REQUIRE(Good(rm));
+    REQUIRE(IsFlyable(rs.status));
+    REQUIRE(IsFlyable(rm.status));
     CHECK(rs.kkt_fallbacks == 0);  // the stage layout described every system Ipopt built
     CHECK(rs.kind == rm.kind);
     CHECK(rs.fuel_kg == Approx(rm.fuel_kg).epsilon(1e-6));
@@ -192,7 +190,7 @@ TEST_CASE("Ipopt's restoration phase runs on the stage KKT solver too", "[optima
   const SolveResult r = g.Solve(c.problem);
   CHECK(r.restoration_phase);
   CHECK(r.kkt_fallbacks == 0);
-  REQUIRE(Good(r));
+  REQUIRE(IsFlyable(r.status));
   CheckPlan(c.problem, r);
 }
 
@@ -205,7 +203,7 @@ TEST_CASE("a system the stage layout does not describe is solved again with MUMP
   const SolveResult r = g.Solve(c.problem);
   CHECK(r.kkt_fallbacks == 1);
   CHECK_THAT(r.message, Catch::Contains("stage KKT solver") && Catch::Contains("dimension"));
-  REQUIRE(Good(r));
+  REQUIRE(IsFlyable(r.status));
   CheckPlan(c.problem, r);
 }
 
@@ -240,8 +238,8 @@ TEST_CASE("fuel is within 1% of the same problem on a four times finer grid", "[
     OptimalGuidance gc(coarse), gf(fine);
     const SolveResult rc = gc.Solve(c.problem);
     const SolveResult rf = gf.Solve(c.problem);
-    REQUIRE(Good(rc));
-    REQUIRE(Good(rf));
+    REQUIRE(IsFlyable(rc.status));
+    REQUIRE(IsFlyable(rf.status));
     CHECK(rc.fuel_kg == Approx(rf.fuel_kg).epsilon(0.01));
     CHECK(rc.tf_s == Approx(rf.tf_s).epsilon(0.05));
   }
@@ -251,7 +249,7 @@ TEST_CASE("a warm start from the shifted plan converges faster to the same plan"
   const GuidanceCase c = Load("dtv_descent");
   OptimalGuidance g(c.solver);
   const SolveResult r0 = g.Solve(c.problem);
-  REQUIRE(Good(r0));
+  REQUIRE(IsFlyable(r0.status));
   const double dt = 0.5;
   OptimalProblem p1 = c.problem;
   const TrajectoryPoint s = Sample(r0.trajectory, dt);
@@ -265,8 +263,8 @@ TEST_CASE("a warm start from the shifted plan converges faster to the same plan"
   const SolveResult warm = g.Solve(p1, &w);
   OptimalGuidance g2(c.solver);
   const SolveResult cold = g2.Solve(p1);
-  REQUIRE(Good(warm));
-  REQUIRE(Good(cold));
+  REQUIRE(IsFlyable(warm.status));
+  REQUIRE(IsFlyable(cold.status));
   CHECK(warm.iterations < cold.iterations);
   CHECK(warm.fuel_kg == Approx(cold.fuel_kg).epsilon(1e-3));
   // Bellman: the remaining optimal fuel is the original minus what the first dt burnt (grids differ).
@@ -279,7 +277,7 @@ TEST_CASE("with too little fuel the min-landing-error variant is chosen and land
   const OptimalProblem& p = c.problem;
   OptimalGuidance g(c.solver);
   const SolveResult r = g.Solve(p);
-  REQUIRE(Good(r));
+  REQUIRE(IsFlyable(r.status));
   CHECK(r.kind == ProblemKind::kMinLandingError);
   CheckPlan(p, r, /*min_error=*/true);
   const double fuel_avail = p.mass_kg - p.mass_dry_kg;
@@ -306,7 +304,7 @@ TEST_CASE("with too little fuel the min-landing-error variant is chosen and land
     q.lambda1 = 1e-6;              // cost = fuel (the soft-speed and rate terms would trade fuel away)
     q.lambda2 = 0.0;
     const SolveResult rq = ref.Solve(q, &r.trajectory);
-    REQUIRE(Good(rq));
+    REQUIRE(IsFlyable(rq.status));
     return rq.fuel_kg;
   };
   CHECK(fuel_to(land.r_I_m) <= fuel_avail * 1.01);
@@ -330,7 +328,7 @@ TEST_CASE("unreachable targets are decided by the bound, without an infeasible m
   const GuidanceCase d = Load("dtv_descent");
   OptimalGuidance g2(d.solver);
   const SolveResult rd = g2.Solve(d.problem);
-  REQUIRE(Good(rd));
+  REQUIRE(IsFlyable(rd.status));
   CHECK(BoundReachability(d.problem).fuel_lower_bound_kg <= rd.fuel_kg);
   CHECK(BoundReachability(d.problem).tf_lower_bound_s <= rd.tf_s);
 }
@@ -419,7 +417,7 @@ TEST_CASE("the deadline is honoured within one iteration", "[optimal_guidance][d
   SolverOptions o = c.solver;
   OptimalGuidance full(o);
   const SolveResult rf = full.Solve(c.problem);
-  REQUIRE(Good(rf));
+  REQUIRE(IsFlyable(rf.status));
   REQUIRE(rf.iterations > 5);
   const double iter_ms = rf.solve_ms / rf.iterations;
   o.deadline_s = 3.0 * iter_ms * 1e-3;  // stops around the third iteration
@@ -445,7 +443,7 @@ TEST_CASE("exact derivatives pass Ipopt's derivative checker (first and second o
     OptimalGuidance g(o);
     // At the cold initial guess, and at a solved plan moved off the optimum.
     const SolveResult r = g.Solve(c.problem);
-    REQUIRE(Good(r));
+    REQUIRE(IsFlyable(r.status));
     Trajectory moved = r.trajectory;
     for (std::size_t k = 1; k < moved.points.size(); ++k) {
       moved.points[k].thrust_I_N += Vec3(3.0, -2.0, 1.5) * (static_cast<double>(k) * c.problem.thrust_max_N / 900.0);

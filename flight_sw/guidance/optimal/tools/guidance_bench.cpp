@@ -192,7 +192,6 @@ std::string CpuModel() {
   return "unknown";
 }
 
-bool Ok(const SolveResult& r) { return r.status == SolveStatus::kSuccess || r.status == SolveStatus::kAcceptable; }
 
 }  // namespace
 
@@ -282,7 +281,7 @@ int main(int argc, char** argv) {
     OptimalProblem pw = c.problem;
     SolveResult rw;
     bool have_warm = false;
-    if (Ok(rc)) {
+    if (IsFlyable(rc.status)) {
       const TrajectoryPoint s = Sample(rc.trajectory, replan_dt_s);
       pw.r0_I_m = s.r_I_m + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
       pw.v0_I_mps = s.v_I_mps + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
@@ -296,11 +295,11 @@ int main(int argc, char** argv) {
       cpu_warm = CpuMs() - c1;
       have_warm = true;
     }
-    bool feasible_case = Ok(rc) && (!have_warm || Ok(rw));
+    bool feasible_case = IsFlyable(rc.status) && (!have_warm || IsFlyable(rw.status));
     if (!feasible_case) {
       // Is it feasible at all? A long cold solve decides (not timed in the statistics).
       const SolveResult rr = reference.Solve(have_warm ? pw : c.problem);
-      if (Ok(rr)) {
+      if (IsFlyable(rr.status)) {
         feasible_case = true;
       } else {
         ++infeasible_confirmed;
@@ -316,17 +315,17 @@ int main(int argc, char** argv) {
     if (!no_baseline) {
       const double b0 = CpuMs();
       const SolveResult rb = baseline.Solve(c.problem);
-      base_cold.push_back(Timing{rb.solve_ms, rb.iterations, Ok(rb), CpuMs() - b0});
-      if (Ok(rb) && Ok(rc) && rb.kind == rc.kind && rb.fuel_kg > 0.0) {
+      base_cold.push_back(Timing{rb.solve_ms, rb.iterations, IsFlyable(rb.status), CpuMs() - b0});
+      if (IsFlyable(rb.status) && IsFlyable(rc.status) && rb.kind == rc.kind && rb.fuel_kg > 0.0) {
         max_fuel_rel_diff = std::max(max_fuel_rel_diff, std::abs(rc.fuel_kg - rb.fuel_kg) / rb.fuel_kg);
       }
     }
     kinds[ToString(rc.kind)]++;
-    const Timing sc{rc.solve_ms, rc.iterations, Ok(rc), cpu_cold};
+    const Timing sc{rc.solve_ms, rc.iterations, IsFlyable(rc.status), cpu_cold};
     cold.push_back(sc);
     by_cat[c.category].first.push_back(sc);
     // A failed cold solve leaves no plan to warm-start from: it counts as a warm failure too.
-    const Timing sw = have_warm ? Timing{rw.solve_ms, rw.iterations, Ok(rw), cpu_warm} : Timing{rc.solve_ms, 0, false, cpu_cold};
+    const Timing sw = have_warm ? Timing{rw.solve_ms, rw.iterations, IsFlyable(rw.status), cpu_warm} : Timing{rc.solve_ms, 0, false, cpu_cold};
     warm.push_back(sw);
     by_cat[c.category].second.push_back(sw);
     if (verbose) {

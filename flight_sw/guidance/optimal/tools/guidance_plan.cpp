@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
                     p.thrust_I_N[1], p.thrust_I_N[2], p.mass_kg);
       }
     }
-    return (r.status == SolveStatus::kSuccess || r.status == SolveStatus::kAcceptable) ? 0 : 1;
+    return IsFlyable(r.status) ? 0 : 1;
   } catch (const fsvf::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;

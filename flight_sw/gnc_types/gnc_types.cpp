@@ -1,6 +1,6 @@
-#include "flight_sw/control/control_types.hpp"
+#include "flight_sw/gnc_types/gnc_types.hpp"
 
-namespace fsvf::control {
+namespace fsvf::gnc {
 
 NavState FromSensorFrame(const msg::SensorFrame& frame) {
   NavState s;
@@ -18,4 +18,4 @@ EngineLimits LimitsFromSensorFrame(const msg::SensorFrame& frame) {
   return EngineLimits{frame.thrust_min_N, frame.thrust_max_N, frame.vane_max_rad};
 }
 
-}  // namespace fsvf::control
+}  // namespace fsvf::gnc
