@@ -1,9 +1,8 @@
 #include "vehicle_sim/run_folder.hpp"
 
-#include <fstream>
-#include <stdexcept>
+#include <filesystem>
 
-#include <yaml-cpp/yaml.h>
+#include "common/config/resolved_config.hpp"
 
 namespace fsvf::vsim {
 namespace {
@@ -56,25 +55,14 @@ nlohmann::json ToJson(const TruthState& t) {
 }
 
 void WriteResolvedConfig(const std::string& path, const LoadedMission& loaded,
-                         const std::string& mission_path) {
-  YAML::Node root(YAML::NodeType::Map);
-  root["git_revision"] = FSVF_GIT_REVISION;
-  root["version"] = FSVF_VERSION;
-  root["mission_file"] = mission_path;
-  root["vehicle_file"] = loaded.mission.vehicle_path;
-  YAML::Node seeds(YAML::NodeType::Map);
-  seeds["mission"] = loaded.mission.seed;
-  seeds["sensors"] = SensorSeed(loaded.mission.seed);
-  seeds["turbulence"] = TurbulenceSeed(loaded.mission.seed);
-  root["seeds"] = seeds;
-  root["vehicle"] = loaded.vehicle_root.Resolved();
-  root["mission"] = loaded.mission_root.Resolved();
-  YAML::Emitter out;
-  out.SetDoublePrecision(17);
-  out << root;
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  f << out.c_str() << "\n";
+                         const std::string& /*mission_path*/) {
+  // The files come from the trees (ConfigNode::File()); `path` fixes the run folder.
+  ResolvedProvenance p;
+  p.seeds = {{"mission", loaded.mission.header.seed},
+             {"sensors", SensorSeed(loaded.mission.header.seed)},
+             {"turbulence", TurbulenceSeed(loaded.mission.header.seed)}};
+  WriteResolvedMission(std::filesystem::path(path).parent_path(), loaded.mission_root,
+                       loaded.vehicle_root, p);
 }
 
 }  // namespace fsvf::vsim

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/params/mission_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 namespace fsvf::vsim {
@@ -14,7 +14,8 @@ namespace fsvf::vsim {
 [[nodiscard]] nlohmann::json ToJson(const TouchdownRecord& td);
 [[nodiscard]] nlohmann::json ToJson(const TruthState& t);
 
-/// Writes config.resolved.yaml: git revision, version, seeds, the resolved vehicle and mission trees.
+/// Writes config.resolved.yaml and vehicle.resolved.yaml into the folder of `path` (which must end in
+/// config.resolved.yaml): WriteResolvedMission (common/config/resolved_config.hpp) with the seeds.
 void WriteResolvedConfig(const std::string& path, const LoadedMission& loaded,
                          const std::string& mission_path);
 
