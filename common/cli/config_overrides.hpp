@@ -36,7 +36,7 @@ class OverrideOptions {
               }
               return "";
             },
-            "KEY=VALUE"));
+            ""));  // no description: the help shows the type name only
     app.add_option("--seed", seed_, "mission seed, a non-negative integer (same as --set seed=N, applied last)")
         ->type_name("N")
         ->check(CLI::Validator(
@@ -45,7 +45,7 @@ class OverrideOptions {
                                   text.find_first_not_of("0123456789") == std::string::npos;
               return digits ? "" : "'" + text + "' is not a non-negative integer";
             },
-            "N"));
+            ""));
   }
   OverrideOptions(const OverrideOptions&) = delete;
   OverrideOptions& operator=(const OverrideOptions&) = delete;
