@@ -23,7 +23,8 @@ nlohmann::json ToJson(const SimCounters& c) {
           {"invalid_times", c.invalid_times},
           {"faults_applied", c.faults_applied},
           {"touchdowns", c.touchdowns},
-          {"liftoffs", c.liftoffs}};
+          {"liftoffs", c.liftoffs},
+          {"missed_touchdowns", c.missed_touchdowns}};
 }
 
 nlohmann::json ToJson(const TouchdownRecord& td) {

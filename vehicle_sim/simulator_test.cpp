@@ -129,6 +129,30 @@ TEST_CASE("resting on the pad does not sink or drift until thrust exceeds weight
   CHECK_FALSE(sim.Touchdown().has_value());
 }
 
+TEST_CASE("a lift-off that falls straight back lands again, never below the ground",
+          "[vehicle_sim][ground]") {
+  // Thrust just above the weight lifts the vehicle off at r_up = 0 exactly; the thrust then decays
+  // below the weight and it falls back. The touchdown root starts at g = r_up = 0, where CVODE's
+  // root finding does not see the crossing: before the fix the vehicle sank through the ground
+  // (found in a closed-loop run: touchdown at 594 N of thrust for 593.5 N of weight, then idle).
+  SimMissionParams m = Airborne(61.6 * kG + 0.02);  // 0.02 N above the weight
+  m.initial.r_I_m = Vec3::Zero();
+  m.integrator.rel_tol = m.integrator.abs_tol = 1e-6;  // the missions' tolerances
+  VehicleSimulator sim(TestVehicle(), m);
+  REQUIRE(sim.Truth().on_ground);
+  double min_up_m = 0.0;
+  while (sim.Now() < 3 * kNsPerSecond) {
+    REQUIRE(sim.Advance(sim.Now() + kDt, Cmd(300.0)) == StepStatus::kOk);
+    min_up_m = std::min(min_up_m, sim.Truth().r_I_m[0]);
+  }
+  CHECK(sim.Counters().liftoffs >= 1);
+  CHECK(min_up_m >= 0.0);
+  CHECK(sim.Truth().on_ground);
+  CHECK(sim.Truth().r_I_m[0] == 0.0);
+  CHECK(sim.Truth().v_I_mps == Vec3::Zero());
+  CHECK(sim.Counters().missed_touchdowns == 1);
+}
+
 TEST_CASE("engine start sequence: starting to idle, then running", "[vehicle_sim][engine]") {
   SimMissionParams m = Airborne(0.0);
   m.initial.engine_running = false;

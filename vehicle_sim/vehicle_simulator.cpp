@@ -405,6 +405,12 @@ StepStatus VehicleSimulator::Advance(TimeNs t_next_ns, const msg::ActuatorComman
       if (flag >= 0) {
         const double* y = N_VGetArrayPointer(cv_->y);
         std::copy(y, y + kNumStates, x_.begin());
+        // A lift-off at r_up = 0 with barely more thrust than weight starts the touchdown root at
+        // g = 0, where CVODE cannot see the crossing: never let the vehicle sink through the ground.
+        if (!on_ground_ && x_[kPos] < 0.0) {
+          ++counters_.missed_touchdowns;
+          HandleRoot(seg_end_s);
+        }
         break;
       }
       // Integration failure: never abort; finish the segment with fixed-step RK4 from the last

@@ -51,6 +51,7 @@ struct SimCounters {
   std::int64_t faults_applied = 0;
   std::int64_t touchdowns = 0;
   std::int64_t liftoffs = 0;
+  std::int64_t missed_touchdowns = 0;  ///< below ground at a segment end, root not seen (clamped)
 };
 
 /// True state, actuator states, environment and force breakdown at Now().
