@@ -14,7 +14,7 @@ fsvf_add_library(fsvf_vehicle_sim
 
 fsvf_add_executable(vehicle_sim
   SOURCES app/main.cpp app/svf_loop.cpp
-  DEPS fsvf_vehicle_sim fsvf_link nlohmann_json::nlohmann_json)
+  DEPS fsvf_vehicle_sim fsvf_link fsvf_mat nlohmann_json::nlohmann_json)
 
 fsvf_add_executable(vehicle_sim_bench
   SOURCES bench/main.cpp

@@ -168,6 +168,13 @@ Provenance MakeProvenance(const std::string& mission_file, const std::string& ve
   return p;
 }
 
+std::vector<std::string> OverrideOrigins(const std::vector<ConfigOverride>& overrides) {
+  std::vector<std::string> out;
+  out.reserve(overrides.size());
+  for (const ConfigOverride& o : overrides) out.push_back(o.origin);
+  return out;
+}
+
 const char* RunKindLabel(RunKind k) {
   switch (k) {
     case RunKind::kFes: return "FES";

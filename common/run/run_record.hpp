@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config/config_node.hpp"
 #include "common/math/types.hpp"
 
 namespace fsvf::run {
@@ -37,6 +38,9 @@ struct Provenance {
 /// Throws std::runtime_error naming a file it cannot read.
 [[nodiscard]] Provenance MakeProvenance(const std::string& mission_file, const std::string& vehicle_file,
                                         std::uint64_t seed, std::vector<std::string> overrides = {});
+
+/// The overrides as the user wrote them ("--set a.b=1", "--seed 7"), for Provenance::overrides.
+[[nodiscard]] std::vector<std::string> OverrideOrigins(const std::vector<ConfigOverride>& overrides);
 
 /// The simulator's truth at touchdown.
 struct TouchdownFacts {

@@ -7,4 +7,4 @@ fsvf_add_library(fsvf_fes
 
 fsvf_add_executable(fes
   SOURCES fes_main.cpp
-  DEPS fsvf_fes)
+  DEPS fsvf_fes fsvf_mat)

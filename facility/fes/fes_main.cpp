@@ -7,17 +7,21 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/config_overrides.hpp"
+#include "common/mat/log_mat.hpp"
 #include "common/config/config_node.hpp"
 #include "facility/fes/fes_runner.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"FES: vehicle simulator + flight software in one process, deterministic"};
   std::string mission, out, vehicle;
-  bool no_plot = false;
+  bool no_plot = false, mat = false;
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)");
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, ...)");
   app.add_option("--vehicle", vehicle, "vehicle file overriding the mission's");
   app.add_flag("--no-plot", no_plot, "do not draw trajectory.png and timeseries.png");
+  app.add_flag("--mat", mat, "also write the logs as logs.mat (MAT v5: one struct per log, with units)");
+  fsvf::OverrideOptions overrides(app);
   double deadline_s = fsvf::facility::FesOptions{}.solver_deadline_s;
   app.add_option("--solver-deadline-s", deadline_s,
                  "wall-clock solver deadline overriding the mission's guidance.deadline_s "
@@ -30,7 +34,7 @@ int main(int argc, char** argv) {
   }
   fsvf::facility::MissionFile m;
   try {
-    m = fsvf::facility::LoadMissionFile(mission, vehicle);
+    m = fsvf::facility::LoadMissionFile(mission, vehicle, overrides.Overrides());
   } catch (const fsvf::ConfigError& e) {
     std::cerr << e.what() << '\n';
     return 2;
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
     opt.plot = !no_plot;
     opt.solver_deadline_s = deadline_s;
     const fsvf::facility::FesResult r = fsvf::facility::RunFes(m, opt);
+    if (mat) (void)fsvf::mat::WriteRunLogsMat(out);
     std::printf("%s\n", fsvf::facility::OneLineSummary(r.record).c_str());
     if (r.record.verdict) {
       for (const auto& f : r.record.verdict->failures) std::printf("  - %s\n", f.c_str());

@@ -2,10 +2,11 @@
 
 namespace fsvf::facility {
 
-MissionFile LoadMissionFile(const std::string& mission_path, const std::string& vehicle_override) {
+MissionFile LoadMissionFile(const std::string& mission_path, const std::string& vehicle_override,
+                            const std::vector<ConfigOverride>& overrides) {
   MissionFile m;
   m.path = mission_path;
-  m.sim = LoadSimMission(mission_path, vehicle_override);
+  m.sim = LoadSimMission(mission_path, vehicle_override, overrides);
   m.fsw = fsw::ParseMissionFlightSw(m.sim.mission_root, m.sim.mission.header);
   if (m.sim.mission_root.Has("pass_criteria")) {
     ConfigNode c = m.sim.mission_root.Child("pass_criteria");
@@ -26,7 +27,8 @@ run::RunRecord NewRecord(const MissionFile& m, run::RunKind kind, const std::str
   r.producer = producer;
   r.mission = m.sim.mission.header.name;
   r.expected_outcome = m.sim.mission.header.expected_outcome;
-  r.provenance = run::MakeProvenance(m.path, m.sim.mission.header.vehicle_path, m.sim.mission.header.seed);
+  r.provenance = run::MakeProvenance(m.path, m.sim.mission.header.vehicle_path, m.sim.mission.header.seed,
+                                     run::OverrideOrigins(m.sim.mission_root.Overrides()));
   return r;
 }
 

@@ -19,7 +19,8 @@ struct MissionFile {
 
 /// Loads and validates everything (throws ConfigError "file:line:col: key: reason").
 [[nodiscard]] MissionFile LoadMissionFile(const std::string& mission_path,
-                                          const std::string& vehicle_override = "");
+                                          const std::string& vehicle_override = "",
+                                          const std::vector<ConfigOverride>& overrides = {});
 
 /// The record's header for a run of this mission: kind, producer, mission, provenance.
 [[nodiscard]] run::RunRecord NewRecord(const MissionFile& m, run::RunKind kind, const std::string& producer);

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
-#include "vehicle_sim/sim_mission.hpp"
+#include "common/params/mission_header.hpp"
 #include "common/run/run_record.hpp"
 
 namespace fsvf::facility {

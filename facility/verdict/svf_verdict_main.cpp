@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/config_overrides.hpp"
 #include "common/run/run_record.hpp"
 #include "facility/mission/mission_file.hpp"
 
@@ -20,7 +21,6 @@ using fsvf::run::RunRecord;
 /// from flight_sw; invalid if either was, or if in lockstep they saw different command streams.
 RunRecord Join(const fsvf::facility::MissionFile& m, const RunRecord& v, const RunRecord& f) {
   RunRecord r = fsvf::facility::NewRecord(m, v.kind, "svf_verdict");
-  r.provenance.overrides = v.provenance.overrides;
   std::string why;
   if (!v.valid) why += "vehicle_sim: " + v.invalid_reason;
   if (!f.valid) why += (why.empty() ? "" : "; ") + std::string("flight_sw: ") + f.invalid_reason;
@@ -56,12 +56,13 @@ int main(int argc, char** argv) {
   app.add_option("--vehicle-run", vrun)->required();
   app.add_option("--fsw-run", frun)->required();
   app.add_option("--out", out, "folder for the combined summary.json")->required();
+  fsvf::OverrideOptions overrides(app);  // the same --set/--seed the two processes were given
   fsvf::AddVersionFlag(app, "svf_verdict");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   fsvf::facility::MissionFile m;
   RunRecord v, f;
   try {
-    m = fsvf::facility::LoadMissionFile(mission);
+    m = fsvf::facility::LoadMissionFile(mission, "", overrides.Overrides());
     v = fsvf::run::ReadSummary(vrun + "/summary.json");
     f = fsvf::run::ReadSummary(frun + "/summary.json");
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/config_overrides.hpp"
 #include "flight_sw/app/topology.hpp"
 
 int main(int argc, char** argv) {
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
   app.add_flag("--inject-schema-mismatch", cfg.inject_schema_mismatch,
                "facility test: announce a wrong SensorFrame layout hash (the peer must refuse)");
+  app.add_flag("--mat", cfg.write_mat, "also write the logs as logs.mat (MAT v5, one struct per log)");
+  fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "flight_sw");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (cfg.mission_path.empty() || cfg.link_spec.empty() || cfg.out_dir.empty()) {
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   cfg.realtime = mode == "realtime";
+  cfg.overrides = overrides.Overrides();
   try {
     return fsvf::app::RunFlightSwApp(cfg);
   } catch (const std::exception& e) {

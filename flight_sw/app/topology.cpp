@@ -22,6 +22,7 @@
 #include "link/link_endpoint.hpp"
 #include "link/link_stats_json.hpp"
 #include "common/run/run_record.hpp"
+#include "common/mat/log_mat.hpp"
 #include "flight_sw/core/fsw_run_outputs.hpp"
 
 namespace fsvf::app {
@@ -140,7 +141,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   MissionDocument mission;
   fsw::FlightSwParams params;
   try {
-    mission = LoadMissionDocument(cfg.mission_path, cfg.vehicle_override);
+    mission = LoadMissionDocument(cfg.mission_path, cfg.vehicle_override, cfg.overrides);
     params = fsw::ParseMissionFlightSw(mission.root, mission.header);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
@@ -172,7 +173,8 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   record.producer = "flight_sw";
   record.mission = mission.header.name;
   record.expected_outcome = mission.header.expected_outcome;
-  record.provenance = run::MakeProvenance(cfg.mission_path, mission.header.vehicle_path, mission.header.seed);
+  record.provenance = run::MakeProvenance(cfg.mission_path, mission.header.vehicle_path, mission.header.seed,
+                                          run::OverrideOrigins(cfg.overrides));
   record.details["link"] = ep->Describe();
 
   // --- Handshake (schema hash, mode, period) ---
@@ -308,6 +310,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   fsw::WriteFlightSwOutputs(out, mission.header.name, core, plans, record);
   record.details["counters"]["link"] = link::ToJson(ep->Stats());
   run::WriteSummary(out, record);
+  if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),
                static_cast<unsigned long long>(commands), digest.c_str());

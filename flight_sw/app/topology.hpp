@@ -2,12 +2,16 @@
 // The flight_sw process: wiring of the flight software core, the solver, the link and the logs.
 // One place builds every component and connects outputs to inputs (a data-flow change is one diff).
 #include <string>
+#include <vector>
+
+#include "common/config/config_node.hpp"
 
 namespace fsvf::app {
 
 struct FlightSwAppConfig {
   std::string mission_path;
   std::string vehicle_override;
+  std::vector<ConfigOverride> overrides;  ///< --set / --seed (the simulator must be given the same)
   std::string link_spec;          ///< udp://..., serial:/dev/ttyX@BAUD, pty:/dev/pts/N
   bool realtime = false;          ///< false: lockstep (time from the frames, plans awaited)
   std::string out_dir;
@@ -16,6 +20,7 @@ struct FlightSwAppConfig {
   /// Facility fault injection (SVF tests): announce a SensorFrame layout hash that differs from the
   /// compiled one, as a flight_sw built from other message definitions would.
   bool inject_schema_mismatch = false;
+  bool write_mat = false;         ///< also logs.mat (MAT v5) beside the CSV logs
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid

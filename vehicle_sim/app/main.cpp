@@ -11,6 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/config_overrides.hpp"
+#include "common/mat/log_mat.hpp"
 #include "vehicle_sim/app/svf_loop.hpp"
 #include <nlohmann/json.hpp>
 
@@ -25,9 +27,10 @@
 
 namespace {
 
-int Run(const std::string& mission_path, const std::string& out_dir, const std::string& vehicle) {
+int Run(const std::string& mission_path, const std::string& out_dir, const std::string& vehicle,
+        const std::vector<fsvf::ConfigOverride>& overrides, bool write_mat) {
   using namespace fsvf;
-  const LoadedMission loaded = LoadSimMission(mission_path, vehicle);
+  const LoadedMission loaded = LoadSimMission(mission_path, vehicle, overrides);
   const SimMissionParams& m = loaded.mission;
   if (!m.open_loop.present) {
     throw ConfigError(mission_path + ":1:1: open_loop: missing required key (vehicle_sim runs "
@@ -61,7 +64,8 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
   record.producer = "vehicle_sim";
   record.mission = m.header.name;
   record.expected_outcome = m.header.expected_outcome;
-  record.provenance = run::MakeProvenance(mission_path, m.header.vehicle_path, m.header.seed);
+  record.provenance = run::MakeProvenance(mission_path, m.header.vehicle_path, m.header.seed,
+                                          run::OverrideOrigins(overrides));
   vsim::AddSimOutputs(sim, facts, record);
   record.wall_time_s = wall_s;
   record.realtime_factor = wall_s > 0.0 ? NsToSeconds(sim.Now()) / wall_s : 0.0;
@@ -71,6 +75,7 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
   record.details["final_state"] = vsim::ToJson(sim.Truth());
   run::WriteSummary(out_dir, record);
   vsim::WriteResolvedConfig(out_dir + "/config.resolved.yaml", loaded, mission_path);
+  if (write_mat) (void)mat::WriteRunLogsMat(out_dir);
   std::printf("%s: %.2f s simulated in %.3f s wall (x%.0f), touchdown: %s, output in %s\n",
               m.header.name.c_str(), NsToSeconds(sim.Now()), wall_s, *record.realtime_factor,
               sim.Touchdown() ? "yes" : "no", out_dir.c_str());
@@ -94,6 +99,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command");
   app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer");
+  bool mat = false;
+  app.add_flag("--mat", mat, "also write the logs as logs.mat (MAT v5, one struct per log, with units)");
+  fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "vehicle_sim");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
@@ -102,9 +110,11 @@ int main(int argc, char** argv) {
       svf.vehicle_override = vehicle;
       svf.out_dir = out;
       svf.realtime = mode == "realtime";
+      svf.overrides = overrides.Overrides();
+      svf.write_mat = mat;
       return fsvf::vsim::RunSvfVehicle(svf);
     }
-    return Run(mission, out, vehicle);
+    return Run(mission, out, vehicle, overrides.Overrides(), mat);
   } catch (const fsvf::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -16,6 +16,7 @@
 #include "link/link_endpoint.hpp"
 #include "link/link_stats_json.hpp"
 #include "common/run/run_record.hpp"
+#include "common/mat/log_mat.hpp"
 #include "vehicle_sim/sim_run_outputs.hpp"
 #include "vehicle_sim/run_end.hpp"
 #include "vehicle_sim/run_folder.hpp"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   LoadedMission mission;
   try {
-    mission = LoadSimMission(cfg.mission_path, cfg.vehicle_override);
+    mission = LoadSimMission(cfg.mission_path, cfg.vehicle_override, cfg.overrides);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
     return 2;
@@ -59,7 +60,8 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   record.producer = "vehicle_sim";
   record.mission = mission.mission.header.name;
   record.expected_outcome = mission.mission.header.expected_outcome;
-  record.provenance = run::MakeProvenance(cfg.mission_path, mission.mission.header.vehicle_path, mission.mission.header.seed);
+  record.provenance = run::MakeProvenance(cfg.mission_path, mission.mission.header.vehicle_path,
+                                          mission.mission.header.seed, run::OverrideOrigins(cfg.overrides));
   record.details["link"] = ep->Describe();
 
   link::HandshakeParams hp;
@@ -190,6 +192,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   record.details["counters"]["link"] = link::ToJson(ep->Stats());
   run::WriteSummary(out, record);
   WriteResolvedConfig((out / "config.resolved.yaml").string(), mission, cfg.mission_path);
+  if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),
                static_cast<unsigned long long>(digest.Count()), digest.Hex().c_str());

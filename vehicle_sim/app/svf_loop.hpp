@@ -4,18 +4,23 @@
 //   lockstep: integrates step k -> k+1 only after the command for step k (host speed irrelevant);
 //   realtime: paces sim time to CLOCK_MONOTONIC with absolute clock_nanosleep, latest command wins.
 #include <string>
+#include <vector>
+
+#include "common/config/config_node.hpp"
 
 namespace fsvf::vsim {
 
 struct SvfVehicleConfig {
   std::string mission_path;
   std::string vehicle_override;
+  std::vector<ConfigOverride> overrides;  ///< --set / --seed (flight_sw must be given the same)
   std::string link_spec;
   bool realtime = false;
   std::string out_dir;
   double peer_timeout_s = 2.0;       ///< no valid command for this long: link lost, run invalid
   double handshake_timeout_s = 20.0;
   double linger_s = 0.5;             ///< keep simulating after the engine is off (as the FES)
+  bool write_mat = false;            ///< also logs.mat (MAT v5) beside log.csv
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid.
