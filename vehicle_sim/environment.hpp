@@ -5,8 +5,8 @@
 #include <random>
 
 #include "common/math/types.hpp"
-#include "common/params/mission_params.hpp"
 #include "common/time/time.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 
 namespace fsvf::vsim {
 

@@ -1,8 +1,8 @@
 #pragma once
 // Open-loop command source for vehicle_sim runs without flight software (mission `open_loop:`).
 #include "common/msg/messages.hpp"
-#include "common/params/mission_params.hpp"
 #include "common/time/time.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 
 namespace fsvf::vsim {
 

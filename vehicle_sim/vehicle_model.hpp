@@ -4,8 +4,8 @@
 #include <array>
 
 #include "common/math/types.hpp"
-#include "common/params/mission_params.hpp"
 #include "common/params/vehicle_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 
 namespace fsvf::vsim {
 
