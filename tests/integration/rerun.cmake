@@ -18,14 +18,6 @@ endif()
 
 set(overrides --set faults.1.t_s=34 --set "environment.wind.steady_I_mps=[0, 0.3, 0]" --seed 7)
 set(expected "seed: 7" "t_s: 34" "steady_I_mps: [0, 0.3, 0]")
-# Until fes takes --set/--seed (common/cli/config_overrides.hpp), the rerun is checked without them.
-execute_process(COMMAND ${FES} --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
-string(FIND "${help}" "--seed" has_overrides)
-if(has_overrides EQUAL -1)
-  message(STATUS "fes has no --set/--seed yet: rerun checked without overrides")
-  set(overrides "")
-  set(expected "")
-endif()
 file(REMOVE_RECURSE ${OUT})
 
 function(fly run mission)
