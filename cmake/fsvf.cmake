@@ -16,6 +16,10 @@
 set(FSVF_CMAKE_DIR ${CMAKE_CURRENT_LIST_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/module_includes.cmake)
 option(FSVF_CHECK_MODULE_INCLUDES "Fail the configure step on includes that do not follow DEPS" ON)
+# Per-target include directories: each target sees only a view (symlinks, <build>/include_view/<target>)
+# of the headers of itself and of its transitive DEPS instead of the whole source tree, so the compiler
+# enforces the DEPS too. Off by default: see fsvf_check_module_includes.
+option(FSVF_INCLUDE_VIEWS "Per-target include views: a target sees only its and its DEPS' headers" OFF)
 
 # Records a module for the include check and the dependency table (paths relative to the source root).
 function(fsvf_record_module name kind)
@@ -46,7 +50,9 @@ function(fsvf_target_defaults target)
   target_compile_options(${target} PRIVATE ${FSVF_WARNINGS} ${FSVF_FP_FLAGS})
   target_compile_definitions(${target} PRIVATE FSVF_VERSION="${PROJECT_VERSION}")
   # FSVF_GIT_REVISION: a call into the one generated file (common/version.hpp), not a -D string.
-  target_compile_options(${target} PRIVATE -include ${CMAKE_SOURCE_DIR}/common/version.hpp)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/common/version.hpp)  # (not in the include-check fixture project)
+    target_compile_options(${target} PRIVATE -include ${CMAKE_SOURCE_DIR}/common/version.hpp)
+  endif()
 endfunction()
 
 function(fsvf_add_library name)
@@ -98,7 +104,25 @@ function(fsvf_check_module_includes)
   fsvf_write_module_tables(${CMAKE_BINARY_DIR}/module_deps.cmake ${CMAKE_BINARY_DIR}/module_deps.md
                            ${CMAKE_BINARY_DIR}/modules.tsv)
 
-  fsvf_mi_check(${CMAKE_BINARY_DIR}/module_deps.cmake violations nfiles)
+  if(FSVF_INCLUDE_VIEWS)
+    # Replace the source root on every module target by its own view (built from the same ownership
+    # rules as the check). Costs: diagnostics name the view's path (a symlink to the source), and the
+    # header globs re-run at every build.
+    set(views ${CMAKE_BINARY_DIR}/include_view)
+    fsvf_mi_check(${CMAKE_BINARY_DIR}/module_deps.cmake violations nfiles ${views})
+    foreach(m IN LISTS modules)
+      foreach(p IN ITEMS INCLUDE_DIRECTORIES INTERFACE_INCLUDE_DIRECTORIES)
+        get_target_property(dirs ${m} ${p})
+        if(dirs)
+          list(REMOVE_ITEM dirs ${CMAKE_SOURCE_DIR})
+          set_property(TARGET ${m} PROPERTY ${p} "${dirs}")
+        endif()
+      endforeach()
+      target_include_directories(${m} PRIVATE ${views}/${m})
+    endforeach()
+  else()
+    fsvf_mi_check(${CMAKE_BINARY_DIR}/module_deps.cmake violations nfiles)
+  endif()
   list(LENGTH violations nv)
   if(nv GREATER 0)
     list(JOIN violations "\n  " text)
