@@ -7,7 +7,6 @@ fsvf_add_library(fsvf_vehicle_sim
     vehicle_simulator.cpp
     sim_log.cpp
     open_loop.cpp
-    run_folder.cpp
     sim_run_outputs.cpp
   DEPS fsvf_params fsvf_common fsvf_run_record SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt
        nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)

@@ -1,8 +1,43 @@
 #include "vehicle_sim/sim_run_outputs.hpp"
 
-#include "vehicle_sim/run_folder.hpp"
+#include "common/config/resolved_config.hpp"
 
 namespace fsvf::vsim {
+namespace {
+nlohmann::json Vec(const Vec3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+}  // namespace
+
+nlohmann::json ToJson(const SimCounters& c) {
+  return {{"advances", c.advances},
+          {"rhs_evals", c.rhs_evals},
+          {"cvode_steps", c.cvode_steps},
+          {"reinits", c.reinits},
+          {"reinits_skipped", c.reinits_skipped},
+          {"error_test_failures", c.error_test_failures},
+          {"root_events", c.root_events},
+          {"integration_failures", c.integration_failures},
+          {"rk4_fallback_steps", c.rk4_fallback_steps},
+          {"invalid_commands", c.invalid_commands},
+          {"invalid_times", c.invalid_times},
+          {"faults_applied", c.faults_applied},
+          {"touchdowns", c.touchdowns},
+          {"liftoffs", c.liftoffs},
+          {"missed_touchdowns", c.missed_touchdowns}};
+}
+
+nlohmann::json ToJson(const TruthState& t) {
+  return {{"t_s", NsToSeconds(t.t_ns)},
+          {"mass_kg", t.mass_kg},
+          {"r_I_m", Vec(t.r_I_m)},
+          {"v_I_mps", Vec(t.v_I_mps)},
+          {"q_BI", nlohmann::json::array({t.q_BI[0], t.q_BI[1], t.q_BI[2], t.q_BI[3]})},
+          {"w_B_radps", Vec(t.w_B_radps)},
+          {"thrust_N", t.thrust_N},
+          {"tilt_deg", t.tilt_rad * kRadToDeg},
+          {"engine_state", static_cast<int>(t.engine_state)},
+          {"on_ground", t.on_ground},
+          {"fuel_used_kg", t.fuel_used_kg}};
+}
 
 run::SimFacts SimFactsTracker::Facts(const VehicleSimulator& sim) const {
   run::SimFacts f;
@@ -27,6 +62,14 @@ void AddSimOutputs(const VehicleSimulator& sim, const SimFactsTracker& tracker, 
   record.sim = tracker.Facts(sim);
   record.sim_time_s = NsToSeconds(sim.Now());
   record.details["counters"]["simulator"] = ToJson(sim.Counters());
+}
+
+void WriteResolvedConfig(const std::filesystem::path& run_dir, const LoadedMission& loaded) {
+  ResolvedProvenance p;
+  p.seeds = {{"mission", loaded.mission.header.seed},
+             {"sensors", SensorSeed(loaded.mission.header.seed)},
+             {"turbulence", TurbulenceSeed(loaded.mission.header.seed)}};
+  WriteResolvedMission(run_dir, loaded.mission_root, loaded.vehicle_root, p);
 }
 
 }  // namespace fsvf::vsim

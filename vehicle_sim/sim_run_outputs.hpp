@@ -1,14 +1,20 @@
 #pragma once
 // The simulator's half of a run record, filled the same way by the FES and the vehicle_sim process:
-// the truth facts the pass criteria judge (touchdown, envelope, fuel) and the simulator's counters.
+// the truth facts the pass criteria judge (touchdown, envelope, fuel), the simulator's counters, and
+// the resolved mission the run used (config.resolved.yaml + vehicle.resolved.yaml).
 #include <algorithm>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "common/run/run_record.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 namespace fsvf::vsim {
+
+[[nodiscard]] nlohmann::json ToJson(const SimCounters& c);
+[[nodiscard]] nlohmann::json ToJson(const TruthState& t);
 
 /// Follows the truth over a run (call Update after every Advance).
 class SimFactsTracker {
@@ -29,5 +35,9 @@ class SimFactsTracker {
 
 /// Adds the simulator's facts (record.sim) and counters (details.counters.simulator).
 void AddSimOutputs(const VehicleSimulator& sim, const SimFactsTracker& tracker, run::RunRecord& record);
+
+/// Writes run_dir/config.resolved.yaml (a mission file that reruns the run bit for bit) and
+/// run_dir/vehicle.resolved.yaml, with the seeds in the provenance comments.
+void WriteResolvedConfig(const std::filesystem::path& run_dir, const LoadedMission& loaded);
 
 }  // namespace fsvf::vsim

@@ -12,7 +12,6 @@
 #include "flight_sw/core/fsw_run_outputs.hpp"
 #include "flight_sw/guidance/planner/warm_start_solver.hpp"
 #include "vehicle_sim/run_end.hpp"
-#include "vehicle_sim/run_folder.hpp"
 #include "vehicle_sim/sim_log.hpp"
 #include "vehicle_sim/sim_run_outputs.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
@@ -123,7 +122,7 @@ FesResult RunFes(const MissionFile& m, const FesOptions& opt) {
   rec.details["solver_deadline_s"] = solver_options.deadline_s;
 
   if (!opt.out_dir.empty()) {
-    vsim::WriteResolvedConfig((out / "config.resolved.yaml").string(), m.sim, m.path);
+    vsim::WriteResolvedConfig(out, m.sim);
     run::WriteSummary(out, rec);  // before plotting: the plots' titles read the verdict
     if (opt.plot && !PlotRunFolder(opt.out_dir)) {
       rec.details["plot_error"] = "see plot.err";

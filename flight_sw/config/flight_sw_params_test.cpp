@@ -28,7 +28,7 @@ std::string DocExample() {
 // The mission header's keys are appended (line numbers of the text stay), and the text stands in for
 // a file of config/missions/ so that its vehicle path resolves.
 FlightSwParams Parse(const std::string& yaml) {
-  const std::string header = "\nname: test\nvehicle: ../vehicles/dtv_single.yaml\n";
+  const std::string header = "\nname: test\nvehicle: ../vehicles/dtv_single.yaml\nduration_s: 60\n";
   ConfigNode root = ConfigNode::LoadString(yaml + header, "mission.yaml");
   const MissionHeader h =
       ParseMissionHeader(root, std::string(FSVF_SOURCE_DIR) + "/config/missions/mission.yaml");

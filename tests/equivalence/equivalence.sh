@@ -44,8 +44,12 @@ if mode == "lockstep":
     # The same facts under the same keys, from the same code (one run record).
     for k in ["pass", "verdict", "touched_down", "touchdown_pad", "landing_error_m", "touchdown_vz_mps",
               "tilt_deg", "rate_norm_dps", "fuel_used_kg", "max_altitude_m", "plans_applied",
-              "plan_reasons", "min_error_used", "emergency", "final_mode", "flight"]:
-        check(fes[k] == svf[k], f"SVF {k} == FES {k}: {svf[k] if k != 'flight' else '(modes, plans)'}")
+              "plan_reasons", "min_error_used", "emergency", "final_mode"]:
+        check(fes[k] == svf[k], f"SVF {k} == FES {k}: {svf[k]}")
+    # Modes and plan outcomes (solve times are wall-clock figures of each host: not compared).
+    strip = lambda fl: {**fl, "plans": [{k: v for k, v in p.items() if k != "solve_ms"} for p in fl["plans"]]}
+    check(strip(fes["flight"]) == strip(svf["flight"]),
+          f"SVF modes and plan outcomes == FES ({svf['flight']['mode_sequence']}, {len(svf['flight']['plans'])} plans)")
 else:
     # Real time: the simulator applies the newest command at each release, so its applied stream
     # legitimately differs from the one flight_sw sent (a command may be applied twice or skipped).

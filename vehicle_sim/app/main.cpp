@@ -19,7 +19,6 @@
 #include "common/config/config_node.hpp"
 #include "vehicle_sim/sim_mission.hpp"
 #include "vehicle_sim/open_loop.hpp"
-#include "vehicle_sim/run_folder.hpp"
 #include "vehicle_sim/sim_run_outputs.hpp"
 #include "common/run/run_record.hpp"
 #include "vehicle_sim/sim_log.hpp"
@@ -56,6 +55,7 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
     facts.Update(sim.Truth());
   }
   log.Write(sim.Truth(), cmd);
+  log.Flush();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
@@ -74,7 +74,7 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
   record.details["steps_not_ok"] = status_not_ok;
   record.details["final_state"] = vsim::ToJson(sim.Truth());
   run::WriteSummary(out_dir, record);
-  vsim::WriteResolvedConfig(out_dir + "/config.resolved.yaml", loaded, mission_path);
+  vsim::WriteResolvedConfig(out_dir, loaded);
   if (write_mat) (void)mat::WriteRunLogsMat(out_dir);
   std::printf("%s: %.2f s simulated in %.3f s wall (x%.0f), touchdown: %s, output in %s\n",
               m.header.name.c_str(), NsToSeconds(sim.Now()), wall_s, *record.realtime_factor,

@@ -19,7 +19,6 @@
 #include "common/mat/log_mat.hpp"
 #include "vehicle_sim/sim_run_outputs.hpp"
 #include "vehicle_sim/run_end.hpp"
-#include "vehicle_sim/run_folder.hpp"
 #include "vehicle_sim/sim_log.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
@@ -191,7 +190,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
                               {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
   record.details["counters"]["link"] = link::ToJson(ep->Stats());
   run::WriteSummary(out, record);
-  WriteResolvedConfig((out / "config.resolved.yaml").string(), mission, cfg.mission_path);
+  WriteResolvedConfig(out, mission);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),

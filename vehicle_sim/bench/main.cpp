@@ -13,7 +13,7 @@
 #include "common/cli/command_line.hpp"
 #include "common/math/rotation.hpp"
 #include "common/params/vehicle_loader.hpp"
-#include "vehicle_sim/run_folder.hpp"
+#include "vehicle_sim/sim_run_outputs.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 namespace {
