@@ -12,3 +12,5 @@ add_subdirectory(config)
 add_subdirectory(mvm)
 add_subdirectory(core)
 add_subdirectory(executive)
+# Test fixtures (alloc counter, truth model, kinematic vehicle) of the tests above.
+add_subdirectory(test_support)

@@ -21,4 +21,4 @@ fsvf_add_test(control_test
     control_params_test.cpp
     controller_closed_loop_test.cpp
     controller_alloc_test.cpp
-  DEPS fsvf_control)
+  DEPS fsvf_control fsvf_control_fixture)

@@ -16,10 +16,10 @@ fsvf_add_test(flight_log_test
   SOURCES flight_log_test.cpp
   DEPS fsvf_flight_log)
 
-# alloc_counter.cpp replaces the global operator new of this test executable (allocation count).
+# fsvf_alloc_counter replaces malloc & co. and operator new of this test executable (allocation count).
 fsvf_add_test(flight_software_test
-  SOURCES flight_software_test.cpp ../executive/alloc_counter.cpp
-  DEPS fsvf_flight_software)
+  SOURCES flight_software_test.cpp
+  DEPS fsvf_flight_software fsvf_alloc_counter fsvf_fsw_fixture)
 
 # The flight software's half of a run record and its run-folder files (FES and flight_sw process).
 fsvf_add_library(fsvf_fsw_run_outputs

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <vector>
 
-#include "flight_sw/executive/alloc_counter.hpp"
-#include "flight_sw/mvm/test_support.hpp"
+#include "flight_sw/test_support/alloc_counter.hpp"
+#include "flight_sw/test_support/flight_sw_fixture.hpp"
 
 using namespace fsvf;
 using namespace fsvf::fsw;
-using exec::test::CountAllocationsOnThisThread;
-using exec::test::CountedAllocations;
+using fsvf::test::CountAllocationsOnThisThread;
+using fsvf::test::CountedAllocations;
 using mvm::Mode;
 
 namespace {
@@ -46,24 +46,19 @@ guidance::SolveResult LinePlan(const guidance::OptimalProblem& q, double tf_s,
   return r;
 }
 
-// Kinematic stand-in for the vehicle: follows the reference of the previous period exactly (the
-// MVM logic is under test here, not the control loop), engine start sequence of 3 s.
+// The flight software on the kinematic vehicle of the fixtures (the MVM logic is under test here,
+// not the control loop), engine start sequence of 3 s; plans from LinePlan.
 struct Harness {
   FlightSoftware fsw;
-  msg::SensorFrame f;
+  fsw::test::KinematicVehicle vehicle;
+  msg::SensorFrame& f = vehicle.Frame();
   std::vector<std::int8_t> modes;
   double plan_tf_s = 10.0;
   bool fail_all = false;
   bool solve = true;
-  TimeNs engine_start_ns = -1;
   std::vector<msg::ActuatorCommand> cmds;
 
-  explicit Harness(const FlightSwParams& p) : fsw(fsw::test::DtvVehicle(), p) {
-    f.mass_kg = 61.6;
-    f.on_ground = 1;
-    f.engine_state = msg::EngineState::kOff;
-    cmds.reserve(20000);
-  }
+  explicit Harness(const FlightSwParams& p) : fsw(fsw::test::DtvVehicle(), p) { cmds.reserve(20000); }
 
   void SolvePending() {
     while (fsw.WaitingForPlanAt(f.t_ns) || solve) {
@@ -88,38 +83,7 @@ struct Harness {
     cmds.push_back(c);
     const FlightLogRow& log = fsw.LastLog();
     if (modes.empty() || modes.back() != log.mode) modes.push_back(log.mode);
-    // Engine start sequence.
-    if (c.engine == msg::EngineRequest::kStart && f.engine_state == msg::EngineState::kOff) {
-      f.engine_state = msg::EngineState::kStarting;
-      engine_start_ns = f.t_ns;
-    }
-    if (f.engine_state == msg::EngineState::kStarting && f.t_ns - engine_start_ns >= 3 * kNsPerSecond - kDt) {
-      f.engine_state = msg::EngineState::kRunning;
-      f.thrust_min_N = 130;
-      f.thrust_max_N = 900;
-      f.vane_max_rad = 30 * kDegToRad;
-    }
-    if (c.engine == msg::EngineRequest::kShutdown) f.engine_state = msg::EngineState::kOff;
-    const bool flying = log.mode == 1 || log.mode == 2 || log.mode == 3;
-    if (flying) {
-      const double dt = NsToSeconds(kDt);
-      Vec3 r = log.r_ref_I_m + log.v_ref_I_mps * dt;
-      Vec3 v = log.v_ref_I_mps;
-      if (r.x() <= 0.0) {
-        r.x() = 0.0;
-        v.setZero();
-        f.on_ground = 1;
-        f.touchdown = 1;
-      } else {
-        f.on_ground = 0;
-      }
-      for (int i = 0; i < 3; ++i) {
-        f.r_I_m[i] = r[i];
-        f.v_I_mps[i] = v[i];
-      }
-    }
-    f.t_ns += kDt;
-    ++f.step;
+    vehicle.Advance(c, log);
     return c;
   }
 

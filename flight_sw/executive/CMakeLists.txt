@@ -8,20 +8,19 @@ fsvf_add_library(fsvf_executive_fsw
   SOURCES fsw_adapters.cpp
   DEPS fsvf_executive fsvf_flight_software fsvf_planner)
 
-# alloc_counter.cpp replaces the global operator new of the test executables (allocation count).
+# fsvf_alloc_counter replaces malloc & co. and operator new of the test executables (allocation count).
 fsvf_add_test(executive_test
   SOURCES
-    alloc_counter.cpp
     mailbox_test.cpp
     ring_buffer_test.cpp
     executive_test.cpp
-  DEPS fsvf_executive)
+  DEPS fsvf_executive fsvf_alloc_counter)
 
 fsvf_add_test(executive_fsw_test
-  SOURCES alloc_counter.cpp executive_fsw_test.cpp
-  DEPS fsvf_executive_fsw)
+  SOURCES executive_fsw_test.cpp
+  DEPS fsvf_executive_fsw fsvf_alloc_counter fsvf_fsw_fixture)
 
 # Timing of the flight software + Ipopt on a kinematic vehicle (JSON to stdout).
 fsvf_add_executable(fsw_bench
   SOURCES fsw_bench.cpp
-  DEPS fsvf_executive_fsw fsvf_params nlohmann_json::nlohmann_json)
+  DEPS fsvf_executive_fsw fsvf_fsw_fixture fsvf_params nlohmann_json::nlohmann_json)

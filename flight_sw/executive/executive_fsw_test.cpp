@@ -6,66 +6,44 @@
 #include <chrono>
 #include <thread>
 
-#include "flight_sw/executive/alloc_counter.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
 #include "flight_sw/mvm/target_manager.hpp"
-#include "flight_sw/mvm/test_support.hpp"
+#include "flight_sw/test_support/alloc_counter.hpp"
+#include "flight_sw/test_support/flight_sw_fixture.hpp"
 
 using namespace fsvf;
-using exec::test::CountAllocationsOnThisThread;
-using exec::test::CountedAllocations;
+using fsvf::test::CountAllocationsOnThisThread;
+using fsvf::test::CountedAllocations;
 
 namespace {
 
 constexpr TimeNs kPeriod = 10 * kNsPerMs;
 
-// Follows the flight software's last reference exactly; engine running 0.3 s after the start request.
-class KinematicVehicle : public exec::FrameSource, public exec::CommandSink {
+// The fixtures' kinematic vehicle as the executive's frame source and command sink; engine running
+// 0.3 s after the start request. Counting starts with the first frame, on the G&C thread.
+class LinkedVehicle : public exec::FrameSource, public exec::CommandSink {
  public:
-  explicit KinematicVehicle(const fsw::FlightSoftware& fsw) : fsw_(fsw) {
-    f_.mass_kg = 61.6;
-    f_.on_ground = 1;
-  }
+  LinkedVehicle(const fsw::FlightSoftware& fsw, const fsw::test::KinematicVehicleParams& params)
+      : fsw_(fsw), vehicle_(params) {}
   bool Poll(msg::SensorFrame& out) override {
     if (!counting_) {
       CountAllocationsOnThisThread(true);
       counting_ = true;
       allocs_at_start_ = CountedAllocations();
     }
-    out = f_;
+    out = vehicle_.Frame();
     return true;
   }
   void Send(const msg::ActuatorCommand& c) override {
-    if (c.engine == msg::EngineRequest::kStart && f_.engine_state == msg::EngineState::kOff) {
-      f_.engine_state = msg::EngineState::kStarting;
-      start_ns_ = f_.t_ns;
-    }
-    if (f_.engine_state == msg::EngineState::kStarting && f_.t_ns - start_ns_ >= 290 * kNsPerMs) {
-      f_.engine_state = msg::EngineState::kRunning;
-      f_.thrust_min_N = 130;
-      f_.thrust_max_N = 900;
-      f_.vane_max_rad = 30 * kDegToRad;
-    }
-    const fsw::FlightLogRow& log = fsw_.LastLog();
-    if (log.mode >= 1 && log.mode <= 3) {
-      const Vec3 r = log.r_ref_I_m + log.v_ref_I_mps * 0.01;
-      for (int i = 0; i < 3; ++i) {
-        f_.r_I_m[i] = r[i];
-        f_.v_I_mps[i] = log.v_ref_I_mps[i];
-      }
-      f_.on_ground = 0;
-    }
+    vehicle_.Advance(c, fsw_.LastLog());
     max_mode_ = std::max<int>(max_mode_, c.mode);
-    f_.t_ns += kPeriod;
-    ++f_.step;
   }
   std::uint64_t allocs_at_start_ = 0;
   int max_mode_ = -1;
 
  private:
   const fsw::FlightSoftware& fsw_;
-  msg::SensorFrame f_;
-  TimeNs start_ns_ = 0;
+  fsw::test::KinematicVehicle vehicle_;
   bool counting_ = false;
 };
 
@@ -114,7 +92,7 @@ TEST_CASE("Executive with the real FlightSoftware: start, first plan from the so
   p.engine_start_time_ns = 100 * kNsPerMs;
   fsw::FlightSoftware fsw(v, p);
   exec::FlightSoftwareCore core(fsw);
-  KinematicVehicle vehicle(fsw);
+  LinkedVehicle vehicle(fsw, fsw::test::KinematicParamsOf(v, kPeriod));
   LineSolver solver;
   NullLog log;
   exec::ExecutiveParams ep;
@@ -166,16 +144,11 @@ TEST_CASE("FES-style synchronous flight with real Ipopt plans: every mission pha
   p.guidance.solver.deadline_s = 5.0;  // wall-clock deadlines do not belong in a deterministic run
   fsw::FlightSoftware fsw(fsw::test::DtvVehicle(), p);
   exec::OptimalPlanSolver solver(p.guidance.solver);
-  msg::SensorFrame f;
-  f.mass_kg = 61.6;
-  f.on_ground = 1;
-  TimeNs start_ns = 0;
+  fsw::test::KinematicVehicle vehicle;
+  const msg::SensorFrame& f = vehicle.Frame();
   std::vector<std::string> reasons;
   std::vector<double> solve_ms;
-  int touchdown_step = -1;
   for (int k = 0; k < 20000; ++k) {
-    f.t_ns = k * kPeriod;
-    f.step = static_cast<std::uint32_t>(k);
     while (fsw.WaitingForPlanAt(f.t_ns)) {
       auto req = fsw.TakePlanRequest();
       if (!req) break;
@@ -188,41 +161,15 @@ TEST_CASE("FES-style synchronous flight with real Ipopt plans: every mission pha
       fsw.OfferPlanResult(std::move(r));
     }
     const msg::ActuatorCommand c = fsw.Step(f);
-    if (c.engine == msg::EngineRequest::kStart && f.engine_state == msg::EngineState::kOff) {
-      f.engine_state = msg::EngineState::kStarting;
-      start_ns = f.t_ns;
-    }
-    if (f.engine_state == msg::EngineState::kStarting && f.t_ns - start_ns >= 3 * kNsPerSecond - kPeriod) {
-      f.engine_state = msg::EngineState::kRunning;
-      f.thrust_min_N = 130;
-      f.thrust_max_N = 900;
-      f.vane_max_rad = 30 * kDegToRad;
-    }
-    const fsw::FlightLogRow& log = fsw.LastLog();
-    if (log.mode >= 1 && log.mode <= 3) {
-      Vec3 r = log.r_ref_I_m + log.v_ref_I_mps * 0.01;
-      Vec3 v = log.v_ref_I_mps;
-      if (r.x() <= 0.0 && log.mode == 3) {
-        r.x() = 0.0;
-        v.setZero();
-        f.on_ground = 1;
-        f.touchdown = 1;
-        if (touchdown_step < 0) touchdown_step = k;
-      } else {
-        f.on_ground = 0;
-      }
-      for (int i = 0; i < 3; ++i) {
-        f.r_I_m[i] = r[i];
-        f.v_I_mps[i] = v[i];
-      }
-    }
+    vehicle.Advance(c, fsw.LastLog());
     if (k > 1000 && fsw.Mode() == mvm::Mode::kEngineOff) break;
   }
   std::string modes;
   for (const fsw::MvmEvent& e : fsw.Events()) {
     if (e.kind == fsw::MvmEventKind::kTransition) modes += std::to_string(e.to_mode) + " ";
   }
-  WARN("touchdown at " << touchdown_step * 0.01 << " s at [" << f.r_I_m[0] << ", " << f.r_I_m[1]
+  const TimeNs touchdown_ns = vehicle.TouchdownTime();
+  WARN("touchdown at " << NsToSeconds(touchdown_ns) << " s at [" << f.r_I_m[0] << ", " << f.r_I_m[1]
                         << ", " << f.r_I_m[2] << "]");
   for (const fsw::MvmEvent& e : fsw.Events()) {
     std::string line;
@@ -236,7 +183,7 @@ TEST_CASE("FES-style synchronous flight with real Ipopt plans: every mission pha
   INFO("modes " << modes << " plans " << rs);
   WARN("plans: " << rs);
   CHECK(modes == "0 1 2 3 4 -1 ");
-  REQUIRE(touchdown_step > 0);
+  REQUIRE(touchdown_ns > 0);
   // Landed at the retarget pad abort_west [0, -40, -40] (kinematic vehicle: exactly over it).
   CHECK(std::hypot(f.r_I_m[1] + 40.0, f.r_I_m[2] + 40.0) < 0.2);
   CHECK(fsw.Counters().plans_failed == 0);

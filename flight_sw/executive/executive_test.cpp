@@ -7,11 +7,11 @@
 #include <chrono>
 #include <thread>
 
-#include "flight_sw/executive/alloc_counter.hpp"
+#include "flight_sw/test_support/alloc_counter.hpp"
 
 using namespace fsvf;
-using exec::test::CountAllocationsOnThisThread;
-using exec::test::CountedAllocations;
+using fsvf::test::CountAllocationsOnThisThread;
+using fsvf::test::CountedAllocations;
 
 namespace {
 

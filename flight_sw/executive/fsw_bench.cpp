@@ -1,5 +1,5 @@
-// fsw_bench: flies a mission's flight software (MVM + guidance with real Ipopt + control) on a
-// kinematic stand-in vehicle that follows the reference exactly, FES-style (plans solved
+// fsw_bench: flies a mission's flight software (MVM + guidance with real Ipopt + control) on the
+// fixtures' kinematic stand-in vehicle that follows the reference exactly, FES-style (plans solved
 // synchronously, applied at t_apply), and prints JSON: step timing, solve timing, mode sequence and
 // the flight-software-only real-time factor. Not a test; a measurement.
 #include <CLI/CLI.hpp>
@@ -19,7 +19,7 @@
 #include "common/params/vehicle_loader.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
-#include "flight_sw/mvm/test_support.hpp"
+#include "flight_sw/test_support/flight_sw_fixture.hpp"
 
 using namespace fsvf;
 
@@ -47,11 +47,9 @@ int main(int argc, char** argv) {
     fsw::FlightSoftware fsw(vehicle, params);
     exec::OptimalPlanSolver solver(params.guidance.solver);
 
-    msg::SensorFrame f;
-    f.mass_kg = vehicle.mass.mass_wet_kg;
-    f.on_ground = 1;
-    TimeNs start_ns = 0;
     const TimeNs period = params.period_ns;
+    fsw::test::KinematicVehicle kinematic(fsw::test::KinematicParamsOf(vehicle, period));
+    const msg::SensorFrame& f = kinematic.Frame();
     nlohmann::json solves = nlohmann::json::array();
     std::vector<double> step_us;
     step_us.reserve(static_cast<std::size_t>(duration_s / NsToSeconds(period)) + 1);
@@ -59,8 +57,6 @@ int main(int argc, char** argv) {
     const auto wall0 = std::chrono::steady_clock::now();
     std::int64_t k = 0;
     for (; NsToSeconds(k * period) <= duration_s; ++k) {
-      f.t_ns = k * period;
-      f.step = static_cast<std::uint32_t>(k);
       while (fsw.WaitingForPlanAt(f.t_ns)) {
         auto req = fsw.TakePlanRequest();
         if (!req) break;
@@ -80,33 +76,7 @@ int main(int argc, char** argv) {
       const auto s0 = std::chrono::steady_clock::now();
       const msg::ActuatorCommand c = fsw.Step(f);
       step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s0).count());
-      if (c.engine == msg::EngineRequest::kStart && f.engine_state == msg::EngineState::kOff) {
-        f.engine_state = msg::EngineState::kStarting;
-        start_ns = f.t_ns;
-      }
-      if (f.engine_state == msg::EngineState::kStarting &&
-          f.t_ns - start_ns >= SecondsToNs(vehicle.engine.startup_time_s) - period) {
-        f.engine_state = msg::EngineState::kRunning;
-        f.thrust_min_N = vehicle.engine.thrust_min_N;
-        f.thrust_max_N = vehicle.engine.thrust_max_N;
-        f.vane_max_rad = vehicle.vanes.deflection_max_rad;
-      }
-      const fsw::FlightLogRow& log = fsw.LastLog();
-      if (log.mode >= 1 && log.mode <= 3) {
-        Vec3 r = log.r_ref_I_m + log.v_ref_I_mps * NsToSeconds(period);
-        Vec3 v = log.v_ref_I_mps;
-        f.on_ground = 0;
-        if (r.x() <= 0.0 && log.mode == 3) {
-          r.x() = 0.0;
-          v.setZero();
-          f.on_ground = 1;
-          f.touchdown = 1;
-        }
-        for (int i = 0; i < 3; ++i) {
-          f.r_I_m[i] = r[i];
-          f.v_I_mps[i] = v[i];
-        }
-      }
+      kinematic.Advance(c, fsw.LastLog());
       if (k > 0 && fsw.Mode() == mvm::Mode::kEngineOff && f.touchdown) break;
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

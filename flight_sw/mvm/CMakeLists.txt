@@ -13,4 +13,4 @@ fsvf_add_test(mode_selector_test
 
 fsvf_add_test(target_manager_test
   SOURCES target_manager_test.cpp
-  DEPS fsvf_mvm fsvf_control)
+  DEPS fsvf_mvm fsvf_fsw_fixture)

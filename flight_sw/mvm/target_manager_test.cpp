@@ -2,7 +2,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "flight_sw/mvm/test_support.hpp"
+#include "flight_sw/test_support/flight_sw_fixture.hpp"
 
 using namespace fsvf;
 using namespace fsvf::mvm;

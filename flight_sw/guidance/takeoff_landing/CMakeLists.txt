@@ -5,4 +5,4 @@ fsvf_add_library(fsvf_takeoff_landing
 
 fsvf_add_test(takeoff_landing_test
   SOURCES takeoff_landing_test.cpp
-  DEPS fsvf_takeoff_landing fsvf_control)
+  DEPS fsvf_takeoff_landing fsvf_control fsvf_control_fixture)

@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "flight_sw/control/control_test_sim.hpp"
+#include "flight_sw/test_support/dtv_sim_fixture.hpp"
 #include "flight_sw/control/controller.hpp"
 
 using namespace fsvf;
