@@ -35,3 +35,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake)   # timeseries.png and trajecto
 
 # Rerun: fes --mission RUN/config.resolved.yaml flies the run again bit for bit (overrides included).
 include(${CMAKE_CURRENT_SOURCE_DIR}/rerun.cmake)
+
+# The run record end to end: null facts, provenance, --mat, svf_verdict's join (valid, invalid, malformed).
+add_test(NAME mission:run_record_null_facts_and_join
+         COMMAND ${CMAKE_COMMAND} -DFES=$<TARGET_FILE:fes> -DSVF_VERDICT=$<TARGET_FILE:svf_verdict>
+                 -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/out/run_record
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_record.cmake)
+set_tests_properties(mission:run_record_null_facts_and_join PROPERTIES LABELS mission TIMEOUT 120)
