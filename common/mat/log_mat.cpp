@@ -212,7 +212,7 @@ std::filesystem::path WriteRunLogsMat(const std::filesystem::path& run_dir) {
   if (structs.empty()) {
     throw std::runtime_error(run_dir.string() + ": no log.csv or flight_log.csv to write to logs.mat");
   }
-  const std::filesystem::path out = run_dir / "logs.mat";
+  std::filesystem::path out = run_dir / "logs.mat";  // not const: returned by move
   WriteLogsMat(out, structs);
   return out;
 }
