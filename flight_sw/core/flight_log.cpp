@@ -58,6 +58,23 @@ const char* SolverEventName(SolverEvent e) {
   return "?";
 }
 
+MvmEvent MakeMvmEvent(TimeNs t_ns, MvmEventKind kind, std::int8_t from_mode, std::int8_t to_mode,
+                      const char* what, const char* detail, std::int16_t pad, const MvmEventPlan& plan) {
+  MvmEvent e;
+  e.t_ns = t_ns;
+  e.kind = kind;
+  e.from_mode = from_mode;
+  e.to_mode = to_mode;
+  e.what = what;
+  e.detail = detail;
+  e.plan_id = plan.plan_id;
+  e.t_apply_ns = plan.t_apply_ns;
+  e.value = plan.solve_ms;
+  e.iterations = plan.iterations;
+  e.pad = pad;
+  return e;
+}
+
 const char* MvmEventKindName(MvmEventKind k) {
   switch (k) {
     case MvmEventKind::kTransition: return "transition";

@@ -82,6 +82,19 @@ struct MvmEvent {
   std::int16_t pad = -1;        ///< landing pad (emergency, plans)
 };
 
+/// The plan fields of a plan event (requested, applied, failed, discarded).
+struct MvmEventPlan {
+  std::uint32_t plan_id = 0;
+  TimeNs t_apply_ns = 0;
+  double solve_ms = 0;          ///< MvmEvent::value
+  std::int32_t iterations = 0;
+};
+
+/// The one way to build an MvmEvent (the strings must be static).
+[[nodiscard]] MvmEvent MakeMvmEvent(TimeNs t_ns, MvmEventKind kind, std::int8_t from_mode,
+                                    std::int8_t to_mode, const char* what, const char* detail = "",
+                                    std::int16_t pad = -1, const MvmEventPlan& plan = {});
+
 /// CSV header line (no newline): "t {s},step {-},mode {-},..."
 [[nodiscard]] std::string CsvHeader();
 /// Appends one row (with '\n') to `out`; fixed formatting, locale-independent.

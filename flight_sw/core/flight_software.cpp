@@ -22,12 +22,29 @@ guidance::LandingParams ToLanding(const LandingConfig& c) {
   return p;
 }
 
+mvm::ModeManagerParams ToModeManager(const FlightSwParams& p) {
+  mvm::ModeManagerParams m;
+  m.engine_start_time_ns = p.engine_start_time_ns;
+  m.has_shutdown_command = p.has_shutdown_command;
+  m.shutdown_command_ns = p.shutdown_command_ns;
+  m.startup_timeout_ns = p.startup_timeout_ns;
+  m.idle_time_ns = p.idle_time_ns;
+  m.takeoff_end_altitude_m = p.takeoff.end_altitude_m;
+  m.landing_start_altitude_m = p.landing.start_altitude_m;
+  m.inject_solver_failure = p.inject_solver_failure;
+  m.inject_solver_failure_ns = p.inject_solver_failure_ns;
+  return m;
+}
+
+std::int8_t Code(mvm::Mode m) { return static_cast<std::int8_t>(mvm::ModeCode(m)); }
+
 }  // namespace
 
 FlightSoftware::FlightSoftware(const VehicleParams& design_model, const FlightSwParams& params)
     : vehicle_(design_model),
       params_(params),
       controller_(design_model, params.control),
+      modes_(ToModeManager(params)),
       targets_(design_model, params),
       takeoff_(ToTakeoff(params.takeoff)),
       landing_(ToLanding(params.landing)),
@@ -41,13 +58,214 @@ FlightSoftware::FlightSoftware(const VehicleParams& design_model, const FlightSw
   log_.landing_pad = static_cast<std::int16_t>(targets_.LandingPadIndex());
 }
 
-void FlightSoftware::Event(const MvmEvent& e) {
-  if (events_.size() < kEventCapacity) {
-    events_.push_back(e);
-  } else {
-    ++counters_.events_dropped;
+msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
+  const gnc::EngineLimits lim = ReadFrame(f);
+  HandleDueResult(f.t_ns);  // a plan due now is switched in (or fails / is discarded)
+  RunModeLogic(f);          // guards -> transitions -> actions
+
+  const mvm::Mode mode = modes_.Current();
+  const ModeGuidance g = Guide(mode, f, lim);
+  msg::ActuatorCommand cmd;
+  cmd.t_ns = f.t_ns;
+  cmd.step = f.step;
+  cmd.mode = Code(mode);
+  cmd.thrust_cmd_N = g.thrust_cmd_N;
+  cmd.engine = g.engine;
+  control::ControlOutput out;
+  if (g.controlled) {
+    out = controller_.Step(g.ref, nav_, lim);
+    cmd.thrust_cmd_N = out.thrust_cmd_N;
+    cmd.vane_pitch_rad = out.vane_pitch_rad;
+    cmd.vane_yaw_rad = out.vane_yaw_rad;
+    cmd.vane_roll_rad = out.vane_roll_rad;
+  }
+  if (mode == mvm::Mode::kOptimal && active_.valid) Replan(f.t_ns);
+  WriteLog(f, cmd, g, out);
+  return cmd;
+}
+
+// Counters, navigation state and engine limits of this frame; returns the limits control uses (the
+// design model's while the engine reports no range).
+gnc::EngineLimits FlightSoftware::ReadFrame(const msg::SensorFrame& f) {
+  if (counters_.steps > 0 && f.t_ns <= last_t_ns_) ++counters_.non_monotonic_frames;
+  last_t_ns_ = f.t_ns;
+  ++counters_.steps;
+  log_.solver_event = SolverEvent::kNone;
+  log_.solver_event_plan_id = 0;
+  solver_failure_ = false;
+
+  nav_ = gnc::FromSensorFrame(f);
+  limits_ = gnc::LimitsFromSensorFrame(f);
+  if (nav_.mass_kg <= 0.0) nav_.mass_kg = vehicle_.mass.mass_wet_kg;
+  gnc::EngineLimits lim = limits_;
+  if (!(lim.thrust_max_N > lim.thrust_min_N && lim.thrust_max_N > 0.0)) {
+    lim = {vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N,
+           vehicle_.vanes.deflection_max_rad};
+  }
+  return lim;
+}
+
+mvm::GuardInputs FlightSoftware::GuardInputsOf(const msg::SensorFrame& f) const {
+  mvm::GuardInputs in;
+  in.t_ns = f.t_ns;
+  in.engine_state = f.engine_state;
+  in.on_ground = f.on_ground != 0;
+  in.touchdown = f.touchdown != 0;
+  in.r_up_m = nav_.r_I_m.x();
+  in.takeoff_pad_up_m = targets_.TakeoffPad_I_m().x();
+  in.landing_pad_up_m = targets_.LandingPad_I_m().x();
+  in.first_plan_ready = first_plan_ready_;
+  in.solver_failure = solver_failure_;
+  in.descent_plan_active = active_.valid && active_.spec.phase == mvm::Phase::kDescent;
+  if (in.descent_plan_active) {
+    in.plan_end_ns = active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
+  }
+  return in;
+}
+
+void FlightSoftware::RunModeLogic(const msg::SensorFrame& f) {
+  const TimeNs t = f.t_ns;
+  const mvm::PeriodStart start = modes_.BeginPeriod(GuardInputsOf(f));
+  if (start.injected_failure) {
+    solver_failure_ = true;
+    Event(MakeMvmEvent(t, MvmEventKind::kPlanFailed, ModeCode(), ModeCode(), "injected_failure"));
+    log_.solver_event = SolverEvent::kFailed;
+  }
+  if (start.first_engine_failure) {
+    Event(MakeMvmEvent(t, MvmEventKind::kEngineFailure, ModeCode(), ModeCode(), "engine_failed"));
+  }
+  // Each guard sees the effect of the transitions before it (inputs rebuilt every time).
+  for (const mvm::Signal s : mvm::kGuardOrder) {
+    if (!modes_.Holds(s, GuardInputsOf(f))) continue;
+    const std::optional<mvm::ModeTransition> tr = modes_.Apply(s, t);
+    if (!tr) continue;
+    Event(MakeMvmEvent(t, MvmEventKind::kTransition, Code(tr->event.from), Code(tr->event.to),
+                       mvm::SignalName(tr->event.signal), mvm::ActionName(tr->event.action),
+                       LandingPad()));
+    Perform(tr->effects, t);
   }
 }
+
+void FlightSoftware::Perform(const mvm::ActionEffects& effects, TimeNs t_ns) {
+  if (effects.request_first_plan) Issue(targets_.FirstPlan(t_ns, nav_.mass_kg, limits_), t_ns);
+  if (effects.anchor_first_plan) {
+    // The first plan starts where takeoff guidance hands over: now.
+    active_.t0_ns = t_ns;
+    targets_.OnPlanApplied(active_.spec, active_.result, t_ns);
+  }
+  if (effects.emergency_landing) {
+    const int pad = targets_.BeginEmergency(nav_.r_I_m);
+    // No more plans: cancel the outstanding request; a late result will be discarded.
+    outstanding_.active = false;
+    outbox_.reset();
+    have_result_ = false;
+    Event(MakeMvmEvent(t_ns, MvmEventKind::kEmergency, ModeCode(), ModeCode(), "closest_abort_pad", "",
+                       static_cast<std::int16_t>(pad)));
+  }
+}
+
+FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::SensorFrame& f,
+                                                   const gnc::EngineLimits& lim) const {
+  using mvm::Mode;
+  ModeGuidance g;
+  g.ref.r_I_m = nav_.r_I_m;
+  switch (mode) {
+    case Mode::kEngineOff:
+      g.thrust_cmd_N = 0.0;
+      g.engine = modes_.EngineRequest() == msg::EngineRequest::kShutdown ? msg::EngineRequest::kShutdown
+                                                                        : msg::EngineRequest::kNone;
+      break;
+    case Mode::kEngineStartup:
+      g.thrust_cmd_N = lim.thrust_min_N;
+      // Keep asking until the engine controller has started (a lost command must not matter).
+      g.engine = f.engine_state == msg::EngineState::kOff ? msg::EngineRequest::kStart
+                                                          : msg::EngineRequest::kNone;
+      break;
+    case Mode::kTakeoff:
+      g.ref = guidance::TakeoffReference(takeoff_, targets_.TakeoffPad_I_m(), nav_);
+      g.controlled = true;
+      break;
+    case Mode::kOptimal:
+      if (active_.valid) {
+        const double tp = NsToSeconds(f.t_ns - active_.t0_ns);
+        const guidance::TrajectoryPoint p = guidance::Sample(active_.result.trajectory, tp);
+        g.ref.r_I_m = p.r_I_m;
+        g.ref.v_I_mps = p.v_I_mps;
+        const Vec3 g_I(-params_.control.gravity_mps2, 0.0, 0.0);
+        g.ref.a_I_mps2 = p.mass_kg > 0.0 ? Vec3(p.thrust_I_N / p.mass_kg + g_I) : Vec3::Zero();
+        g.plan_time_s = tp;
+      } else {
+        g.ref.v_I_mps = Vec3::Zero();  // no plan (cannot happen by the table): hold position
+      }
+      g.controlled = true;
+      break;
+    case Mode::kLanding:
+      if (targets_.Emergency() &&
+          nav_.r_I_m.x() - targets_.LandingPad_I_m().x() > params_.landing.start_altitude_m) {
+        guidance::LandingParams fast = landing_;
+        fast.descent_rate_mps = params_.landing.emergency_descent_rate_mps;
+        g.ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, true);
+      } else {
+        g.ref = guidance::LandingReference(landing_, targets_.LandingPad_I_m(), nav_,
+                                           targets_.PadReachable());
+      }
+      g.controlled = true;
+      break;
+    case Mode::kIdle:
+      g.thrust_cmd_N = lim.thrust_min_N;
+      break;
+  }
+  return g;
+}
+
+// Optimal guidance: the target manager decides on replanning (plans start at t_apply).
+void FlightSoftware::Replan(TimeNs t_ns) {
+  mvm::TargetManagerInput in;
+  in.t_ns = t_ns;
+  in.r_I_m = nav_.r_I_m;
+  in.v_I_mps = nav_.v_I_mps;
+  in.mass_kg = nav_.mass_kg;
+  in.limits = limits_;
+  in.request_outstanding = outstanding_.active;
+  in.plan = &active_.result.trajectory;
+  in.plan_t0_ns = active_.t0_ns;
+  if (auto spec = targets_.Update(in)) Issue(*spec, t_ns);
+}
+
+void FlightSoftware::WriteLog(const msg::SensorFrame& f, const msg::ActuatorCommand& cmd,
+                              const ModeGuidance& g, const control::ControlOutput& out) {
+  const bool controlled = g.controlled;
+  log_.t_ns = f.t_ns;
+  log_.step = f.step;
+  log_.mode = cmd.mode;
+  log_.phase = static_cast<std::uint8_t>(targets_.CurrentPhase());
+  log_.engine_request = static_cast<std::uint8_t>(cmd.engine);
+  log_.engine_state = static_cast<std::uint8_t>(f.engine_state);
+  log_.r_I_m = nav_.r_I_m;
+  log_.v_I_mps = nav_.v_I_mps;
+  log_.mass_kg = nav_.mass_kg;
+  log_.tilt_rad = TiltAngle(nav_.q_BI);
+  log_.r_ref_I_m = controlled ? g.ref.r_I_m : nav_.r_I_m;
+  log_.v_ref_I_mps = controlled ? g.ref.v_I_mps : nav_.v_I_mps;
+  log_.a_ref_I_mps2 = controlled ? g.ref.a_I_mps2 : Vec3::Zero();
+  log_.err_r_I_m = nav_.r_I_m - log_.r_ref_I_m;
+  log_.err_v_I_mps = nav_.v_I_mps - log_.v_ref_I_mps;
+  log_.thrust_cmd_N = cmd.thrust_cmd_N;
+  log_.vane_pitch_rad = cmd.vane_pitch_rad;
+  log_.vane_yaw_rad = cmd.vane_yaw_rad;
+  log_.vane_roll_rad = cmd.vane_roll_rad;
+  log_.force_des_I_N = controlled ? out.force_des_I_N : Vec3::Zero();
+  log_.tilt_cmd_rad = controlled ? out.tilt_cmd_rad : 0.0;
+  log_.saturated = controlled && out.saturated ? 1 : 0;
+  log_.pad_reachable = targets_.PadReachable() ? 1 : 0;
+  log_.landing_pad = LandingPad();
+  log_.active_plan_id = active_.valid ? active_.id : 0;
+  log_.plan_time_s = g.plan_time_s;
+  log_.outstanding_plan_id = outstanding_.active ? outstanding_.id : 0;
+  log_.events_total = static_cast<std::uint32_t>(events_.size() + counters_.events_dropped);
+}
+
+// ---- plans -------------------------------------------------------------------------------------
 
 void FlightSoftware::Issue(const mvm::PlanSpec& spec, TimeNs t_ns) {
   guidance::PlanRequest req;
@@ -65,16 +283,8 @@ void FlightSoftware::Issue(const mvm::PlanSpec& spec, TimeNs t_ns) {
   ++counters_.plans_requested;
   log_.solver_event = SolverEvent::kRequested;
   log_.solver_event_plan_id = req.id;
-  MvmEvent e;
-  e.t_ns = t_ns;
-  e.kind = MvmEventKind::kPlanRequested;
-  e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(selector_.Current()));
-  e.what = req.reason;
-  e.detail = mvm::PhaseName(spec.phase);
-  e.plan_id = req.id;
-  e.t_apply_ns = req.t_apply_ns;
-  e.pad = static_cast<std::int16_t>(targets_.LandingPadIndex());
-  Event(e);
+  Event(MakeMvmEvent(t_ns, MvmEventKind::kPlanRequested, ModeCode(), ModeCode(), req.reason,
+                     mvm::PhaseName(spec.phase), LandingPad(), {req.id, req.t_apply_ns, 0.0, 0}));
 }
 
 std::optional<guidance::PlanRequest> FlightSoftware::TakePlanRequest() {
@@ -86,12 +296,8 @@ std::optional<guidance::PlanRequest> FlightSoftware::TakePlanRequest() {
 void FlightSoftware::OfferPlanResult(guidance::PlanResult&& result) {
   if (!outstanding_.active || result.id != outstanding_.id || have_result_) {
     ++counters_.plans_discarded;
-    MvmEvent e;
-    e.t_ns = last_t_ns_;
-    e.kind = MvmEventKind::kPlanDiscarded;
-    e.what = "stale_id";
-    e.plan_id = result.id;
-    Event(e);
+    Event(MakeMvmEvent(last_t_ns_, MvmEventKind::kPlanDiscarded, -1, -1, "stale_id", "", -1,
+                       {result.id, 0, 0.0, 0}));
     return;
   }
   // The previous content of result_ (an old plan) is released here, outside the cyclic path.
@@ -114,34 +320,25 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
   const bool injected = params_.inject_solver_failure && t_ns >= params_.inject_solver_failure_ns;
   const bool late = !first && t_ns > result_.t_apply_ns + SecondsToNs(params_.replan.late_plan_max_s);
   const guidance::SolveResult& r = result_.result;
-
-  MvmEvent e;
-  e.t_ns = t_ns;
-  e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(selector_.Current()));
-  e.plan_id = result_.id;
-  e.t_apply_ns = result_.t_apply_ns;
-  e.value = r.solve_ms;
-  e.iterations = r.iterations;
-  e.pad = static_cast<std::int16_t>(targets_.LandingPadIndex());
+  const MvmEventPlan plan{result_.id, result_.t_apply_ns, r.solve_ms, r.iterations};
+  const std::int16_t pad = LandingPad();
   log_.solver_event_plan_id = result_.id;
 
   if (late) {
     ++counters_.plans_discarded;
-    e.kind = MvmEventKind::kPlanDiscarded;
-    e.what = "late";
-    Event(e);
+    Event(MakeMvmEvent(t_ns, MvmEventKind::kPlanDiscarded, ModeCode(), ModeCode(), "late", "", pad,
+                       plan));
     log_.solver_event = SolverEvent::kDiscarded;
     targets_.OnPlanRejected(spec);
     return;
   }
   if (injected || !guidance::IsFlyable(r)) {
     ++counters_.plans_failed;
-    e.kind = MvmEventKind::kPlanFailed;
-    e.what = injected ? "injected_failure" : guidance::ToString(r.status);
-    e.detail = mvm::ReasonName(spec.reason);
-    Event(e);
+    Event(MakeMvmEvent(t_ns, MvmEventKind::kPlanFailed, ModeCode(), ModeCode(),
+                       injected ? "injected_failure" : guidance::ToString(r.status),
+                       mvm::ReasonName(spec.reason), pad, plan));
     log_.solver_event = SolverEvent::kFailed;
-    const mvm::Mode m = selector_.Current();
+    const mvm::Mode m = modes_.Current();
     if (m == mvm::Mode::kEngineStartup) {
       if (first_plan_retries_left_ > 0) {
         --first_plan_retries_left_;
@@ -164,10 +361,8 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
   active_.spec = spec;
   std::swap(active_.result, result_.result);
   ++counters_.plans_applied;
-  e.kind = MvmEventKind::kPlanApplied;
-  e.what = guidance::ToString(active_.result.kind);
-  e.detail = mvm::ReasonName(spec.reason);
-  Event(e);
+  Event(MakeMvmEvent(t_ns, MvmEventKind::kPlanApplied, ModeCode(), ModeCode(),
+                     guidance::ToString(active_.result.kind), mvm::ReasonName(spec.reason), pad, plan));
   log_.solver_event = SolverEvent::kApplied;
   log_.last_solve_ms = active_.result.solve_ms;
   log_.last_solve_iterations = active_.result.iterations;
@@ -178,258 +373,20 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
   }
 }
 
-void FlightSoftware::Perform(mvm::Action a, TimeNs t_ns) {
-  switch (a) {
-    case mvm::Action::kNone:
-    case mvm::Action::kBeginTakeoff:
-    case mvm::Action::kBeginLanding:
-    case mvm::Action::kEnterIdle:
-      break;
-    case mvm::Action::kStartEngine:
-      engine_request_ = msg::EngineRequest::kStart;
-      Issue(targets_.FirstPlan(t_ns, nav_.mass_kg, limits_), t_ns);
-      break;
-    case mvm::Action::kBeginOptimal:
-      // The first plan starts where takeoff guidance hands over: now.
-      active_.t0_ns = t_ns;
-      targets_.OnPlanApplied(active_.spec, active_.result, t_ns);
-      break;
-    case mvm::Action::kEmergencyLanding: {
-      const int pad = targets_.BeginEmergency(nav_.r_I_m);
-      // No more plans: cancel the outstanding request; a late result will be discarded.
-      outstanding_.active = false;
-      outbox_.reset();
-      have_result_ = false;
-      MvmEvent e;
-      e.t_ns = t_ns;
-      e.kind = MvmEventKind::kEmergency;
-      e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(selector_.Current()));
-      e.what = "closest_abort_pad";
-      e.pad = static_cast<std::int16_t>(pad);
-      Event(e);
-      break;
-    }
-    case mvm::Action::kShutdownEngine:
-      engine_request_ = msg::EngineRequest::kShutdown;
-      break;
+// ---- helpers -----------------------------------------------------------------------------------
+
+void FlightSoftware::Event(const MvmEvent& e) {
+  if (events_.size() < kEventCapacity) {
+    events_.push_back(e);
+  } else {
+    ++counters_.events_dropped;
   }
 }
 
-void FlightSoftware::Raise(mvm::Signal s, TimeNs t_ns) {
-  const auto tr = selector_.Apply(s, t_ns);
-  if (!tr) return;
-  MvmEvent e;
-  e.t_ns = t_ns;
-  e.kind = MvmEventKind::kTransition;
-  e.from_mode = static_cast<std::int8_t>(mvm::ModeCode(tr->from));
-  e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(tr->to));
-  e.what = mvm::SignalName(tr->signal);
-  e.detail = mvm::ActionName(tr->action);
-  e.pad = static_cast<std::int16_t>(targets_.LandingPadIndex());
-  Event(e);
-  Perform(tr->action, t_ns);
-}
+std::int8_t FlightSoftware::ModeCode() const { return Code(modes_.Current()); }
 
-bool FlightSoftware::Touchdown(const msg::SensorFrame& f) const {
-  return airborne_seen_ && (f.touchdown != 0 || f.on_ground != 0);
-}
-
-msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
-  using mvm::Mode;
-  using mvm::Signal;
-  const TimeNs t = f.t_ns;
-  if (counters_.steps > 0 && t <= last_t_ns_) ++counters_.non_monotonic_frames;
-  last_t_ns_ = t;
-  ++counters_.steps;
-  log_.solver_event = SolverEvent::kNone;
-  log_.solver_event_plan_id = 0;
-
-  nav_ = gnc::FromSensorFrame(f);
-  limits_ = gnc::LimitsFromSensorFrame(f);
-  if (nav_.mass_kg <= 0.0) nav_.mass_kg = vehicle_.mass.mass_wet_kg;
-  gnc::EngineLimits lim = limits_;
-  if (!(lim.thrust_max_N > lim.thrust_min_N && lim.thrust_max_N > 0.0)) {
-    lim = {vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N,
-           vehicle_.vanes.deflection_max_rad};
-  }
-
-  solver_failure_ = false;
-  HandleDueResult(t);
-
-  // Signals, evaluated on this frame, fed in a fixed order (each against the mode it finds).
-  const Mode m0 = selector_.Current();
-  const bool flying = m0 == Mode::kTakeoff || m0 == Mode::kOptimal || m0 == Mode::kLanding;
-  if (flying && f.on_ground == 0 && nav_.r_I_m.x() > targets_.TakeoffPad_I_m().x() + 0.5) {
-    airborne_seen_ = true;
-  }
-  if (params_.inject_solver_failure && !injection_done_ && t >= params_.inject_solver_failure_ns &&
-      m0 == Mode::kOptimal) {
-    injection_done_ = true;
-    solver_failure_ = true;
-    MvmEvent e;
-    e.t_ns = t;
-    e.kind = MvmEventKind::kPlanFailed;
-    e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(m0));
-    e.what = "injected_failure";
-    Event(e);
-    log_.solver_event = SolverEvent::kFailed;
-  }
-  if (f.engine_state == msg::EngineState::kFailed && m0 != Mode::kEngineOff) {
-    if (!engine_failure_logged_) {
-      engine_failure_logged_ = true;
-      MvmEvent e;
-      e.t_ns = t;
-      e.kind = MvmEventKind::kEngineFailure;
-      e.from_mode = e.to_mode = static_cast<std::int8_t>(mvm::ModeCode(m0));
-      e.what = "engine_failed";
-      Event(e);
-    }
-    Raise(Signal::kEngineFailure, t);
-  }
-  if (!start_issued_ && t >= params_.engine_start_time_ns) {
-    start_issued_ = true;
-    Raise(Signal::kStartCommand, t);
-  }
-  if (params_.has_shutdown_command && !shutdown_issued_ && t >= params_.shutdown_command_ns) {
-    shutdown_issued_ = true;
-    Raise(Signal::kShutdownCommand, t);
-  }
-  if (selector_.Current() == Mode::kEngineStartup) {
-    if (first_plan_ready_ && f.engine_state == msg::EngineState::kRunning) {
-      Raise(Signal::kFirstTrajectoryReady, t);
-    } else if (t - selector_.ModeEntryTime() >= params_.startup_timeout_ns) {
-      Raise(Signal::kStartupTimeout, t);
-    }
-  }
-  if (selector_.Current() == Mode::kTakeoff &&
-      nav_.r_I_m.x() >= targets_.TakeoffPad_I_m().x() + params_.takeoff.end_altitude_m) {
-    Raise(Signal::kTakeoffAltitudeReached, t);
-  }
-  if (solver_failure_) Raise(Signal::kSolverFailure, t);
-  if (selector_.Current() == Mode::kOptimal && active_.valid &&
-      active_.spec.phase == mvm::Phase::kDescent) {
-    const double h = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
-    const TimeNs t_end =
-        active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
-    if (h <= params_.landing.start_altitude_m || t >= t_end) {
-      Raise(Signal::kLandingAltitudeReached, t);
-    }
-  }
-  if (Touchdown(f)) Raise(Signal::kTouchdown, t);
-  if (selector_.Current() == Mode::kIdle &&
-      t - selector_.ModeEntryTime() >= params_.idle_time_ns) {
-    Raise(Signal::kIdleTimeout, t);
-  }
-
-  // Guidance and control for the mode we are now in.
-  const Mode mode = selector_.Current();
-  msg::ActuatorCommand cmd;
-  cmd.t_ns = t;
-  cmd.step = f.step;
-  cmd.mode = static_cast<std::int8_t>(mvm::ModeCode(mode));
-  gnc::PositionReference ref;
-  ref.r_I_m = nav_.r_I_m;
-  bool controlled = false;
-  log_.plan_time_s = 0.0;
-  switch (mode) {
-    case Mode::kEngineOff:
-      cmd.thrust_cmd_N = 0.0;
-      cmd.engine = engine_request_ == msg::EngineRequest::kShutdown ? msg::EngineRequest::kShutdown
-                                                                   : msg::EngineRequest::kNone;
-      break;
-    case Mode::kEngineStartup:
-      cmd.thrust_cmd_N = lim.thrust_min_N;
-      // Keep asking until the engine controller has started (a lost command must not matter).
-      cmd.engine = f.engine_state == msg::EngineState::kOff ? msg::EngineRequest::kStart
-                                                            : msg::EngineRequest::kNone;
-      break;
-    case Mode::kTakeoff:
-      ref = guidance::TakeoffReference(takeoff_, targets_.TakeoffPad_I_m(), nav_);
-      controlled = true;
-      break;
-    case Mode::kOptimal:
-      if (active_.valid) {
-        const double tp = NsToSeconds(t - active_.t0_ns);
-        const guidance::TrajectoryPoint p = guidance::Sample(active_.result.trajectory, tp);
-        ref.r_I_m = p.r_I_m;
-        ref.v_I_mps = p.v_I_mps;
-        const Vec3 g_I(-params_.control.gravity_mps2, 0.0, 0.0);
-        ref.a_I_mps2 = p.mass_kg > 0.0 ? Vec3(p.thrust_I_N / p.mass_kg + g_I) : Vec3::Zero();
-        log_.plan_time_s = tp;
-      } else {
-        ref.v_I_mps = Vec3::Zero();  // no plan (cannot happen by the table): hold position
-      }
-      controlled = true;
-      break;
-    case Mode::kLanding:
-      if (targets_.Emergency() &&
-          nav_.r_I_m.x() - targets_.LandingPad_I_m().x() > params_.landing.start_altitude_m) {
-        guidance::LandingParams fast = landing_;
-        fast.descent_rate_mps = params_.landing.emergency_descent_rate_mps;
-        ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, true);
-      } else {
-        ref = guidance::LandingReference(landing_, targets_.LandingPad_I_m(), nav_,
-                                         targets_.PadReachable());
-      }
-      controlled = true;
-      break;
-    case Mode::kIdle:
-      cmd.thrust_cmd_N = lim.thrust_min_N;
-      break;
-  }
-
-  control::ControlOutput out;
-  if (controlled) {
-    out = controller_.Step(ref, nav_, lim);
-    cmd.thrust_cmd_N = out.thrust_cmd_N;
-    cmd.vane_pitch_rad = out.vane_pitch_rad;
-    cmd.vane_yaw_rad = out.vane_yaw_rad;
-    cmd.vane_roll_rad = out.vane_roll_rad;
-  }
-
-  // Optimal guidance: the target manager decides on replanning (plans start at t_apply).
-  if (mode == Mode::kOptimal && active_.valid) {
-    mvm::TargetManagerInput in;
-    in.t_ns = t;
-    in.r_I_m = nav_.r_I_m;
-    in.v_I_mps = nav_.v_I_mps;
-    in.mass_kg = nav_.mass_kg;
-    in.limits = limits_;
-    in.request_outstanding = outstanding_.active;
-    in.plan = &active_.result.trajectory;
-    in.plan_t0_ns = active_.t0_ns;
-    if (auto spec = targets_.Update(in)) Issue(*spec, t);
-  }
-
-  // Flight log row of this period.
-  log_.t_ns = t;
-  log_.step = f.step;
-  log_.mode = cmd.mode;
-  log_.phase = static_cast<std::uint8_t>(targets_.CurrentPhase());
-  log_.engine_request = static_cast<std::uint8_t>(cmd.engine);
-  log_.engine_state = static_cast<std::uint8_t>(f.engine_state);
-  log_.r_I_m = nav_.r_I_m;
-  log_.v_I_mps = nav_.v_I_mps;
-  log_.mass_kg = nav_.mass_kg;
-  log_.tilt_rad = TiltAngle(nav_.q_BI);
-  log_.r_ref_I_m = controlled ? ref.r_I_m : nav_.r_I_m;
-  log_.v_ref_I_mps = controlled ? ref.v_I_mps : nav_.v_I_mps;
-  log_.a_ref_I_mps2 = controlled ? ref.a_I_mps2 : Vec3::Zero();
-  log_.err_r_I_m = nav_.r_I_m - log_.r_ref_I_m;
-  log_.err_v_I_mps = nav_.v_I_mps - log_.v_ref_I_mps;
-  log_.thrust_cmd_N = cmd.thrust_cmd_N;
-  log_.vane_pitch_rad = cmd.vane_pitch_rad;
-  log_.vane_yaw_rad = cmd.vane_yaw_rad;
-  log_.vane_roll_rad = cmd.vane_roll_rad;
-  log_.force_des_I_N = controlled ? out.force_des_I_N : Vec3::Zero();
-  log_.tilt_cmd_rad = controlled ? out.tilt_cmd_rad : 0.0;
-  log_.saturated = controlled && out.saturated ? 1 : 0;
-  log_.pad_reachable = targets_.PadReachable() ? 1 : 0;
-  log_.landing_pad = static_cast<std::int16_t>(targets_.LandingPadIndex());
-  log_.active_plan_id = active_.valid ? active_.id : 0;
-  log_.outstanding_plan_id = outstanding_.active ? outstanding_.id : 0;
-  log_.events_total = static_cast<std::uint32_t>(events_.size() + counters_.events_dropped);
-  return cmd;
+std::int16_t FlightSoftware::LandingPad() const {
+  return static_cast<std::int16_t>(targets_.LandingPadIndex());
 }
 
 }  // namespace fsvf::fsw

@@ -1,6 +1,7 @@
 #pragma once
-// The flight software of one G&C period: MVM (mode selector + target manager) -> guidance (takeoff,
-// optimal plan resampled by guidance::Sample, landing) -> control (LQR + allocation).
+// The flight software of one G&C period: read the frame -> MVM (mode manager: guards, transitions,
+// actions; target manager) -> guidance (takeoff, optimal plan resampled by guidance::Sample, landing)
+// -> control (LQR + allocation) -> flight log row.
 //
 // Pure and deterministic: time comes from the sensor frames, plans come in through OfferPlanResult
 // and are switched in exactly at their t_apply. Step() never blocks, never throws and does not
@@ -21,10 +22,11 @@
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/control/controller.hpp"
 #include "flight_sw/core/flight_log.hpp"
-#include "flight_sw/guidance/planner/plan_types.hpp"
 #include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+#include "flight_sw/guidance/planner/plan_types.hpp"
 #include "flight_sw/guidance/takeoff_landing/takeoff_landing.hpp"
+#include "flight_sw/mvm/mode_manager.hpp"
 #include "flight_sw/mvm/mode_selector.hpp"
 #include "flight_sw/mvm/target_manager.hpp"
 
@@ -62,7 +64,7 @@ class FlightSoftware {
   [[nodiscard]] const FlightLogRow& LastLog() const { return log_; }
   [[nodiscard]] const std::vector<MvmEvent>& Events() const { return events_; }
   [[nodiscard]] const FlightSwCounters& Counters() const { return counters_; }
-  [[nodiscard]] mvm::Mode Mode() const { return selector_.Current(); }
+  [[nodiscard]] mvm::Mode Mode() const { return modes_.Current(); }
   [[nodiscard]] const mvm::TargetManager& Targets() const { return targets_; }
   /// The plan being flown (empty trajectory if none) and its start time.
   [[nodiscard]] const guidance::Trajectory& ActivePlan() const { return active_.result.trajectory; }
@@ -84,17 +86,36 @@ class FlightSoftware {
     guidance::SolveResult result;
   };
 
-  void Event(const MvmEvent& e);
-  void Issue(const mvm::PlanSpec& spec, TimeNs t_ns);
+  /// Guidance of the current mode: a reference to track (modes 1-3) or an open-loop command.
+  struct ModeGuidance {
+    bool controlled = false;
+    gnc::PositionReference ref;
+    double thrust_cmd_N = 0.0;  ///< open loop (modes -1, 0, 4)
+    msg::EngineRequest engine = msg::EngineRequest::kNone;
+    double plan_time_s = 0.0;   ///< time along the active plan (mode 2)
+  };
+
+  // The steps of Step(), in order.
+  gnc::EngineLimits ReadFrame(const msg::SensorFrame& f);
   void HandleDueResult(TimeNs t_ns);
-  void Raise(mvm::Signal s, TimeNs t_ns);
-  void Perform(mvm::Action a, TimeNs t_ns);
-  [[nodiscard]] bool Touchdown(const msg::SensorFrame& f) const;
+  void RunModeLogic(const msg::SensorFrame& f);
+  [[nodiscard]] ModeGuidance Guide(mvm::Mode mode, const msg::SensorFrame& f,
+                                   const gnc::EngineLimits& lim) const;
+  void Replan(TimeNs t_ns);
+  void WriteLog(const msg::SensorFrame& f, const msg::ActuatorCommand& cmd, const ModeGuidance& g,
+                const control::ControlOutput& out);
+
+  [[nodiscard]] mvm::GuardInputs GuardInputsOf(const msg::SensorFrame& f) const;
+  void Perform(const mvm::ActionEffects& effects, TimeNs t_ns);
+  void Issue(const mvm::PlanSpec& spec, TimeNs t_ns);
+  void Event(const MvmEvent& e);
+  [[nodiscard]] std::int8_t ModeCode() const;
+  [[nodiscard]] std::int16_t LandingPad() const;
 
   VehicleParams vehicle_;
   FlightSwParams params_;
   control::Controller controller_;
-  mvm::ModeSelector selector_;
+  mvm::ModeManager modes_;
   mvm::TargetManager targets_;
   guidance::TakeoffParams takeoff_;
   guidance::LandingParams landing_;
@@ -110,14 +131,7 @@ class FlightSoftware {
   int first_plan_retries_left_ = 0;
   bool first_plan_ready_ = false;
   bool solver_failure_ = false;   // raised this period (failed result or injection)
-  bool injection_done_ = false;
 
-  // Mode bookkeeping.
-  bool start_issued_ = false;
-  bool shutdown_issued_ = false;
-  bool airborne_seen_ = false;
-  bool engine_failure_logged_ = false;
-  msg::EngineRequest engine_request_ = msg::EngineRequest::kNone;
   gnc::NavState nav_;
   gnc::EngineLimits limits_;
   TimeNs last_t_ns_ = 0;
