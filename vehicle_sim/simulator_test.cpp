@@ -8,7 +8,7 @@
 #include "common/math/rotation.hpp"
 #include "vehicle_sim/environment.hpp"
 #include "vehicle_sim/open_loop.hpp"
-#include "vehicle_sim/test_support.hpp"
+#include "vehicle_sim/test_support/sim_fixture.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 using namespace fsvf;

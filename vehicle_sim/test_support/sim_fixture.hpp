@@ -1,5 +1,6 @@
 #pragma once
-// Fixtures shared by the vehicle_sim tests: the DTV test vehicle, commands, stepping at the G&C rate.
+// Test fixture (never in production code) of the vehicle_sim tests: the DTV test vehicle, commands,
+// stepping at the G&C rate.
 #include <catch2/catch.hpp>
 
 #include "common/msg/messages.hpp"
