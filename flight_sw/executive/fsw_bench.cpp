@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--deadline-s", deadline_s,
                  "override the solver's wall-clock deadline (a deterministic run needs a large one)");
   fsvf::AddVersionFlag(app, "fsw_bench");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
     VehicleParams vehicle = vehicle_path.empty() ? fsw::test::DtvVehicle() : LoadVehicleFile(vehicle_path);
     fsw::FlightSwParams params = fsw::test::ThreePadParams();

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-order", max_order, "CVODE maximum order (0: default)");
   app.add_flag("--no-init-step", no_init_step, "let CVODE estimate the first step after each reinit");
   fsvf::AddVersionFlag(app, "vehicle_sim_bench");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const fsvf::VehicleParams vehicle = fsvf::LoadVehicleFile(vehicle_path);
     fsvf::SimMissionParams m;

@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-baseline", no_baseline, "skip the MUMPS baseline (cold solves of the same set)");
   cli.add_flag("--verbose", verbose, "one line per problem on stderr");
   fsvf::AddVersionFlag(cli, "guidance_bench");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = fsvf::ParseCommandLine(cli, argc, argv)) return *code;
 
   SolverOptions so;
   so.nodes = nodes;

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   cli.add_option("--problem", problem_file, "problem YAML file (see config/guidance/)");
   cli.add_flag("--json", json, "print the result as JSON");
   fsvf::AddVersionFlag(cli, "guidance_plan");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = fsvf::ParseCommandLine(cli, argc, argv)) return *code;
   if (problem_file.empty()) {
     std::fprintf(stderr, "guidance_plan: --problem FILE.yaml is required\n");
     return 2;
