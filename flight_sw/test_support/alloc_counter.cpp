@@ -40,6 +40,8 @@ void CountAllocationsOnThisThread(bool on) { t_counting = on; }
 std::uint64_t CountedAllocations() { return g_counted.load(std::memory_order_relaxed); }
 }  // namespace fsvf::test
 
+// The C library's and the sanitizers' function names from here on.
+// NOLINTBEGIN(readability-identifier-naming)
 #ifdef FSVF_ALLOC_COUNTER_SANITIZER
 
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
@@ -178,3 +180,4 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::fre
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 #endif  // FSVF_ALLOC_COUNTER_SANITIZER
+// NOLINTEND(readability-identifier-naming)

@@ -84,9 +84,9 @@ class Sim {
     Vec3 dr, dv;
     Quat dq;
     Vec3 dw;
-    double dT;
+    double dT = 0;
     Vec3 dvanes;
-    double dm;
+    double dm = 0;
   };
 
   [[nodiscard]] Deriv F(const SimState& s, double t_cmd, const Vec3& vane_cmd) const {
