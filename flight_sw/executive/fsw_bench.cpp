@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/config_overrides.hpp"
 #include "common/config/config_node.hpp"
 #include "common/params/vehicle_loader.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
@@ -34,13 +35,14 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "maximum simulated time [s]");
   app.add_option("--deadline-s", deadline_s,
                  "override the solver's wall-clock deadline (a deterministic run needs a large one)");
+  fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "fsw_bench");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   try {
     VehicleParams vehicle = vehicle_path.empty() ? fsw::test::DtvVehicle() : LoadVehicleFile(vehicle_path);
     fsw::FlightSwParams params = fsw::test::ThreePadParams();
     if (!mission_path.empty()) {
-      MissionDocument doc = LoadMissionDocument(mission_path, vehicle_path);
+      MissionDocument doc = LoadMissionDocument(mission_path, vehicle_path, overrides.Overrides());
       params = fsw::ParseMissionFlightSw(doc.root, doc.header);
     }
     if (deadline_s > 0.0) params.guidance.solver.deadline_s = deadline_s;
