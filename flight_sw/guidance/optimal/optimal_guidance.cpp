@@ -88,7 +88,7 @@ void FillX(const GuidanceNlp& nlp, const OptimalProblem& p, const std::vector<Tr
     x[static_cast<std::size_t>(nlp.Eta(k))] = (p.enable_max_speed && k > 0) ? std::max(over, 0.0) : 0.0;
   }
   for (int k = 0; k + 1 < N; ++k) {
-    const Vec3 u = (nodes[static_cast<std::size_t>(k + 1)].thrust_I_N - nodes[static_cast<std::size_t>(k)].thrust_I_N) / h;
+    const Vec3 u = (nodes[static_cast<std::size_t>(k) + 1].thrust_I_N - nodes[static_cast<std::size_t>(k)].thrust_I_N) / h;
     for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(nlp.U(k, j))] = u[j];
   }
   x[static_cast<std::size_t>(nlp.Tf())] = tf;

@@ -336,7 +336,7 @@ TEST_CASE("unreachable targets are decided by the bound, without an infeasible m
 TEST_CASE("invalid input returns kInvalidInput immediately and never throws", "[optimal_guidance][status]") {
   const GuidanceCase c = Load("dtv_descent");
   OptimalGuidance g(c.solver);
-  auto expect_invalid = [&](OptimalProblem q) {
+  auto expect_invalid = [&](const OptimalProblem& q) {
     SolveResult r;
     REQUIRE_NOTHROW(r = g.Solve(q));
     CHECK(r.status == SolveStatus::kInvalidInput);

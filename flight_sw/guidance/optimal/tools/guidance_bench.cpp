@@ -143,7 +143,7 @@ double CpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-nlohmann::json Stats(std::vector<Timing> s) {
+nlohmann::json Stats(const std::vector<Timing>& s) {
   nlohmann::json j;
   j["count"] = s.size();
   if (s.empty()) return j;
