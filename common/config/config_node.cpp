@@ -217,8 +217,8 @@ std::string Range::Describe() const {
 ConfigNode::ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved,
                        std::string path)
     : state_(std::move(state)),
-      node_(std::move(node)),
-      resolved_(std::move(resolved)),
+      node_(node),  // YAML::Node is a handle without a move constructor: std::move would copy too
+      resolved_(resolved),
       path_(std::move(path)),
       used_(std::make_shared<std::vector<std::string>>()) {}
 
@@ -385,7 +385,7 @@ std::string ConfigNode::String(const std::string& key, const std::string& dflt) 
 }
 
 std::string ConfigNode::Choice(const std::string& key, const std::vector<std::string>& choices) {
-  const std::string s = String(key);
+  std::string s = String(key);  // not const: returned by move
   if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;

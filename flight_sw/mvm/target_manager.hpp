@@ -93,7 +93,7 @@ class TargetManager {
   /// The state predicted at t_apply: along the plan, plus the deviation (e_r + e_v * dt, e_v).
   struct Predicted {
     Vec3 r_I_m, v_I_mps, thrust_I_N;
-    double mass_kg;
+    double mass_kg = 0;
   };
   [[nodiscard]] static Predicted Predict(const guidance::Trajectory& plan, TimeNs plan_t0_ns,
                                          TimeNs now_ns, TimeNs t_apply_ns, const Vec3& r_I_m,
