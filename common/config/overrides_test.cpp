@@ -160,6 +160,7 @@ CliRun RunCli(std::vector<std::string> args) {
   OverrideOptions options(app);
   args.insert(args.begin(), "prog");
   std::vector<char*> argv;
+  argv.reserve(args.size());
   for (std::string& a : args) argv.push_back(a.data());
   std::ostringstream err;
   std::streambuf* old = std::cerr.rdbuf(err.rdbuf());
