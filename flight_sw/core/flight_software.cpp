@@ -134,15 +134,18 @@ void FlightSoftware::RunModeLogic(const msg::SensorFrame& f) {
   if (start.first_engine_failure) {
     Event(MakeMvmEvent(t, MvmEventKind::kEngineFailure, ModeCode(), ModeCode(), "engine_failed"));
   }
-  // Each guard sees the effect of the transitions before it (inputs rebuilt every time).
+  // Each guard sees the effect of the transitions before it: only an action changes the inputs, so
+  // they are rebuilt after each one (not before every guard: the G&C step's cost).
+  mvm::GuardInputs in = GuardInputsOf(f);
   for (const mvm::Signal s : mvm::kGuardOrder) {
-    if (!modes_.Holds(s, GuardInputsOf(f))) continue;
+    if (!modes_.Holds(s, in)) continue;
     const std::optional<mvm::ModeTransition> tr = modes_.Apply(s, t);
     if (!tr) continue;
     Event(MakeMvmEvent(t, MvmEventKind::kTransition, Code(tr->event.from), Code(tr->event.to),
                        mvm::SignalName(tr->event.signal), mvm::ActionName(tr->event.action),
                        LandingPad()));
     Perform(tr->effects, t);
+    in = GuardInputsOf(f);
   }
 }
 
