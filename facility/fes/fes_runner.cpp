@@ -132,24 +132,6 @@ FesResult RunFes(const MissionFile& m, const FesOptions& opt) {
   return res;
 }
 
-std::string OneLineSummary(const run::RunRecord& r) {
-  std::string s = fmt::format("{} ({}): {}", r.mission, run::RunKindLabel(r.kind), run::VerdictText(r));
-  if (r.facts) {
-    const run::FlightFacts& f = *r.facts;
-    if (f.landing_error_m) {
-      s += fmt::format("  landing error {:.3f} m  vz {:.3f} m/s  tilt {:.2f} deg", *f.landing_error_m,
-                       *f.touchdown_vz_mps, *f.tilt_deg);
-    } else {
-      s += "  no touchdown";
-    }
-    if (f.fuel_used_kg) s += fmt::format("  fuel {:.3f} kg", *f.fuel_used_kg);
-    s += fmt::format("  {} plans applied", f.plans_applied);
-  }
-  if (r.realtime_factor && r.kind == run::RunKind::kFes) s += fmt::format("  realtime x{:.0f}", *r.realtime_factor);
-  if (r.command_digest) s += "  digest " + *r.command_digest;
-  return s;
-}
-
 bool PlotRunFolder(const std::string& run_dir) {
   bool ok = true;
   for (const char* script : {"plot_trajectory.py", "plot_timeseries.py"}) {

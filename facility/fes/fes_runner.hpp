@@ -38,9 +38,6 @@ struct FesResult {
 /// after construction except for output I/O errors (std::runtime_error naming the file).
 [[nodiscard]] FesResult RunFes(const MissionFile& mission, const FesOptions& options);
 
-/// One line for a terminal: verdict, landing error (or "no touchdown"), touchdown speed, fuel...
-[[nodiscard]] std::string OneLineSummary(const run::RunRecord& r);
-
 /// Draws trajectory.png and timeseries.png of a run folder (Debian's /usr/bin/python3); returns
 /// false and leaves plot.err in the folder if a plot failed.
 bool PlotRunFolder(const std::string& run_dir);

@@ -145,6 +145,24 @@ void Judge(const PassCriteria& c, const std::vector<PadParams>& pads, run::RunRe
   record.criteria = ToJson(c);
 }
 
+std::string OneLineSummary(const run::RunRecord& r) {
+  std::string s = fmt::format("{} ({}): {}", r.mission, run::RunKindLabel(r.kind), run::VerdictText(r));
+  if (r.facts) {
+    const run::FlightFacts& f = *r.facts;
+    if (f.landing_error_m) {
+      s += fmt::format("  landing error {:.3f} m  vz {:.3f} m/s  tilt {:.2f} deg", *f.landing_error_m,
+                       *f.touchdown_vz_mps, *f.tilt_deg);
+    } else {
+      s += "  no touchdown";
+    }
+    if (f.fuel_used_kg) s += fmt::format("  fuel {:.3f} kg", *f.fuel_used_kg);
+    s += fmt::format("  {} plans applied", f.plans_applied);
+  }
+  if (r.realtime_factor && r.kind == run::RunKind::kFes) s += fmt::format("  realtime x{:.0f}", *r.realtime_factor);
+  if (r.command_digest) s += "  digest " + *r.command_digest;
+  return s;
+}
+
 nlohmann::json ToJson(const PassCriteria& c) {
   return {{"expect", ToString(c.expect)},
           {"landing_pad", c.landing_pad},

@@ -51,4 +51,8 @@ using run::Verdict;
 /// record.verdict and record.criteria. The one verdict path of the FES and the SVF.
 void Judge(const PassCriteria& c, const std::vector<PadParams>& pads, run::RunRecord& record);
 
+/// One line for a terminal (fes, svf_verdict): mission, run kind, verdict, landing error (or
+/// "no touchdown"), touchdown speed, tilt, fuel, plans applied, command digest.
+[[nodiscard]] std::string OneLineSummary(const run::RunRecord& r);
+
 }  // namespace fsvf::facility

@@ -77,20 +77,7 @@ int main(int argc, char** argv) {
     std::cerr << "svf_verdict: " << e.what() << '\n';
     return 3;
   }
-  std::string line = r.mission + " (" + fsvf::run::RunKindLabel(r.kind) + "): " + fsvf::run::VerdictText(r);
-  if (r.facts) {
-    if (r.facts->landing_error_m) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "  landing error %.3f m  vz %.3f m/s  tilt %.2f deg  plans %d",
-                    *r.facts->landing_error_m, *r.facts->touchdown_vz_mps, *r.facts->tilt_deg,
-                    r.facts->plans_applied);
-      line += buf;
-    } else {
-      line += "  no touchdown";
-    }
-  }
-  if (r.command_digest) line += "  digest " + *r.command_digest;
-  std::printf("%s\n", line.c_str());
+  std::printf("%s\n", fsvf::facility::OneLineSummary(r).c_str());
   if (r.verdict) {
     for (const auto& x : r.verdict->failures) std::printf("  - %s\n", x.c_str());
   }
