@@ -30,6 +30,18 @@ const char* ToString(SolveStatus status) {
   return "unknown";
 }
 
+const char* ToString(Infeasibility why) {
+  switch (why) {
+    case Infeasibility::kNone: return "none";
+    case Infeasibility::kThrustBelowWeight: return "thrust_below_weight";
+    case Infeasibility::kMinThrustAboveWeight: return "min_thrust_above_weight";
+    case Infeasibility::kUnreachable: return "unreachable";
+    case Infeasibility::kGlideCone: return "glide_cone";
+    case Infeasibility::kOther: return "other";
+  }
+  return "other";
+}
+
 const char* ToString(ProblemKind kind) {
   return kind == ProblemKind::kMinFuel ? "min_fuel" : "min_landing_error";
 }
@@ -462,12 +474,14 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
   // Structural infeasibility, decided without Ipopt.
   if (p.thrust_min_N > ThrustUpper(p, std::max(p.rf_I_m[0], p.r0_I_m[0]))) {
     res.status = SolveStatus::kInfeasible;
+    res.infeasibility = Infeasibility::kOther;
     res.message = "thrust_min_N above the altitude-derated maximum thrust";
     res.solve_ms = ElapsedMs(t0);
     return res;
   }
   if (p.enable_glide_slope && p.rf_I_m[0] + p.r_tol_m < p.glide_apex_I_m[0]) {
     res.status = SolveStatus::kInfeasible;
+    res.infeasibility = Infeasibility::kGlideCone;
     res.message = "target below the glide-slope apex";
     res.solve_ms = ElapsedMs(t0);
     return res;
@@ -488,6 +502,7 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     res.kkt_fallbacks += r.kkt_fallback ? 1 : 0;
     res.landing_error_m = r.landing_error_m;
     res.message = r.message;
+    res.infeasibility = r.status == SolveStatus::kInfeasible ? Infeasibility::kOther : Infeasibility::kNone;
   };
   auto run = [&](ProblemKind kind, const Trajectory* warm) {
     Impl::Run r = impl_->RunOnce(p, kind, options_, warm, deadline);
@@ -501,6 +516,7 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
   } else if (unreachable) {
     if (!options_.auto_min_error) {
       res.status = SolveStatus::kInfeasible;
+      res.infeasibility = Infeasibility::kUnreachable;
       res.message = "target out of reach (fuel or time lower bound)";
     } else {
       finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);

@@ -9,7 +9,6 @@
 #include <memory>
 #include <string>
 #include <utility>
-#include <utility>
 #include <vector>
 
 #include "common/math/types.hpp"
@@ -22,9 +21,21 @@ enum class SolveStatus { kSuccess, kAcceptable, kInfeasible, kDeadline, kNumeric
   return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
 }
 enum class ProblemKind { kMinFuel, kMinLandingError };  // eq. 19-31 / eq. 32
+/// Why a solve is kInfeasible (kNone for every other status). Decided by cheap certificates before the
+/// solve where possible, else from Ipopt's infeasibility statuses (kOther).
+enum class Infeasibility {
+  kNone,
+  kThrustBelowWeight,     ///< T_max (derated) < m_dry |g| over the horizon: cannot hover or brake
+  kMinThrustAboveWeight,  ///< T_min > m0 |g|: cannot descend / stop climbing
+  kUnreachable,           ///< fuel, time window or kinematic reach rules the target out
+  kGlideCone,             ///< the current state is outside the glide cone and cannot get inside it
+  kOther,                 ///< Ipopt declared it infeasible (local infeasibility, restoration failure)
+};
 
 const char* ToString(SolveStatus status);  // "success", "acceptable", "infeasible", ...
 const char* ToString(ProblemKind kind);    // "min_fuel", "min_landing_error"
+/// "none", "thrust_below_weight", "min_thrust_above_weight", "unreachable", "glide_cone", "other"
+const char* ToString(Infeasibility why);
 
 struct OptimalProblem {
   Vec3 gravity_I_mps2{-9.80665, 0.0, 0.0};
@@ -100,6 +111,7 @@ struct Trajectory {
 
 struct SolveResult {
   SolveStatus status = SolveStatus::kInvalidInput;
+  Infeasibility infeasibility = Infeasibility::kNone;  ///< set whenever status == kInfeasible
   ProblemKind kind = ProblemKind::kMinFuel;  ///< kind actually solved
   Trajectory trajectory;                     ///< empty unless a solve ran
   double tf_s = 0.0;
@@ -111,7 +123,7 @@ struct SolveResult {
   int kkt_fallbacks = 0;                     ///< solves the stage KKT solver handed to MUMPS
   int solves = 0;                            ///< Ipopt solves run (0: decided by pre-checks)
   double landing_error_m = 0.0;              ///< horizontal distance of r(tf) to the target
-  std::string message;                       ///< short reason (pre-check, Ipopt status)
+  std::string message;                       ///< short reason (pre-check, Ipopt status); one line
 };
 
 /// A result the flight software may fly: a flyable status and at least two points to interpolate.

@@ -371,6 +371,12 @@ TEST_CASE("invalid input returns kInvalidInput immediately and never throws", "[
   CHECK_THROWS_AS(OptimalGuidance(two), std::invalid_argument);
   CHECK(std::string(ToString(SolveStatus::kSuccess)) == "success");
   CHECK(std::string(ToString(SolveStatus::kDeadline)) == "deadline");
+  CHECK(std::string(ToString(Infeasibility::kNone)) == "none");
+  CHECK(std::string(ToString(Infeasibility::kThrustBelowWeight)) == "thrust_below_weight");
+  CHECK(std::string(ToString(Infeasibility::kMinThrustAboveWeight)) == "min_thrust_above_weight");
+  CHECK(std::string(ToString(Infeasibility::kUnreachable)) == "unreachable");
+  CHECK(std::string(ToString(Infeasibility::kGlideCone)) == "glide_cone");
+  CHECK(std::string(ToString(Infeasibility::kOther)) == "other");
 }
 
 TEST_CASE("infeasible problems return kInfeasible quickly", "[optimal_guidance][status]") {
