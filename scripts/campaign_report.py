@@ -1,0 +1,31 @@
+#!/usr/bin/python3
+"""Campaign report: DIR/report/index.html (static, no JavaScript) and its PNG plots from a campaign
+folder's runs.csv, solves.csv and summary.json (docs/campaign_report.md).
+usage: /usr/bin/python3 scripts/campaign_report.py DIR
+exit 0 report written, 2 missing or malformed input (file:line:col: key: reason on stderr)."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from report.errors import InputError  # noqa: E402
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1].startswith("-"):
+        print("usage: campaign_report.py DIR", file=sys.stderr)
+        return 2
+    folder = argv[1]
+    from report import load, page
+    try:
+        summary, runs, dispersed, solves = load.read_campaign(folder)
+    except InputError as e:
+        print(f"campaign_report: {e}", file=sys.stderr)
+        return 2
+    path = page.build(folder, summary, runs, dispersed, solves)
+    print(f"campaign_report: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
