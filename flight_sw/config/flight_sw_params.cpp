@@ -1,6 +1,8 @@
 #include "flight_sw/config/flight_sw_params.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace fsvf::fsw {
 namespace {
@@ -63,12 +65,19 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
         l->Number("start_altitude_m", p.landing.start_altitude_m, Range::Positive());
     p.landing.emergency_descent_rate_mps = l->Number(
         "emergency_descent_rate_mps", p.landing.emergency_descent_rate_mps, Range::Positive());
+    p.landing.divert_max_distance_m =
+        l->Number("divert_max_distance_m", p.landing.divert_max_distance_m, Range::NonNegative());
+    p.landing.divert_min_height_m =
+        l->Number("divert_min_height_m", p.landing.divert_min_height_m, Range::NonNegative());
+    p.landing.divert_speed_mps =
+        l->Number("divert_speed_mps", p.landing.divert_speed_mps, Range::Positive());
     l->Finish();
   }
 
   // Targets: pad names refer to the top-level pads list.
   TargetParams& tg = p.targets;
   tg.pads = std::move(pads);
+  std::optional<ConfigNode> ascent_node;  // checked against the landing altitudes below
   {
     ConfigNode t = n.Child("targets");
     tg.takeoff_pad = t.Has("takeoff_pad") ? PadIndex(t, "takeoff_pad", tg.pads) : 0;
@@ -80,6 +89,7 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
       tg.ascent_v_I_mps = a->Vector3("v_I_mps", Vec3::Zero());
       if (tg.ascent_r_I_m.x() <= 0.0) a->Fail("r_I_m", "ascent target must be above ground (Up > 0)");
       a->Finish();
+      ascent_node = *a;
     }
     for (ConfigNode& a : t.List("abort_pads")) {
       tg.abort_pads.push_back(PadIndex(a, "pad", tg.pads));
@@ -111,6 +121,16 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
     rp.late_plan_max_s = r->Number("late_plan_max_s", rp.late_plan_max_s, Range::NonNegative());
     rp.first_plan_retries = r->Integer("first_plan_retries", rp.first_plan_retries, Range{0, 100});
     r->Finish();
+  }
+
+  if (auto m = n.OptionalChild("monitor")) {
+    MonitorParams& mp = p.monitor;
+    mp.hover_margin = m->Number("hover_margin", mp.hover_margin, Range::NonNegative());
+    mp.descent_margin = m->Number("descent_margin", mp.descent_margin, Range::NonNegative());
+    mp.confirm_s = m->Number("confirm_s", mp.confirm_s, Range::NonNegative());
+    mp.fuel_reserve_factor =
+        m->Number("fuel_reserve_factor", mp.fuel_reserve_factor, Range::NonNegative());
+    m->Finish();
   }
 
   if (auto g = n.OptionalChild("guidance")) {
@@ -154,6 +174,33 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
     p.control = control::ParseControlParams(*c);
   }
   p.control.period_s = NsToSeconds(p.period_ns);
+
+  // An ascent target at or below the height where takeoff guidance hands over, or where landing
+  // guidance takes over over any pad the descent may fly to, makes the descent plan start inside
+  // landing guidance: the vehicle would land vertically where the ascent ended (tens of metres off).
+  if (ascent_node) {
+    const double up = tg.ascent_r_I_m.x();
+    const double over_pad_m = std::max(p.landing.start_altitude_m, p.guidance.descent_final_altitude_m);
+    std::vector<int> pads_flown = {tg.landing_pad};
+    for (const RetargetCommand& r : tg.retargets) pads_flown.push_back(r.pad_index);
+    for (const int i : pads_flown) {
+      const Pad& pad = tg.pads[static_cast<std::size_t>(i)];
+      const double min_up = pad.r_I_m.x() + over_pad_m;
+      if (!(up > min_up)) {
+        ascent_node->Fail("r_I_m", "ascent target Up " + FormatShortest(up) +
+                                       " m must be above the altitude where landing guidance takes over (" +
+                                       FormatShortest(min_up) + " m over pad '" + pad.name +
+                                       "': landing.start_altitude_m / guidance.descent_final_altitude_m)");
+      }
+    }
+    const double takeoff_up = tg.pads[static_cast<std::size_t>(tg.takeoff_pad)].r_I_m.x() +
+                              p.takeoff.end_altitude_m;
+    if (!(up > takeoff_up)) {
+      ascent_node->Fail("r_I_m", "ascent target Up " + FormatShortest(up) +
+                                     " m must be above the end of takeoff guidance (" +
+                                     FormatShortest(takeoff_up) + " m: takeoff pad + takeoff.end_altitude_m)");
+    }
+  }
 
   n.Finish();
   return p;

@@ -76,6 +76,27 @@ struct LandingConfig {
   /// Emergency landing (from mode 2, no plan): descend at this rate while above start_altitude_m,
   /// then at descent_rate_mps (0.5 m/s from 100 m would take more than 3 minutes).
   double emergency_descent_rate_mps = 2.0;
+  /// Retarget while landing guidance is active (docs/flight_sw.md, "Retargets"): accepted and flown
+  /// as a divert (hover-taxi at divert_speed_mps, then the vertical landing) when the new pad is at
+  /// most divert_max_distance_m away horizontally, the vehicle is higher than divert_min_height_m
+  /// over it and the fuel covers the divert; otherwise rejected with an event and a reason.
+  double divert_max_distance_m = 30.0;
+  double divert_min_height_m = 1.0;
+  double divert_speed_mps = 1.5;
+};
+
+/// Feasibility monitor (docs/flight_sw.md, "Declared infeasibility"): the engine ranges of the sensor
+/// frame against the estimated weight, and the fuel left against the plan's needs.
+struct MonitorParams {
+  /// thrust_below_weight: T_max < (1 + hover_margin) m g (no authority left to hover and brake).
+  double hover_margin = 0.05;
+  /// min_thrust_above_weight: T_min > m g / (1 + descent_margin) (cannot stop climbing / descend).
+  double descent_margin = 0.05;
+  /// A condition must hold this long before it is declared (sensor noise on the mass).
+  double confirm_s = 0.2;
+  /// fuel_short: fuel left < fuel_reserve_factor x (planned burn to the plan's end + the vertical
+  /// landing), checked once per plan period in optimal guidance (descent plans).
+  double fuel_reserve_factor = 1.0;
 };
 
 struct FlightSwParams {
@@ -90,6 +111,7 @@ struct FlightSwParams {
   LandingConfig landing;
   TargetParams targets;
   ReplanParams replan;
+  MonitorParams monitor;
   GuidanceParams guidance;
   control::ControlParams control;
   bool inject_solver_failure = false;    ///< test missions: from this time on every solve "fails"

@@ -137,6 +137,31 @@ TEST_CASE("Bad flight_sw input is rejected with file:line:col, key and reason", 
     const std::string e = ErrorOf(Replace(ok, "r_I_m: [100, -50, 25]", "r_I_m: [-1, -50, 25]"));
     CHECK_THAT(e, Catch::Contains("ascent.r_I_m: ascent target must be above ground"));
   }
+  // Defect 6: an ascent target below the height where landing guidance takes over made the descent
+  // start inside landing guidance (the vehicle landed vertically ~60 m off the pad).
+  SECTION("ascent target below the landing guidance altitude") {
+    const std::string yaml = Replace(Replace(ok, "start_altitude_m: 4.0", "start_altitude_m: 30.0"),
+                                     "r_I_m: [100, -50, 25]", "r_I_m: [25, -50, 25]");
+    const std::string e = ErrorOf(yaml);
+    CHECK_THAT(e, Catch::Matches("mission.yaml:[0-9]+:[0-9]+: flight_sw.targets.ascent.r_I_m: ascent "
+                                 "target Up 25 m must be above the altitude where landing guidance "
+                                 "takes over \\(30 m over pad 'landing'.*"));
+    // The one the defect report flew: 3 m, under the default 4 m (and the 4.5 m takeoff end).
+    CHECK_THAT(ErrorOf(Replace(ok, "r_I_m: [100, -50, 25]", "r_I_m: [3, -50, 25]")),
+               Catch::Contains("ascent.r_I_m: ascent target Up 3 m must be above the altitude where "
+                               "landing guidance takes over (4 m over pad 'landing'"));
+  }
+  SECTION("ascent target at the end of takeoff guidance") {
+    const std::string e = ErrorOf(Replace(ok, "r_I_m: [100, -50, 25]", "r_I_m: [4.5, -50, 25]"));
+    CHECK_THAT(e, Catch::Contains("ascent.r_I_m: ascent target Up 4.5 m must be above the end of "
+                                  "takeoff guidance (4.5 m"));
+  }
+  SECTION("the edge: just above the landing guidance altitude is accepted") {
+    const std::string yaml = Replace(Replace(ok, "start_altitude_m: 4.0", "start_altitude_m: 30.0"),
+                                     "r_I_m: [100, -50, 25]", "r_I_m: [30.000000000000004, -50, 25]");
+    CHECK_FALSE(ErrorOf(Replace(yaml, "30.000000000000004", "30")).empty());
+    CHECK(ErrorOf(yaml).empty());
+  }
 }
 
 TEST_CASE("The documented example states the defaults (except its targets)", "[fsw_config]") {
