@@ -16,12 +16,13 @@ def main(argv):
         print("usage: campaign_report.py DIR", file=sys.stderr)
         return 2
     folder = argv[1]
-    from report import load, page
+    from report import load
     try:
         summary, runs, dispersed, solves = load.read_campaign(folder)
     except InputError as e:
         print(f"campaign_report: {e}", file=sys.stderr)
         return 2
+    from report import page  # matplotlib: only once the inputs are known good (fast exit 2)
     path = page.build(folder, summary, runs, dispersed, solves)
     print(f"campaign_report: {path}")
     return 0
