@@ -112,7 +112,13 @@ class ValueSink {
 
 }  // namespace
 
-void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, double min_error_fuel_weight) {
+double GuidanceNlp::GlideRow(const Vec3& r) const {
+  const Vec3 d = r - p_.glide_apex_I_m;
+  return d[0] * d[0] - tan2_glide_ * (d[1] * d[1] + d[2] * d[2]);
+}
+
+void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, double min_error_fuel_weight,
+                        bool soft_glide) {
   p_ = p;
   kind_ = kind;
   nodes_ = nodes;
@@ -121,6 +127,8 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   n_ = kNodeVars * nodes + 3 * nk + 1;
   const bool min_err = kind == ProblemKind::kMinLandingError;
   const bool glide = p.enable_glide_slope && !min_err;
+  soft_glide_ = glide && soft_glide;
+  thrust0_free_ = p.thrust0_free;
   const bool tilt = p.enable_tilt && p.tilt_max_rad < 0.5 * kPi - 1e-6;
   tan2_tilt_ = tilt ? std::pow(std::tan(p.tilt_max_rad), 2) : 0.0;
   tan2_glide_ = glide ? std::pow(std::tan(p.glide_slope_rad), 2) : 0.0;
@@ -134,6 +142,11 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   // Rows: dynamics, then path constraints node by node.
   n_dyn_rows_ = 10 * nk;
   path_rows_.clear();
+  if (thrust0_free_) {  // node 0's thrust is a variable: its ring and tilt rows too
+    path_rows_.push_back({RowKind::kThrustLow, 0});
+    path_rows_.push_back({RowKind::kThrustUp, 0});
+    if (tilt) path_rows_.push_back({RowKind::kTilt, 0});
+  }
   for (int k = 1; k < nodes; ++k) {
     path_rows_.push_back({RowKind::kThrustLow, k});
     path_rows_.push_back({RowKind::kThrustUp, k});
@@ -148,7 +161,8 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
                       static_cast<std::uint32_t>((glide ? 1u : 0u) | (tilt ? 2u : 0u) |
                                                  (p.enable_max_speed ? 4u : 0u) |
                                                  (p.enable_thrust_rate ? 8u : 0u) | (beta_ != 0.0 ? 16u : 0u) |
-                                                 (drop_final_glide_ ? 32u : 0u)),
+                                                 (drop_final_glide_ ? 32u : 0u) | (soft_glide_ ? 64u : 0u) |
+                                                 (thrust0_free_ ? 128u : 0u)),
                       n_, m_};
 
   // Physical scales (a unit of each scaled variable is a typical magnitude of that quantity).
@@ -178,6 +192,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
     }
     set(Mass(k), p.mass_dry_kg, p.mass_kg, Mf);
     set(Eta(k), 0.0, p.enable_max_speed ? kInf : 0.0, Vr);
+    set(Sigma(k), 0.0, soft_glide_ && k > 0 ? kInf : 0.0, Lr * Lr);
     if (tilt) x_l_[static_cast<std::size_t>(T(k, 0))] = 0.0;
     if (p.enable_glide_slope) x_l_[static_cast<std::size_t>(R(k, 0))] = p.glide_apex_I_m[0];
   }
@@ -185,7 +200,7 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   for (int j = 0; j < 3; ++j) {
     set(R(0, j), p.r0_I_m[j], p.r0_I_m[j], Lr);
     set(V(0, j), p.v0_I_mps[j], p.v0_I_mps[j], Vr);
-    set(T(0, j), p.thrust0_I_N[j], p.thrust0_I_N[j], F);
+    if (!thrust0_free_) set(T(0, j), p.thrust0_I_N[j], p.thrust0_I_N[j], F);
   }
   set(Mass(0), p.mass_kg, p.mass_kg, Mf);
   set(Eta(0), 0.0, 0.0, Vr);
@@ -253,6 +268,9 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
     fuel_weight_ = 1.0;
     obj_scaling_ = fuel_scale;
   }
+  // Exact L1 penalty of the soft cone: a slack of Lr^2 at one node costs 10 x the fuel available, far
+  // above the cone's multipliers on feasible plans (so the plan is the hard one whenever that exists).
+  glide_weight_ = soft_glide_ ? 10.0 / (fuel_scale * Lr * Lr) : 0.0;
 
   // Derivative structure from one walk at a representative point (values are irrelevant). It depends
   // on the signature only (every emission is unconditional but for flags in it): reused while equal.
@@ -379,6 +397,7 @@ void GuidanceNlp::WalkJacobian(const double* x, Emit&& emit) const {
         emit(row, R(k, 0), 2.0 * (x[R(k, 0)] - p_.glide_apex_I_m[0]));
         emit(row, R(k, 1), -2.0 * tan2_glide_ * (x[R(k, 1)] - p_.glide_apex_I_m[1]));
         emit(row, R(k, 2), -2.0 * tan2_glide_ * (x[R(k, 2)] - p_.glide_apex_I_m[2]));
+        if (soft_glide_) emit(row, Sigma(k), 1.0);
         break;
       case RowKind::kSpeed:
         for (int j = 0; j < 3; ++j) emit(row, V(k, j), 2.0 * x[V(k, j)]);
@@ -476,6 +495,9 @@ double GuidanceNlp::Objective(const double* x) const {
   // integral |T| dt = fuel / alpha exactly under the RK4 mass update (the cost and the mass agree).
   const double fuel_cost = (x[Mass(0)] - x[Mass(nk)]) / p_.alpha_s_per_m + c * tf * (p_.lambda1 * su + p_.lambda2 * se);
   double f = fuel_weight_ * fuel_cost;
+  if (soft_glide_) {
+    for (int k = 1; k < nodes_; ++k) f += glide_weight_ * x[Sigma(k)];
+  }
   if (err_weight_ != 0.0) {
     for (int j = 1; j < 3; ++j) f += err_weight_ * std::pow(x[R(nk, j)] - p_.rf_I_m[j], 2);
   }
@@ -519,7 +541,7 @@ void GuidanceNlp::EvalConstraints(const double* x, double* g) const {
         const double du = x[R(k, 0)] - p_.glide_apex_I_m[0];
         const double de = x[R(k, 1)] - p_.glide_apex_I_m[1];
         const double dn = x[R(k, 2)] - p_.glide_apex_I_m[2];
-        out = du * du - tan2_glide_ * (de * de + dn * dn);
+        out = du * du - tan2_glide_ * (de * de + dn * dn) + (soft_glide_ ? x[Sigma(k)] : 0.0);
         break;
       }
       case RowKind::kSpeed: {
@@ -632,6 +654,9 @@ bool GuidanceNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool /*new
     grad_f[Eta(k)] = wf * 2.0 * p_.lambda2 * c * tf * w * x[Eta(k)];
   }
   grad_f[Tf()] = wf * c * (p_.lambda1 * su + p_.lambda2 * se);
+  if (soft_glide_) {
+    for (int k = 1; k < nodes_; ++k) grad_f[Sigma(k)] = glide_weight_;
+  }
   if (err_weight_ != 0.0) {
     for (int j = 1; j < 3; ++j) grad_f[R(nk, j)] = 2.0 * err_weight_ * (x[R(nk, j)] - p_.rf_I_m[j]);
   }

@@ -25,10 +25,13 @@ struct NlpSignature {
 
 class GuidanceNlp : public Ipopt::TNLP {
  public:
-  static constexpr int kNodeVars = 11;  // r(3) v(3) m T(3) eta
+  static constexpr int kNodeVars = 12;  // r(3) v(3) m T(3) eta sigma (glide-cone slack)
 
   /// Builds indices, bounds, scaling and derivative structure for `kind`. x0 must have size N().
-  void Setup(const OptimalProblem& p, ProblemKind kind, int nodes, double min_error_fuel_weight);
+  /// soft_glide: the glide-cone rows get a slack sigma_k >= 0 [m^2] with an exact L1 penalty (else
+  /// sigma is fixed to 0, which Ipopt removes: the hard problem's KKT system is unchanged).
+  void Setup(const OptimalProblem& p, ProblemKind kind, int nodes, double min_error_fuel_weight,
+             bool soft_glide = false);
   [[nodiscard]] int N() const { return n_; }
   [[nodiscard]] int M() const { return m_; }
   [[nodiscard]] const NlpSignature& Signature() const { return sig_; }
@@ -39,6 +42,10 @@ class GuidanceNlp : public Ipopt::TNLP {
   [[nodiscard]] int Mass(int k) const { return kNodeVars * k + 6; }
   [[nodiscard]] int T(int k, int j) const { return kNodeVars * k + 7 + j; }
   [[nodiscard]] int Eta(int k) const { return kNodeVars * k + 10; }
+  [[nodiscard]] int Sigma(int k) const { return kNodeVars * k + 11; }
+  [[nodiscard]] bool SoftGlide() const { return soft_glide_; }
+  /// Glide-cone row value (r_up - a_up)^2 - tan^2(gamma) |r_h - a_h|^2 at position r [m^2].
+  [[nodiscard]] double GlideRow(const Vec3& r_I_m) const;
   [[nodiscard]] int U(int k, int j) const { return kNodeVars * nodes_ + 3 * k + j; }
   [[nodiscard]] int Tf() const { return kNodeVars * nodes_ + 3 * (nodes_ - 1); }
   [[nodiscard]] int Nodes() const { return nodes_; }
@@ -131,6 +138,9 @@ class GuidanceNlp : public Ipopt::TNLP {
   double thrust_up_c0_ = 0.0;   // (1 - nu_D) T_max when altitude thrust is on, else T_max
   double beta_ = 0.0;           // 0 when altitude thrust is off
   bool drop_final_glide_ = false;
+  bool soft_glide_ = false;
+  bool thrust0_free_ = false;
+  double glide_weight_ = 0.0;   // L1 penalty per m^2 of glide-cone slack (cost units)
   double eps2_ = 0.0;           // |T| = sqrt(T.T + eps2) keeps the RK4 stages smooth
   double fuel_weight_ = 1.0;    // weight of the eq. 19 cost (1 for min-fuel, small for min-error)
   double err_weight_ = 0.0;     // weight of the squared horizontal miss (min-error)

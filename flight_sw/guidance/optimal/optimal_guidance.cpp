@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
@@ -98,6 +99,8 @@ void FillX(const GuidanceNlp& nlp, const OptimalProblem& p, const std::vector<Tr
     x[static_cast<std::size_t>(nlp.Mass(k))] = pt.mass_kg;
     const double over = pt.v_I_mps.norm() - p.v_max_mps;
     x[static_cast<std::size_t>(nlp.Eta(k))] = (p.enable_max_speed && k > 0) ? std::max(over, 0.0) : 0.0;
+    // Soft cone: the slack that makes the guess feasible (the bounds clamp it to 0 on a hard cone).
+    x[static_cast<std::size_t>(nlp.Sigma(k))] = nlp.SoftGlide() ? std::max(-nlp.GlideRow(pt.r_I_m), 0.0) : 0.0;
   }
   for (int k = 0; k + 1 < N; ++k) {
     const Vec3 u = (nodes[static_cast<std::size_t>(k) + 1].thrust_I_N - nodes[static_cast<std::size_t>(k)].thrust_I_N) / h;
@@ -167,6 +170,10 @@ std::vector<TrajectoryPoint> WarmNodes(const OptimalProblem& p, const Trajectory
   return pts;
 }
 
+// Ipopt's outcome as a SolveStatus. Infeasibility: Ipopt's own declaration (local infeasibility), a
+// failed restoration phase, or the iteration cap with the iterate still far from feasible (the
+// symptom of an infeasible problem the certificates did not catch): all kInfeasible, so the
+// min-landing-error fallback runs instead of depending on the cap.
 SolveStatus MapStatus(Ipopt::ApplicationReturnStatus s, bool deadline_hit, double violation) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return SolveStatus::kSuccess;
@@ -177,9 +184,51 @@ SolveStatus MapStatus(Ipopt::ApplicationReturnStatus s, bool deadline_hit, doubl
     case Ipopt::Search_Direction_Becomes_Too_Small:
       return violation < 1e-6 ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
     case Ipopt::Restoration_Failed:
-      return violation > 1e-3 ? SolveStatus::kInfeasible : SolveStatus::kNumericalFailure;
+      return violation > 1e-6 ? SolveStatus::kInfeasible : SolveStatus::kNumericalFailure;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return violation > 1e-2 ? SolveStatus::kInfeasible : SolveStatus::kNumericalFailure;
     default: return SolveStatus::kNumericalFailure;
   }
+}
+
+const char* IpoptStatusText(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "solved";
+    case Ipopt::Solved_To_Acceptable_Level: return "solved to acceptable level";
+    case Ipopt::Feasible_Point_Found: return "feasible point found";
+    case Ipopt::Infeasible_Problem_Detected: return "local infeasibility detected";
+    case Ipopt::Restoration_Failed: return "restoration phase failed";
+    case Ipopt::Maximum_Iterations_Exceeded: return "iteration limit";
+    case Ipopt::User_Requested_Stop: return "stopped (deadline)";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction too small";
+    default: return "failure";
+  }
+}
+
+// Upper bound of the thrust over the horizon: the derating (eq. 31) is least at the lowest altitude
+// the plan can reach (the glide apex when the cone is on, which also bounds the altitude; else the
+// lower of start and target).
+double ThrustUpperBound(const OptimalProblem& p) {
+  const double h_low = p.enable_glide_slope ? p.glide_apex_I_m[0] : std::min(p.r0_I_m[0], p.rf_I_m[0] - p.r_tol_m);
+  return std::max(ThrustUpper(p, h_low), 0.0);
+}
+
+// Max over t in [t0, t1] of r0 + v0 t + a t^2 / 2 (sign = +1) or min of it (sign = -1).
+double ExtremeOfParabola(double r0, double v0, double a, double t0, double t1, double sign) {
+  auto f = [&](double t) { return r0 + v0 * t + 0.5 * a * t * t; };
+  double best = sign * std::max(sign * f(t0), sign * f(t1));
+  if (a != 0.0) {
+    const double ts = -v0 / a;
+    if (ts > t0 && ts < t1) best = sign * std::max(sign * best, sign * f(ts));
+  }
+  return best;
+}
+
+// A number with `digits` decimals, for one-line messages.
+std::string Num(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
 }
 
 }  // namespace
@@ -247,6 +296,147 @@ ReachabilityBound BoundReachability(const OptimalProblem& p) {
   return b;
 }
 
+double GlideConeMargin(const OptimalProblem& p, const Vec3& r) {
+  const Vec3 d = r - p.glide_apex_I_m;
+  return d[0] - std::tan(p.glide_slope_rad) * std::hypot(d[1], d[2]);
+}
+
+PathMargins CheckBetweenNodes(const OptimalProblem& p, const Trajectory& tr, bool with_cone, int substeps) {
+  PathMargins m;
+  const auto& P = tr.points;
+  if (P.size() < 2 || substeps < 1) return m;
+  const double inf = std::numeric_limits<double>::infinity();
+  double cone = inf, tilt = inf, speed = inf, thrust = inf, alt = inf;
+  const bool cone_on = with_cone && p.enable_glide_slope;
+  const bool tilt_on = p.enable_tilt && p.tilt_max_rad < 0.5 * kPi;
+  auto check = [&](const Vec3& r, const Vec3& v, const Vec3& T, bool path) {
+    // Node 0 is the given state: the cone and altitude margins start after it (rows from node 1 on).
+    if (path && cone_on) {
+      cone = std::min(cone, GlideConeMargin(p, r));
+      alt = std::min(alt, r[0] - p.glide_apex_I_m[0]);
+    }
+    if (tilt_on) tilt = std::min(tilt, p.tilt_max_rad - std::atan2(std::hypot(T[1], T[2]), T[0]));
+    speed = std::min(speed, p.v_max_mps - v.norm());
+    const double n = T.norm();
+    thrust = std::min({thrust, n - p.thrust_min_N, ThrustUpper(p, r[0]) - n});
+  };
+  Vec3 r = P.front().r_I_m, v = P.front().v_I_mps;
+  double mass = P.front().mass_kg;
+  check(r, v, P.front().thrust_I_N, false);
+  for (std::size_t k = 0; k + 1 < P.size(); ++k) {
+    const TrajectoryPoint& a = P[k];
+    const TrajectoryPoint& b = P[k + 1];
+    const double dt = (b.t_s - a.t_s) / substeps;
+    auto thrust_at = [&](double tau) { return a.thrust_I_N + (tau / (b.t_s - a.t_s)) * (b.thrust_I_N - a.thrust_I_N); };
+    // The transcription's RK4 from the node (not from the drifting sub-step state): each interval
+    // starts at its node, as the NLP's defects do.
+    r = a.r_I_m, v = a.v_I_mps, mass = a.mass_kg;
+    for (int i = 0; i < substeps; ++i) {
+      const double t = i * dt;
+      struct D { Vec3 dr, dv; double dm; };
+      auto f = [&](const Vec3& vv, double mm, double tau) {
+        const Vec3 T = thrust_at(tau);
+        return D{vv, T / mm + p.gravity_I_mps2, -p.alpha_s_per_m * T.norm()};
+      };
+      const D k1 = f(v, mass, t);
+      const D k2 = f(v + 0.5 * dt * k1.dv, mass + 0.5 * dt * k1.dm, t + 0.5 * dt);
+      const D k3 = f(v + 0.5 * dt * k2.dv, mass + 0.5 * dt * k2.dm, t + 0.5 * dt);
+      const D k4 = f(v + dt * k3.dv, mass + dt * k3.dm, t + dt);
+      r += dt / 6.0 * (k1.dr + 2.0 * k2.dr + 2.0 * k3.dr + k4.dr);
+      v += dt / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+      mass += dt / 6.0 * (k1.dm + 2.0 * k2.dm + 2.0 * k3.dm + k4.dm);
+      check(r, v, thrust_at(t + dt), true);
+    }
+  }
+  if (cone_on) m.cone_m = cone, m.altitude_m = alt;
+  if (tilt_on) m.tilt_rad = tilt;
+  if (p.enable_max_speed) m.speed_mps = speed;
+  m.thrust_N = thrust;
+  return m;
+}
+
+Infeasibility CertifyInfeasible(const OptimalProblem& p, int nodes, bool min_error, bool hard_glide_cone,
+                                std::string* why) {
+  std::string local;
+  std::string& msg = why != nullptr ? *why : local;
+  const double g_up = p.gravity_I_mps2[0];  // < 0: Up-East-North
+  const double r0 = p.r0_I_m[0], v0 = p.v0_I_mps[0];
+  const double r_lo = p.rf_I_m[0] - p.r_tol_m, r_hi = p.rf_I_m[0] + p.r_tol_m;
+  const double v_lo = p.vf_I_mps[0] - p.v_tol_mps, v_hi = p.vf_I_mps[0] + p.v_tol_mps;
+  const double t_min = p.tf_min_s, t_max = p.tf_max_s;
+  // Upward acceleration <= A = T_up_max / m_dry + g_up at all times (m >= m_dry).
+  const double t_up = ThrustUpperBound(p);
+  const double A = t_up / p.mass_dry_kg + g_up;
+  if (A < 0.0) {
+    // v(t) <= v0 + A t and r(t) <= r0 + v0 t + A t^2/2: the final box needs v(tf) >= v_lo, r(tf) >= r_lo.
+    const double t_v = (v_lo - v0) / A;  // v0 + A t >= v_lo  <=>  t <= t_v
+    const double t1 = std::min(t_max, t_v);
+    if (t1 < t_min || ExtremeOfParabola(r0, v0, A, t_min, t1, 1.0) < r_lo) {
+      msg = std::string("max thrust ") + Num(t_up, 0) + " N below the dry weight " + Num(-g_up * p.mass_dry_kg, 0) + " N: cannot stop at the target";
+      return Infeasibility::kThrustBelowWeight;
+    }
+  } else if (v0 + A * t_max < v_lo) {
+    msg = std::string("cannot brake: ") + Num(v_lo - v0, 2) + " m/s upward needed, at most " + Num(A * t_max, 2) + " m/s in tf_max";
+    return Infeasibility::kUnreachable;
+  }
+  // With the tilt limit the upward thrust is >= T_min cos(tilt): upward acceleration >= B.
+  if (p.enable_tilt && p.tilt_max_rad < 0.5 * kPi) {
+    const double B = p.thrust_min_N * std::cos(p.tilt_max_rad) / p.mass_kg + g_up;
+    if (B > 0.0) {
+      const double t_v = (v_hi - v0) / B;  // v0 + B t <= v_hi  <=>  t <= t_v
+      const double t1 = std::min(t_max, t_v);
+      if (t1 < t_min || ExtremeOfParabola(r0, v0, B, t_min, t1, -1.0) > r_hi) {
+        msg = std::string("min thrust ") + Num(p.thrust_min_N, 0) + " N (upward part " + Num(p.thrust_min_N * std::cos(p.tilt_max_rad), 0) + " N) above the weight " + Num(-g_up * p.mass_kg, 0) + " N: cannot descend to the target";
+        return Infeasibility::kMinThrustAboveWeight;
+      }
+    }
+  }
+  // The altitude stays above the glide apex (a bound at every node): a descent must stop above it.
+  if (p.enable_glide_slope && v0 < 0.0 && A > 0.0) {
+    const double room = r0 - p.glide_apex_I_m[0] + p.r_tol_m;
+    const double stop = v0 * v0 / (2.0 * A);
+    if (stop > room) {
+      msg = std::string("cannot stop the descent above the pad: braking distance ") + Num(stop, 1) + " m > " + Num(room, 1) + " m";
+      return Infeasibility::kUnreachable;
+    }
+  }
+  if (min_error) return Infeasibility::kNone;
+  const ReachabilityBound rb = BoundReachability(p);
+  if (rb.tf_lower_bound_s > t_max) {
+    msg = std::string("target out of reach: needs >= ") + Num(rb.tf_lower_bound_s, 1) + " s, tf_max " + Num(t_max, 1) + " s";
+    return Infeasibility::kUnreachable;
+  }
+  const double fuel_avail = p.mass_kg - p.mass_dry_kg;
+  if (rb.fuel_lower_bound_kg > fuel_avail) {
+    msg = std::string("target out of reach: needs >= ") + Num(rb.fuel_lower_bound_kg, 3) + " kg of fuel, " + Num(fuel_avail, 3) + " kg left";
+    return Infeasibility::kUnreachable;
+  }
+  if (hard_glide_cone && p.enable_glide_slope && nodes >= 2) {
+    // Node 1 (at h = tf/(N-1)) lies in the ball r0 + v0 h + g h^2/2 +- (T_up_max/m_dry) h^2/2; if no h
+    // in the window brings that ball to the cone, the hard cone rows cannot hold at node 1.
+    const double tg = std::tan(p.glide_slope_rad), sg = std::sin(p.glide_slope_rad), cg = std::cos(p.glide_slope_rad);
+    auto dist_to_cone = [&](const Vec3& x) {
+      const Vec3 d = x - p.glide_apex_I_m;
+      const double rho = std::hypot(d[1], d[2]), z = d[0];
+      if (z >= tg * rho) return 0.0;
+      if (rho * cg + z * sg < 0.0) return std::hypot(rho, z);
+      return rho * sg - z * cg;
+    };
+    bool any = false;
+    constexpr int kSamples = 64;
+    for (int i = 0; i <= kSamples && !any; ++i) {
+      const double h = (t_min + (t_max - t_min) * i / kSamples) / (nodes - 1);
+      const Vec3 c = p.r0_I_m + p.v0_I_mps * h + 0.5 * h * h * p.gravity_I_mps2;
+      any = dist_to_cone(c) <= 0.5 * h * h * p.thrust_max_N / p.mass_dry_kg + 1e-9;
+    }
+    if (!any) {
+      msg = std::string("start ") + Num(-GlideConeMargin(p, p.r0_I_m), 1) + " m outside the glide cone: no node-1 state can be inside it";
+      return Infeasibility::kGlideCone;
+    }
+  }
+  return Infeasibility::kNone;
+}
+
 TrajectoryPoint Sample(const Trajectory& tr, double t_s) {
   const auto& P = tr.points;
   if (P.empty()) return {};
@@ -299,14 +489,16 @@ struct OptimalGuidance::Impl {
     bool kkt_fallback = false;
     double violation = 0.0;
     Trajectory trajectory;
-    double tf_s = 0.0, fuel_kg = 0.0, landing_error_m = 0.0;
+    double tf_s = 0.0, fuel_kg = 0.0, landing_error_m = std::numeric_limits<double>::quiet_NaN();
+    bool soft_glide = false;
     std::string message;
   };
 
   Run RunOnce(const OptimalProblem& p, ProblemKind kind, const SolverOptions& o, const Trajectory* warm,
-              Clock::time_point deadline) {
+              Clock::time_point deadline, bool soft_glide = false) {
     Run run;
-    nlp->Setup(p, kind, o.nodes, o.min_error_fuel_weight);
+    run.soft_glide = soft_glide && kind == ProblemKind::kMinFuel && p.enable_glide_slope;
+    nlp->Setup(p, kind, o.nodes, o.min_error_fuel_weight, run.soft_glide);
     const ReachabilityBound rb = BoundReachability(p);
     std::vector<TrajectoryPoint> nodes;
     double tf = 0.0;
@@ -363,7 +555,7 @@ struct OptimalGuidance::Impl {
     }
     run.violation = nlp->MaxScaledViolation(nlp->x_sol.data(), nlp->g_sol.data());
     run.status = MapStatus(st, nlp->deadline_hit, run.violation);
-    run.message += "ipopt status " + std::to_string(static_cast<int>(st));
+    run.message += std::string("ipopt: ") + IpoptStatusText(st) + " (" + std::to_string(static_cast<int>(st)) + ")";
     const std::vector<double>& x = nlp->x_sol;
     const int N = o.nodes;
     run.tf_s = x[static_cast<std::size_t>(nlp->Tf())];
@@ -471,26 +663,41 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     return res;
   }
   const OptimalProblem& p = problem;
+  auto declare = [&](Infeasibility why, std::string message) {
+    res.status = SolveStatus::kInfeasible;
+    res.infeasibility = why;
+    res.message = std::move(message);
+    res.solve_ms = ElapsedMs(t0);
+    return res;
+  };
   // Structural infeasibility, decided without Ipopt.
   if (p.thrust_min_N > ThrustUpper(p, std::max(p.rf_I_m[0], p.r0_I_m[0]))) {
-    res.status = SolveStatus::kInfeasible;
-    res.infeasibility = Infeasibility::kOther;
-    res.message = "thrust_min_N above the altitude-derated maximum thrust";
-    res.solve_ms = ElapsedMs(t0);
-    return res;
+    return declare(Infeasibility::kOther, "thrust_min_N above the altitude-derated maximum thrust");
   }
   if (p.enable_glide_slope && p.rf_I_m[0] + p.r_tol_m < p.glide_apex_I_m[0]) {
-    res.status = SolveStatus::kInfeasible;
-    res.infeasibility = Infeasibility::kGlideCone;
-    res.message = "target below the glide-slope apex";
-    res.solve_ms = ElapsedMs(t0);
-    return res;
+    return declare(Infeasibility::kGlideCone, "target below the glide-slope apex");
   }
+  // Certificates that hold for both kinds (vertical motion only): no landing plan exists at all.
+  {
+    std::string why;
+    const Infeasibility c = CertifyInfeasible(p, options_.nodes, /*min_error=*/true, false, &why);
+    if (c != Infeasibility::kNone) return declare(c, why);
+  }
+  // Min-fuel only: reach of the pad (time window, fuel) and, with a hard cone, node 1 in the cone.
+  std::string reach_why;
+  const Infeasibility reach = p.kind == ProblemKind::kMinFuel
+                                  ? CertifyInfeasible(p, options_.nodes, false, !options_.soft_glide_cone, &reach_why)
+                                  : Infeasibility::kNone;
   const ReachabilityBound rb = BoundReachability(p);
   const double fuel_avail = p.mass_kg - p.mass_dry_kg;
-  const bool unreachable = rb.fuel_lower_bound_kg > fuel_avail || rb.tf_lower_bound_s > p.tf_max_s;
   const bool marginal = rb.fuel_lower_bound_kg > 0.5 * fuel_avail;
+  // The soft cone from the start when the start is clearly outside (a tracking error of centimetres
+  // is not: the hard problem handles it, node 0 has no cone row).
+  const double start_cone_margin_m = p.enable_glide_slope ? GlideConeMargin(p, p.r0_I_m) : 0.0;
+  const bool start_outside = start_cone_margin_m < -1e-3;
+  const bool soft_first = options_.soft_glide_cone && start_cone_margin_m < -0.5;
 
+  std::string prefix;  // why the plan is of this kind (appended to the message)
   auto finish = [&](const Impl::Run& r, ProblemKind kind) {
     res.status = r.status;
     res.kind = kind;
@@ -501,11 +708,12 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     res.restoration_phase = res.restoration_phase || r.restoration;
     res.kkt_fallbacks += r.kkt_fallback ? 1 : 0;
     res.landing_error_m = r.landing_error_m;
-    res.message = r.message;
+    res.glide_cone_softened = r.soft_glide;
+    res.message = prefix + r.message;
     res.infeasibility = r.status == SolveStatus::kInfeasible ? Infeasibility::kOther : Infeasibility::kNone;
   };
-  auto run = [&](ProblemKind kind, const Trajectory* warm) {
-    Impl::Run r = impl_->RunOnce(p, kind, options_, warm, deadline);
+  auto run = [&](ProblemKind kind, const Trajectory* warm, bool soft = false) {
+    Impl::Run r = impl_->RunOnce(p, kind, options_, warm, deadline, soft);
     res.iterations += r.iterations;
     res.solves += 1;
     return r;
@@ -513,19 +721,17 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
 
   if (p.kind == ProblemKind::kMinLandingError) {
     finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);
-  } else if (unreachable) {
-    if (!options_.auto_min_error) {
-      res.status = SolveStatus::kInfeasible;
-      res.infeasibility = Infeasibility::kUnreachable;
-      res.message = "target out of reach (fuel or time lower bound)";
-    } else {
-      finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);
+  } else if (reach != Infeasibility::kNone) {
+    if (!options_.auto_min_error || reach != Infeasibility::kUnreachable) {
+      return declare(reach, reach_why);
     }
+    prefix = reach_why + "; min landing error instead; ";
+    finish(run(ProblemKind::kMinLandingError, warm_start), ProblemKind::kMinLandingError);
   } else if (marginal && options_.auto_min_error) {
     // Min-error first: feasible by construction; if it reaches the target, refine to min-fuel from it.
     Impl::Run e = run(ProblemKind::kMinLandingError, warm_start);
     if (IsFlyable(e.status) && e.landing_error_m <= 1.5 * p.r_tol_m + 1e-6) {
-      Impl::Run f = run(ProblemKind::kMinFuel, &e.trajectory);
+      Impl::Run f = run(ProblemKind::kMinFuel, &e.trajectory, start_outside && options_.soft_glide_cone);
       if (IsFlyable(f.status)) {
         finish(f, ProblemKind::kMinFuel);
       } else {
@@ -535,15 +741,36 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
       finish(e, ProblemKind::kMinLandingError);
     }
   } else {
-    Impl::Run f = run(ProblemKind::kMinFuel, warm_start);
+    Impl::Run f = run(ProblemKind::kMinFuel, warm_start, soft_first);
     if (warm_start != nullptr && !IsFlyable(f.status) && f.status != SolveStatus::kDeadline &&
         Clock::now() < deadline) {
-      f = run(ProblemKind::kMinFuel, nullptr);  // a poor warm start: retry from the cold guess
+      f = run(ProblemKind::kMinFuel, nullptr, soft_first);  // a poor warm start: retry from the cold guess
+    }
+    if (f.status == SolveStatus::kInfeasible && !f.soft_glide && start_outside && options_.soft_glide_cone &&
+        Clock::now() < deadline) {
+      f = run(ProblemKind::kMinFuel, nullptr, true);  // the hard cone was the obstacle: soften it
     }
     if (f.status == SolveStatus::kInfeasible && options_.auto_min_error && Clock::now() < deadline) {
+      prefix = "min fuel infeasible (" + f.message + "); min landing error instead; ";
       finish(run(ProblemKind::kMinLandingError, nullptr), ProblemKind::kMinLandingError);
     } else {
       finish(f, ProblemKind::kMinFuel);
+    }
+  }
+  if (res.trajectory.points.size() >= 2) {
+    const PathMargins m = CheckBetweenNodes(p, res.trajectory, res.kind == ProblemKind::kMinFuel);
+    res.worst_cone_margin_m = m.cone_m;
+    res.worst_tilt_margin_rad = m.tilt_rad;
+    res.worst_speed_margin_mps = m.speed_mps;
+    res.worst_thrust_margin_N = m.thrust_N;
+    res.worst_altitude_margin_m = m.altitude_m;
+    if (res.glide_cone_softened) {
+      // Why, and what it cost: how far outside the start was and when the plan is inside again.
+      double inside_from_s = 0.0;
+      for (const TrajectoryPoint& q : res.trajectory.points) {
+        if (GlideConeMargin(p, q.r_I_m) < -0.01) inside_from_s = q.t_s;
+      }
+      res.message = std::string("glide cone soft (start ") + Num(-start_cone_margin_m, 2) + " m outside; inside from t = " + Num(inside_from_s, 2) + " s); " + res.message;
     }
   }
   res.solve_ms = ElapsedMs(t0);

@@ -6,6 +6,7 @@
 // control. Ipopt's KKT systems go to StageKktSolver (stage_kkt_solver.hpp), MUMPS being the fallback;
 // keep one solve at a time per process (MUMPS in Ipopt 3.11 is not thread-safe). Solve never throws:
 // every outcome is a SolveStatus. See docs/guidance.md.
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -45,6 +46,9 @@ struct OptimalProblem {
   Vec3 r0_I_m = Vec3::Zero();
   Vec3 v0_I_mps = Vec3::Zero();
   Vec3 thrust0_I_N = Vec3::Zero();   ///< current thrust vector (a state)
+  /// Node 0's thrust free (within the ring and tilt cone) instead of fixed to thrust0_I_N: for planning
+  /// from rest and comparison with convex optima. Flight keeps it fixed (the engine cannot jump).
+  bool thrust0_free = false;
   Vec3 rf_I_m = Vec3::Zero();        ///< target position
   Vec3 vf_I_mps = Vec3::Zero();      ///< target velocity
   double r_tol_m = 0.1;              ///< final position tolerance, per axis (eq. 20-22)
@@ -80,6 +84,10 @@ struct SolverOptions {
   KktSolver kkt_solver = KktSolver::kStage;  ///< linear solver of Ipopt's augmented system
   double deadline_s = 0.5;      ///< wall-clock limit of one Solve (checked once per Ipopt iteration)
   int max_iterations = 200;
+  /// A start outside the glide cone (late retarget, low transfer, fast descent) makes the hard cone
+  /// infeasible: solve min-fuel with the cone as a soft constraint (exact L1 penalty) instead of
+  /// falling back to min-landing-error. Off: such a start is declared kInfeasible/kGlideCone.
+  bool soft_glide_cone = true;
   double tol = 1e-6;            ///< Ipopt tol (scaled problem)
   double acceptable_tol = 1e-4;
   /// Stop as "acceptable" after this many consecutive iterates within acceptable_tol (and unscaled
@@ -122,7 +130,18 @@ struct SolveResult {
   bool restoration_phase = false;            ///< Ipopt entered restoration (a symptom to log)
   int kkt_fallbacks = 0;                     ///< solves the stage KKT solver handed to MUMPS
   int solves = 0;                            ///< Ipopt solves run (0: decided by pre-checks)
-  double landing_error_m = 0.0;              ///< horizontal distance of r(tf) to the target
+  /// Horizontal distance of the plan's r(tf) (last node) to the target, for every kind; NaN (absent)
+  /// when there is no trajectory.
+  double landing_error_m = std::numeric_limits<double>::quiet_NaN();
+  bool glide_cone_softened = false;          ///< solved with the soft cone (start outside it); see message
+  /// Worst margin of each path constraint along the plan re-integrated between nodes (10 RK4 sub-steps
+  /// per interval, the plan's dynamics and linear thrust); negative = violated. NaN when the
+  /// constraint is off (or not part of the solved kind) or there is no trajectory.
+  double worst_cone_margin_m = std::numeric_limits<double>::quiet_NaN();   ///< (r_up-a_up) - tan(gs)|r_h-a_h|
+  double worst_tilt_margin_rad = std::numeric_limits<double>::quiet_NaN(); ///< tilt_max - tilt(T)
+  double worst_speed_margin_mps = std::numeric_limits<double>::quiet_NaN();  ///< v_max - |v| (soft limit)
+  double worst_thrust_margin_N = std::numeric_limits<double>::quiet_NaN();   ///< min(|T|-T_min, T_up(h)-|T|)
+  double worst_altitude_margin_m = std::numeric_limits<double>::quiet_NaN(); ///< r_up - glide apex altitude
   std::string message;                       ///< short reason (pre-check, Ipopt status); one line
 };
 
@@ -171,6 +190,31 @@ struct ReachabilityBound {
   double tf_lower_bound_s = 0.0;
 };
 [[nodiscard]] ReachabilityBound BoundReachability(const OptimalProblem& problem);
+
+/// Worst path-constraint margins of a plan re-integrated between its nodes (fields as in SolveResult).
+struct PathMargins {
+  double cone_m = std::numeric_limits<double>::quiet_NaN();
+  double tilt_rad = std::numeric_limits<double>::quiet_NaN();
+  double speed_mps = std::numeric_limits<double>::quiet_NaN();
+  double thrust_N = std::numeric_limits<double>::quiet_NaN();
+  double altitude_m = std::numeric_limits<double>::quiet_NaN();
+};
+/// Integrates r, v, m from the first node with classical RK4, `substeps` per interval, thrust linear
+/// between nodes (the transcription's dynamics), and takes each margin's minimum over every sub-step.
+/// with_cone = false leaves the cone and altitude margins NaN (min-landing-error has no cone rows).
+[[nodiscard]] PathMargins CheckBetweenNodes(const OptimalProblem& problem, const Trajectory& trajectory,
+                                            bool with_cone = true, int substeps = 10);
+
+/// Cheap infeasibility certificates (no NLP), in this order: thrust below weight (the upward velocity
+/// change the target needs exceeds what T_max / m_dry - |g| allows in [tf_min, tf_max]), minimum
+/// thrust above weight (with the tilt limit, the upward thrust >= T_min cos(tilt) > m0 |g|), braking
+/// distance above the glide apex, time window and fuel (BoundReachability), and, only when
+/// hard_glide_cone, a start no node 1 can bring inside the cone. kNone if none fires; `why` gets the
+/// one-line reason. min_error: the horizontal target is free (no fuel/time reach to the pad).
+[[nodiscard]] Infeasibility CertifyInfeasible(const OptimalProblem& problem, int nodes, bool min_error,
+                                              bool hard_glide_cone, std::string* why);
+/// Signed distance-like cone margin (r_up - a_up) - tan(gs) |r_h - a_h| [m] of a position.
+[[nodiscard]] double GlideConeMargin(const OptimalProblem& problem, const Vec3& r_I_m);
 
 /// Empty string if the problem is valid, else the reason.
 [[nodiscard]] std::string ValidateProblem(const OptimalProblem& problem);

@@ -13,6 +13,7 @@
 
 #include "flight_sw/guidance/optimal/ipopt_task_clock.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
+#include "common/config/config_node.hpp"
 #include "flight_sw/guidance/optimal/tools/problem_yaml.hpp"
 
 namespace {
@@ -407,14 +408,17 @@ TEST_CASE("infeasible problems return kInfeasible quickly", "[optimal_guidance][
     const SolveResult r = g.Solve(q);
     CHECK(r.status == SolveStatus::kInfeasible);
   }
-  {  // the start is far outside the glide cone: only Ipopt can tell; never a success, within the deadline
+  {  // the start is far outside the glide cone, hard cone: node 1 cannot be inside it (certificate)
     OptimalProblem q = c.problem;
     q.r0_I_m = Vec3(5.0, 100.0, 0.0);
     q.thrust0_I_N = Vec3(q.mass_kg * 9.80665, 0.0, 0.0);
-    const SolveResult r = g.Solve(q);
-    CHECK((r.status == SolveStatus::kInfeasible || r.status == SolveStatus::kDeadline ||
-           r.status == SolveStatus::kNumericalFailure));
-    CHECK(r.solve_ms < 1000.0 * o.deadline_s + 500.0);
+    SolverOptions hard = o;
+    hard.soft_glide_cone = false;
+    OptimalGuidance gh(hard);
+    const SolveResult r = gh.Solve(q);
+    CHECK(r.status == SolveStatus::kInfeasible);
+    CHECK(r.infeasibility == Infeasibility::kGlideCone);
+    CHECK(r.solves == 0);
   }
 }
 
@@ -535,4 +539,254 @@ time: {}
   fsvf::ConfigNode badk = fsvf::ConfigNode::LoadString(good + "solver: {kkt_solver: ma57}\n", "badk.yaml");
   CHECK_THROWS_WITH(ReadGuidanceCase(badk), Catch::Contains("badk.yaml:8:22") && Catch::Contains("kkt_solver") &&
                                                 Catch::Contains("mumps"));
+}
+
+namespace {
+
+// Each certificate on a hand-built problem: it fires (kInfeasible, the right reason, no solve, a message)
+// and it does not fire on the feasible neighbour (which then solves).
+void ExpectCertificate(OptimalGuidance& g, const OptimalProblem& bad, const OptimalProblem& good, Infeasibility why) {
+  const SolveResult r = g.Solve(bad);
+  CHECK(r.status == SolveStatus::kInfeasible);
+  CHECK(r.infeasibility == why);
+  CHECK(r.solves == 0);
+  CHECK_FALSE(r.message.empty());
+  CHECK(std::isnan(r.landing_error_m));  // no plan: absent, not 0
+  CHECK(r.solve_ms < 100.0);            // microseconds in fact; loose for a shared machine
+  std::string msg;
+  CHECK(CertifyInfeasible(good, g.Options().nodes, false, !g.Options().soft_glide_cone, &msg) == Infeasibility::kNone);
+  const SolveResult ok = g.Solve(good);
+  CHECK(IsFlyable(ok));
+  CHECK(ok.infeasibility == Infeasibility::kNone);
+}
+
+}  // namespace
+
+TEST_CASE("infeasibility certificates fire before any solve, each with its reason", "[optimal_guidance][status][certificates]") {
+  const GuidanceCase c = Load("dtv_descent");
+  SolverOptions o = c.solver;
+  o.auto_min_error = false;
+  OptimalGuidance g(o);
+  const OptimalProblem& p = c.problem;  // 59 kg (52 dry): weight 578.6 N (510 N dry)
+  {  // derated T_max 0.95 x 520 = 494 N below the dry weight: cannot stop the 96 m descent
+    OptimalProblem bad = p, good = p;
+    bad.thrust_max_N = 520.0;
+    bad.thrust0_I_N = Vec3(490.0, 0.0, 0.0);
+    good.thrust_max_N = 720.0;
+    ExpectCertificate(g, bad, good, Infeasibility::kThrustBelowWeight);
+  }
+  {  // T_min cos(30 deg) = 606 N above the full weight 578.6 N: cannot descend at all
+    OptimalProblem bad = p, good = p;
+    bad.thrust_min_N = 700.0;
+    bad.thrust0_I_N = Vec3(700.0, 0.0, 0.0);
+    good.thrust_min_N = 600.0;  // upward part 520 N: below the weight
+    good.thrust0_I_N = Vec3(600.0, 0.0, 0.0);
+    ExpectCertificate(g, bad, good, Infeasibility::kMinThrustAboveWeight);
+  }
+  {  // falling at 40 m/s, 96 m above the pad: braking needs >= 120 m at 6.6 m/s^2
+    OptimalProblem bad = p, good = p;
+    bad.v0_I_mps = Vec3(-40.0, 0.0, 0.0);
+    good.v0_I_mps = Vec3(-5.0, 0.0, 0.0);
+    ExpectCertificate(g, bad, good, Infeasibility::kUnreachable);
+  }
+  {  // time window: the pad is 71 m away, at most 2.5 s
+    OptimalProblem bad = p, good = p;
+    bad.tf_min_s = 1.0;
+    bad.tf_max_s = 2.5;
+    good.tf_min_s = 1.0;
+    ExpectCertificate(g, bad, good, Infeasibility::kUnreachable);
+  }
+  {  // fuel: 20 g left
+    OptimalProblem bad = p, good = p;
+    bad.mass_kg = p.mass_dry_kg + 0.02;
+    ExpectCertificate(g, bad, good, Infeasibility::kUnreachable);
+  }
+  {  // hard cone: 3 m up and 100 m from the pad; the neighbour starts inside the cone
+    SolverOptions hard = o;
+    hard.soft_glide_cone = false;
+    OptimalGuidance gh(hard);
+    OptimalProblem bad = p, good = p;
+    bad.r0_I_m = Vec3(3.0, -100.0, -50.0);
+    bad.tf_max_s = good.tf_max_s = 12.0;  // node 1 within 0.41 s: 1.5 m of reach, the cone is 47 m away
+    ExpectCertificate(gh, bad, good, Infeasibility::kGlideCone);
+  }
+}
+
+TEST_CASE("Ipopt's own infeasibility statuses are kInfeasible with reason 'other', never numerical_failure",
+          "[optimal_guidance][status]") {
+  // No certificate covers this one: the final speed box is reachable vertically, but the thrust-rate
+  // limit (1 N/s) keeps the thrust near the hover value, so the 71 m transfer cannot be flown.
+  const GuidanceCase c = Load("dtv_descent");
+  SolverOptions o = c.solver;
+  o.auto_min_error = false;
+  OptimalGuidance g(o);
+  OptimalProblem q = c.problem;
+  q.thrust_rate_max_Nps = 1.0;
+  q.tf_max_s = 12.0;
+  std::string why;
+  REQUIRE(CertifyInfeasible(q, o.nodes, false, true, &why) == Infeasibility::kNone);
+  const SolveResult r = g.Solve(q);
+  INFO(r.message);
+  CHECK(r.status == SolveStatus::kInfeasible);
+  CHECK(r.infeasibility == Infeasibility::kOther);
+  CHECK(r.solves >= 1);
+}
+
+TEST_CASE("a pad outside the glide cone at the start is reached by a min-fuel plan with the soft cone",
+          "[optimal_guidance][glide_cone]") {
+  const GuidanceCase c = Load("dtv_descent");
+  OptimalProblem q = c.problem;
+  // Low transfer: 20 m up, 56 m from the pad; the 30 deg cone needs 32 m here (12 m outside).
+  q.r0_I_m = Vec3(20.0, -50.0, 25.0);
+  q.tf_max_s = 15.0;  // a short descent: node 1 (<= 0.52 s) cannot be in the cone
+  REQUIRE(GlideConeMargin(q, q.r0_I_m) < -10.0);
+  {  // the hard cone: no min-fuel plan (before the soft cone: the min-error fallback, pad "unreachable")
+    SolverOptions hard = c.solver;
+    hard.soft_glide_cone = false;
+    OptimalGuidance gh(hard);
+    const SolveResult rh = gh.Solve(q);
+    INFO(rh.message);
+    CHECK_FALSE((IsFlyable(rh) && rh.kind == ProblemKind::kMinFuel));
+  }
+  OptimalGuidance g(c.solver);
+  const SolveResult r = g.Solve(q);
+  INFO(r.message);
+  REQUIRE(IsFlyable(r));
+  CHECK(r.kind == ProblemKind::kMinFuel);
+  CHECK(r.glide_cone_softened);
+  CHECK(r.message.find("glide cone soft") != std::string::npos);
+  const TrajectoryPoint& last = r.trajectory.points.back();
+  CHECK(r.landing_error_m == Approx(std::hypot(last.r_I_m[1] - q.rf_I_m[1], last.r_I_m[2] - q.rf_I_m[2])).margin(1e-12));
+  CHECK(r.landing_error_m <= std::sqrt(2.0) * q.r_tol_m + 1e-6);  // the final box: the pad is reached
+  // The re-integrated plan meets every other constraint and ends in the box (the cone only from where it re-enters).
+  const Margins m = Reintegrate(q, r.trajectory);
+  CHECK(std::abs(m.final.r[1] - q.rf_I_m[1]) < q.r_tol_m + 0.05);
+  CHECK(std::abs(m.final.r[2] - q.rf_I_m[2]) < q.r_tol_m + 0.05);
+  CHECK(m.min_mass_kg > q.mass_dry_kg - 1e-3);
+  // Inside the cone for the second half of the plan (it climbs into it as fast as it can).
+  for (const TrajectoryPoint& pt : r.trajectory.points) {
+    if (pt.t_s > 0.5 * r.tf_s) CHECK(GlideConeMargin(q, pt.r_I_m) > -0.05);
+  }
+  // Exact penalty: where the hard cone is feasible (0.6 m outside, node 1 gets in), the soft plan is
+  // the hard plan.
+  OptimalProblem near = c.problem;
+  const Vec3 d = near.r0_I_m - near.glide_apex_I_m;
+  near.r0_I_m[0] = near.glide_apex_I_m[0] + std::tan(near.glide_slope_rad) * std::hypot(d[1], d[2]) - 0.6;
+  near.thrust0_I_N = Vec3(near.mass_kg * 9.80665, 0.0, 0.0);
+  SolverOptions hard_opts = c.solver;
+  hard_opts.soft_glide_cone = false;
+  OptimalGuidance gh(hard_opts);
+  OptimalGuidance gs(c.solver);
+  const SolveResult rh = gh.Solve(near);
+  const SolveResult rs = gs.Solve(near);
+  REQUIRE(IsFlyable(rh));
+  REQUIRE(IsFlyable(rs));
+  CHECK_FALSE(rh.glide_cone_softened);
+  CHECK(rs.glide_cone_softened);
+  CHECK(rs.fuel_kg == Approx(rh.fuel_kg).epsilon(1e-4));
+  CHECK(rs.worst_cone_margin_m == Approx(rh.worst_cone_margin_m).margin(0.01));
+}
+
+TEST_CASE("landing_error_m is the plan's horizontal miss for every kind, NaN without a plan", "[optimal_guidance][min_error]") {
+  const GuidanceCase c = Load("dtv_fuel_short");
+  OptimalGuidance g(c.solver);
+  const SolveResult r = g.Solve(c.problem);
+  REQUIRE(IsFlyable(r));
+  REQUIRE(r.kind == ProblemKind::kMinLandingError);
+  const TrajectoryPoint& last = r.trajectory.points.back();
+  CHECK(r.landing_error_m == Approx(std::hypot(last.r_I_m[1] - c.problem.rf_I_m[1], last.r_I_m[2] - c.problem.rf_I_m[2])).margin(1e-12));
+  CHECK(r.landing_error_m > 1.0);
+  CHECK(std::isnan(SolveResult{}.landing_error_m));
+}
+
+TEST_CASE("initial.thrust_I_N: free removes the cost of a fixed first thrust", "[optimal_guidance][free_thrust]") {
+  GuidanceCase fixed = Load("dtv_descent");
+  fsvf::ConfigNode root = fsvf::ConfigNode::LoadString(
+      "name: x\nvehicle: {mass_kg: 59, mass_dry_kg: 52, alpha_s_per_m: 4.0e-5, thrust_min_N: 130, thrust_max_N: 900,"
+      " thrust_rate_max_Nps: 600, tilt_max_deg: 30, beta_per_m: 1.0e-4, nu_D: 0.05}\n"
+      "initial: {r_I_m: [100, -50, 25], v_I_mps: [0, 0, 0], thrust_I_N: free}\n"
+      "target: {r_I_m: [4, -100, 50], v_I_mps: [-0.5, 0, 0]}\n"
+      "constraints: {glide_apex_I_m: [0, -100, 50], glide_slope_deg: 30, v_max_mps: 15}\n"
+      "cost: {lambda1: 1.0e-3, lambda2: 10}\ntime: {tf_min_s: 5, tf_max_s: 120}\n",
+      "free.yaml");
+  GuidanceCase free = ReadGuidanceCase(root);
+  REQUIRE(free.problem.thrust0_free);
+  free.solver = fixed.solver;
+  OptimalGuidance g(fixed.solver);
+  const SolveResult rf = g.Solve(fixed.problem);
+  const SolveResult rr = g.Solve(free.problem);
+  REQUIRE(IsFlyable(rf));
+  REQUIRE(IsFlyable(rr));
+  CheckPlan(free.problem, rr);
+  // Node 0's thrust is a variable inside the ring and the tilt cone.
+  const Vec3 T0 = rr.trajectory.points.front().thrust_I_N;
+  CHECK(T0.norm() >= free.problem.thrust_min_N * (1 - 1e-6));
+  CHECK(std::atan2(std::hypot(T0[1], T0[2]), T0[0]) <= free.problem.tilt_max_rad + 1e-6);
+  // Fixed at the hover thrust, the 600 N/s rate limit costs the 0.75 s ramp down to T_min: > 1 % fuel
+  // (measured 4.5 %); free, the 30-node plan is the 120-node plan (grid error < 0.1 %).
+  CHECK(rf.fuel_kg > 1.01 * rr.fuel_kg);
+  SolverOptions fine = fixed.solver;
+  fine.nodes = 120;
+  OptimalGuidance g120(fine);
+  const SolveResult r120 = g120.Solve(free.problem);
+  REQUIRE(IsFlyable(r120));
+  CHECK(rr.fuel_kg == Approx(r120.fuel_kg).epsilon(1e-3));
+  // Strict: any other word is a located error.
+  fsvf::ConfigNode bad = fsvf::ConfigNode::LoadString(
+      "name: x\nvehicle: {mass_kg: 59, mass_dry_kg: 52, alpha_s_per_m: 4.0e-5, thrust_min_N: 130, thrust_max_N: 900,"
+      " thrust_rate_max_Nps: 600, tilt_max_deg: 30}\n"
+      "initial: {r_I_m: [100, -50, 25], v_I_mps: [0, 0, 0], thrust_I_N: loose}\n"
+      "target: {r_I_m: [4, -100, 50], v_I_mps: [-0.5, 0, 0]}\n"
+      "constraints: {glide_apex_I_m: [0, -100, 50], glide_slope_deg: 30, v_max_mps: 15}\n"
+      "cost: {lambda1: 1.0e-3, lambda2: 10}\ntime: {tf_min_s: 5, tf_max_s: 120}\n",
+      "bad.yaml");
+  try {
+    (void)ReadGuidanceCase(bad);
+    FAIL("accepted thrust_I_N: loose");
+  } catch (const fsvf::ConfigError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("bad.yaml:3:") && Catch::Contains("thrust_I_N") && Catch::Contains("free"));
+  }
+}
+
+TEST_CASE("path margins between nodes: an analytic dip, and the independent 1 ms re-integration on a long descent",
+          "[optimal_guidance][between_nodes]") {
+  {  // No gravity, constant thrust up: r_up = 20 - 8 t + 2 t^2 on [0, 4], east = 10: 10 m above a 45 deg
+     // cone at both nodes, 2 m at t = 2 between them.
+    OptimalProblem p;
+    p.gravity_I_mps2 = Vec3::Zero();
+    p.alpha_s_per_m = 1e-12;
+    p.mass_kg = 10.0;
+    p.mass_dry_kg = 5.0;
+    p.thrust_min_N = 1.0;
+    p.thrust_max_N = 100.0;
+    p.tilt_max_rad = 0.5;
+    p.glide_slope_rad = 0.25 * fsvf::kPi;
+    p.v_max_mps = 100.0;
+    p.enable_altitude_thrust = false;
+    Trajectory tr;
+    const Vec3 T(40.0, 0.0, 0.0);  // 4 m/s^2
+    tr.points.push_back({0.0, Vec3(20.0, 10.0, 0.0), Vec3(-8.0, 0.0, 0.0), T, 10.0});
+    tr.points.push_back({4.0, Vec3(20.0, 10.0, 0.0), Vec3(8.0, 0.0, 0.0), T, 10.0});
+    const PathMargins m = CheckBetweenNodes(p, tr);
+    CHECK(m.cone_m == Approx(2.0).margin(1e-9));
+    CHECK(m.altitude_m == Approx(12.0).margin(1e-9));
+    CHECK(m.speed_mps == Approx(92.0).margin(1e-9));
+    CHECK(m.thrust_N == Approx(39.0).margin(1e-9));
+    CHECK(m.tilt_rad == Approx(0.5).margin(1e-12));
+    const PathMargins no_cone = CheckBetweenNodes(p, tr, false);
+    CHECK(std::isnan(no_cone.cone_m));
+    CHECK(std::isnan(no_cone.altitude_m));
+  }
+  for (const char* name : {"dtv_long_descent", "mars_landing", "dtv_descent"}) {
+    INFO(name);
+    const GuidanceCase c = Load(name);
+    OptimalGuidance g(c.solver);
+    const SolveResult r = g.Solve(c.problem);
+    REQUIRE(IsFlyable(r));
+    const Margins ref = Reintegrate(c.problem, r.trajectory);  // 1 ms classical RK4, written independently
+    CHECK(r.worst_cone_margin_m == Approx(ref.min_glide_margin_m).margin(0.02));
+    CHECK(r.worst_thrust_margin_N == Approx(std::min(ref.min_thrust_margin_N, ref.min_upper_margin_N)).margin(0.002 * c.problem.thrust_max_N));
+    if (c.problem.enable_tilt) CHECK(r.worst_tilt_margin_rad == Approx(c.problem.tilt_max_rad - ref.max_tilt_rad).margin(1e-3));
+    if (c.problem.enable_max_speed) CHECK(r.worst_speed_margin_mps == Approx(c.problem.v_max_mps - ref.max_speed_mps).margin(0.01));
+  }
 }

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
                   r.solves, r.solve_ms, r.max_violation, r.landing_error_m,
                   c.solver.kkt_solver == KktSolver::kMumps ? "mumps" : "stage",
                   r.kkt_fallbacks > 0 ? " (fell back to mumps)" : "", r.restoration_phase ? ", restoration phase" : "");
+      std::printf("infeasibility %s; worst margins between nodes: cone %.3f m, tilt %.3f deg, speed %.3f m/s, "
+                  "thrust %.2f N, altitude %.3f m; %s\n",
+                  ToString(r.infeasibility), r.worst_cone_margin_m, r.worst_tilt_margin_rad / fsvf::kDegToRad,
+                  r.worst_speed_margin_mps, r.worst_thrust_margin_N, r.worst_altitude_margin_m, r.message.c_str());
       std::printf("%8s %10s %10s %10s %9s %9s %9s %9s %9s %9s %9s\n", "t_s", "r_up", "r_east", "r_north",
                   "v_up", "v_east", "v_north", "T_up", "T_east", "T_north", "m_kg");
       for (const TrajectoryPoint& p : r.trajectory.points) {

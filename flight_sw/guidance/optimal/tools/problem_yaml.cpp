@@ -23,8 +23,26 @@ GuidanceCase ReadGuidanceCase(ConfigNode& root) {
   ConfigNode ini = root.Child("initial");
   p.r0_I_m = ini.Vector3("r_I_m");
   p.v0_I_mps = ini.Vector3("v_I_mps");
-  // Default current thrust: hover (cancels gravity).
-  p.thrust0_I_N = ini.Vector3("thrust_I_N", Vec3(-p.gravity_I_mps2 * p.mass_kg));
+  // Default current thrust: hover (cancels gravity). "free": node 0's thrust is a variable (planning
+  // from rest, comparison with convex optima); the hover thrust is then only the initial guess.
+  const Vec3 hover_N = -p.gravity_I_mps2 * p.mass_kg;
+  if (!ini.Has("thrust_I_N")) {
+    p.thrust0_I_N = ini.Vector3("thrust_I_N", hover_N);
+  } else {
+    try {
+      p.thrust0_I_N = ini.Vector3("thrust_I_N");
+    } catch (const ConfigError& not_a_vector) {
+      std::string word;
+      try {
+        word = ini.String("thrust_I_N");
+      } catch (const ConfigError&) {
+        throw not_a_vector;
+      }
+      if (word != "free") ini.Fail("thrust_I_N", "expected [x, y, z] in N or 'free'");
+      p.thrust0_free = true;
+      p.thrust0_I_N = hover_N;
+    }
+  }
   ini.Finish();
 
   ConfigNode tgt = root.Child("target");

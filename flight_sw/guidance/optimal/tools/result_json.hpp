@@ -1,5 +1,7 @@
 #pragma once
 // JSON form of a SolveResult (guidance_plan --json, guidance_bench).
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
@@ -8,7 +10,10 @@ namespace fsvf::guidance {
 
 inline nlohmann::json ToJson(const SolveResult& r) {
   nlohmann::json j;
+  // NaN (an absent fact) is written as null.
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j["status"] = ToString(r.status);
+  j["infeasibility"] = ToString(r.infeasibility);
   j["kind"] = ToString(r.kind);
   j["tf_s"] = r.tf_s;
   j["fuel_kg"] = r.fuel_kg;
@@ -18,7 +23,14 @@ inline nlohmann::json ToJson(const SolveResult& r) {
   j["max_violation"] = r.max_violation;
   j["restoration_phase"] = r.restoration_phase;
   j["kkt_fallbacks"] = r.kkt_fallbacks;
-  j["landing_error_m"] = r.landing_error_m;
+  j["landing_error_m"] = num(r.landing_error_m);
+  j["glide_cone_softened"] = r.glide_cone_softened;
+  // Worst margins of the plan re-integrated between nodes (negative: violated between nodes).
+  j["worst_margins"] = {{"cone_m", num(r.worst_cone_margin_m)},
+                        {"tilt_rad", num(r.worst_tilt_margin_rad)},
+                        {"speed_mps", num(r.worst_speed_margin_mps)},
+                        {"thrust_N", num(r.worst_thrust_margin_N)},
+                        {"altitude_m", num(r.worst_altitude_margin_m)}};
   j["message"] = r.message;
   nlohmann::json t = nlohmann::json::array(), rr = nlohmann::json::array(), vv = nlohmann::json::array(),
                  tt = nlohmann::json::array(), mm = nlohmann::json::array();
