@@ -38,16 +38,20 @@ def _statistics(s):
            "<p>k of n scenarios passed and the one-sided 95 % Clopper-Pearson upper bound on the "
            "probability that a scenario of the class fails (summary.json <code>statistics</code>).</p>"]
     rows, sentences = [], []
+    has_errored = any("errored" in st for st in s["statistics"].values())  # the merge may add it
     order = [c for c in ("1D", "3D", "RTG") if c in s["statistics"]] + \
         sorted(k for k in s["statistics"] if k not in ("1D", "3D", "RTG", "overall")) + ["overall"]
     for c in order:
         st = s["statistics"][c]
         p = f"statistics.{c}"
         rows.append(f'<td class="t">{esc(c)}</td>' + td(st["n"], p + ".n") + td(st["passed"], p + ".passed")
-                    + td(st["failed"], p + ".failed") + td(st["cp_upper_95"], p + ".cp_upper_95"))
+                    + td(st["failed"], p + ".failed")
+                    + (td(st["errored"], p + ".errored") if has_errored else "")
+                    + td(st["cp_upper_95"], p + ".cp_upper_95"))
         sentences.append(f"<li>{esc(c)}: {num(st['passed'])} of {num(st['n'])} passed; failure probability "
                          f"&le; {num(st['cp_upper_95'])} at 95 % confidence (one-sided Clopper-Pearson).</li>")
-    return "\n".join(out) + _table(["class", "n", "passed", "failed", "CP upper 95 % (p_fail)"], rows) + \
+    head = ["class", "n", "passed", "failed"] + (["errored"] if has_errored else []) + ["CP upper 95 % (p_fail)"]
+    return "\n".join(out) + _table(head, rows) + \
         "<ul>" + "".join(sentences) + "</ul>"
 
 

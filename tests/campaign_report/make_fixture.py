@@ -147,7 +147,8 @@ def make(folder):
     statistics = {}
     for name, g in [(c, [r for r in fes if r["class"] == c]) for c in ("1D", "3D", "RTG")] + [("overall", fes)]:
         n, p = len(g), count(g, "passed")
-        statistics[name] = {"n": n, "passed": p, "failed": n - p, "cp_upper_95": cp_upper_95(n - p, n)}
+        e = count(g, "errored")  # errored rows count as failures in the bound (as campaign merge does)
+        statistics[name] = {"n": n, "passed": p, "failed": n - p - e, "errored": e, "cp_upper_95": cp_upper_95(n - p, n)}
 
     def dist(xs):
         xs = sorted(xs)
