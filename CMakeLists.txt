@@ -21,4 +21,5 @@ add_subdirectory(facility)   # the top floor: composes vehicle_sim and flight_sw
 add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
 add_subdirectory(tests/integration)
 add_subdirectory(tests/equivalence)  # FES vs SVF
+add_subdirectory(tests/campaign_report)  # campaign report, browser check, Slurm / GNU parallel samples
 fsvf_check_module_includes()   # LAST line: module include check and dependency table (cmake/fsvf.cmake)
