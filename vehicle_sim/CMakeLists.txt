@@ -20,7 +20,7 @@ fsvf_add_executable(vehicle_sim_bench
   DEPS fsvf_vehicle_sim nlohmann_json::nlohmann_json)
 
 fsvf_add_test(vehicle_sim_test
-  SOURCES check_cases_test.cpp simulator_test.cpp config_errors_test.cpp
+  SOURCES check_cases_test.cpp simulator_test.cpp config_errors_test.cpp dispersions_test.cpp
   DEPS fsvf_vehicle_sim)
 
 # The executable rejects a malformed mission with exit code 2 and the file:line:col message.

@@ -197,7 +197,8 @@ TEST_CASE("CVODE agrees with a fine fixed-step RK4 on a manoeuvre", "[vehicle_si
     sim.Advance(sim.Now() + kDt, c);
     ModelInput in;
     in.thrust_target = ThrustTarget::kCommand;
-    in.thrust_cmd_N = c.thrust_cmd_N;
+    in.thrust_cmd_gross_N = c.thrust_cmd_N;
+    in.thrust_rate_max_Nps = v.engine.thrust_rate_max_Nps;
     in.thrust_min_N = v.engine.thrust_min_N;
     in.thrust_max_N = v.engine.thrust_max_N;
     in.vane_cmd_rad[0] = c.vane_pitch_rad;
@@ -247,4 +248,68 @@ TEST_CASE("thrust direction and vane moments follow the documented sign conventi
   CHECK(t.moment_B_Nm[0] == Approx(0.05 * T * 0.02).epsilon(1e-4));
   CHECK(t.moment_B_Nm[1] == Approx(-0.6 * T * std::sin(0.1) * std::cos(-0.05)).epsilon(1e-4));
   CHECK(t.moment_B_Nm[2] == Approx(-0.6 * T * std::sin(-0.05)).epsilon(1e-4));
+}
+
+TEST_CASE("drag of a tilted vehicle splits into axial and lateral parts in body axes",
+          "[vehicle_sim][check_case][aero]") {
+  // Tilted 30 deg from Up towards East, moving East at 10 m/s in calm air, engine off, at the pad
+  // (h = 0): the air velocity in B is R_IB^T v_I = (10 sin 30, 10 cos 30, 0) = (5, 8.66, 0) m/s.
+  const VehicleParams v = TestVehicle();
+  const ModelParams p = MakeModelParams(v, EnvironmentParams{}, DispersionParams{});
+  const double th = 30.0 * kDegToRad, c = std::cos(th), s = std::sin(th);
+  const Quat q = QuatFromAxisAngle(Vec3(0, 0, 1), th);
+  REQUIRE((DcmBodyToInertial(q) * Vec3(1, 0, 0) - Vec3(c, s, 0)).norm() < 1e-15);  // x_B tilted East
+  StateVector x{};
+  x[kMass] = 61.6;
+  x[kVel + 1] = 10.0;
+  for (int i = 0; i < 4; ++i) x[kQuat + i] = q[i];
+  ModelInput in;
+  in.vane_max_rad = v.vanes.deflection_max_rad;
+  StateVector xd{};
+  ModelForces f;
+  Derivatives(x.data(), in, p, xd.data(), &f);
+  const double rho = 101325.0 / (287.05287 * 288.15);  // ISA sea level
+  const double qv = 0.5 * rho * 10.0;                  // 1/2 rho |v_air|
+  CHECK(f.v_air_B_mps[0] == Approx(10.0 * s).margin(1e-12));
+  CHECK(f.v_air_B_mps[1] == Approx(10.0 * c).margin(1e-12));
+  CHECK(f.aero_B_N[0] == Approx(-qv * 0.08 * 10.0 * s).epsilon(1e-12));   // axial: CdA_ax = 0.08
+  CHECK(f.aero_B_N[1] == Approx(-qv * 0.45 * 10.0 * c).epsilon(1e-12));   // lateral: CdA_lat = 0.45
+  CHECK(f.aero_B_N[2] == Approx(0.0).margin(1e-12));
+  // In I: axial part along x_B = (c, s, 0), lateral part along y_B = (-s, c, 0).
+  const Vec3 f_I = -qv * 10.0 * (0.08 * s * Vec3(c, s, 0) + 0.45 * c * Vec3(-s, c, 0));
+  CHECK((xd[kVel + 1] - f_I[1] / 61.6) == Approx(0.0).margin(1e-12));
+  CHECK((xd[kVel] - (f_I[0] / 61.6 - kG)) == Approx(0.0).margin(1e-12));
+  // Drag at the CoP (l_P = 0.1 m above the CoM): M = l_P x_B x F_B.
+  CHECK(f.moment_B_Nm[2] == Approx(0.1 * f.aero_B_N[1]).epsilon(1e-12));
+}
+
+TEST_CASE("ram drag pushes the vehicle along the crosswind, at the CoP (hand-computed)",
+          "[vehicle_sim][check_case][aero]") {
+  // Upright, at rest in a 5 m/s wind towards East, 600 N produced, no CdA: the air moves at
+  // -5 m/s along y_B relative to the vehicle; F_ram = -k T v_air_perp = 600 x 5 / 450 = 6.67 N East.
+  VehicleParams v = NoAero(TestVehicle());
+  v.aero.ram_drag_s_per_m = 1.0 / 450.0;
+  const ModelParams p = MakeModelParams(v, EnvironmentParams{}, DispersionParams{});
+  StateVector x{};
+  x[kMass] = 61.6;
+  x[kPos] = 10.0;
+  x[kQuat] = 1.0;
+  x[kThrustGross] = 600.0;
+  ModelInput in;
+  in.thrust_target = ThrustTarget::kCommand;
+  in.thrust_cmd_gross_N = 600.0;
+  in.thrust_min_N = 130.0;
+  in.thrust_max_N = 900.0;
+  in.thrust_rate_max_Nps = 600.0;
+  in.vane_max_rad = v.vanes.deflection_max_rad;
+  in.wind_I_mps = Vec3(0.0, 5.0, 0.0);
+  StateVector xd{};
+  ModelForces f;
+  Derivatives(x.data(), in, p, xd.data(), &f);
+  CHECK(f.aero_B_N[0] == 0.0);
+  CHECK(f.aero_B_N[1] == Approx(600.0 * 5.0 / 450.0).epsilon(1e-12));
+  CHECK(f.aero_B_N[2] == 0.0);
+  CHECK(xd[kVel + 1] == Approx(600.0 * 5.0 / 450.0 / 61.6).epsilon(1e-12));   // East
+  CHECK(f.moment_B_Nm[2] == Approx(0.1 * 600.0 * 5.0 / 450.0).epsilon(1e-12)); // l_P x_B x F
+  CHECK(xd[kVel] == Approx(600.0 / 61.6 - kG).epsilon(1e-12));  // no axial ram drag
 }

@@ -65,7 +65,7 @@ TEST_CASE("malformed mission files are rejected with file:line:col: key: reason"
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"m_bad_fault_type.yaml",
        "23:12: faults[1].type: 'engine_fire' is not one of: thrust_range, vane_range, "
-       "thrust_efficiency"},
+       "thrust_efficiency, engine_out"},
       {"m_fault_missing_time.yaml", "23:5: faults[1].t_s: missing required key"},
       {"m_fault_thrust_range_inverted.yaml",
        "22:50: faults[0].thrust_min_N: must be below thrust_max_N"},
@@ -87,6 +87,11 @@ TEST_CASE("malformed mission files are rejected with file:line:col: key: reason"
        "15:12: pads[1].r_I_m: pads lie on flat ground: Up component must be 0"},
       {"m_nan_tolerance.yaml", "9:12: integrator.rel_tol: must be finite, got '.NaN'"},
       {"m_missing_vehicle_key.yaml", "1:1: vehicle: missing required key"},
+      {"m_engine_out_single.yaml",
+       "10:12: faults[0].type: engine_out needs a vehicle with engine_count > 1 ('dtv_single' has 1)"},
+      {"m_engine_out_too_many.yaml",
+       "12:12: faults[2].type: more engine_out faults than engines that can stop (3 engines, at most 2)"},
+      {"m_heading_and_q.yaml", "11:16: initial.heading_deg: q_BI is given too: give one of them"},
   };
   for (const auto& [file, expected] : cases) {
     INFO(file);

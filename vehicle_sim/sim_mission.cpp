@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
+
+#include "common/math/rotation.hpp"
 
 
 namespace fsvf {
@@ -30,11 +33,16 @@ void ParseInitial(ConfigNode& n, InitialStateParams& p) {
   if (p.r_I_m[0] < 0.0) n.Fail("r_I_m", "Up component below the ground (must be >= 0)");
   p.v_I_mps = n.Vector3("v_I_mps", p.v_I_mps);
   if (n.Has("q_BI")) {
+    if (n.Has("heading_deg")) n.Fail("heading_deg", "q_BI is given too: give one of them");
     const std::vector<double> q = n.Numbers("q_BI", Range::Between(-1.0, 1.0));
     if (q.size() != 4) n.Fail("q_BI", "expected 4 numbers [q0, q1, q2, q3] (scalar first)");
     const Quat qq(q[0], q[1], q[2], q[3]);
     if (qq.norm() < 0.5) n.Fail("q_BI", "not a unit quaternion");
     p.q_BI = qq.normalized();
+  } else if (n.Has("heading_deg")) {
+    // Upright, turned about the vertical I_x (= x_B when upright): positive turns East towards North.
+    p.heading_rad = n.Number("heading_deg", Range::Between(-360.0, 360.0)) * kDegToRad;
+    p.q_BI = QuatFromAxisAngle(Vec3(1.0, 0.0, 0.0), p.heading_rad);
   }
   p.w_B_radps = DegToRad(n.Vector3("w_B_degps", Vec3::Zero()));
   p.mass_kg = n.Number("mass_kg", 0.0, Range::NonNegative());
@@ -102,9 +110,10 @@ void ParseSensors(ConfigNode& n, SensorParams& p) {
   n.Finish();
 }
 
-FaultParams ParseFault(ConfigNode& f) {
+FaultParams ParseFault(ConfigNode& f, const VehicleParams& vehicle, int& engine_outs) {
   FaultParams p;
-  const std::string type = f.Choice("type", {"thrust_range", "vane_range", "thrust_efficiency"});
+  const std::string type =
+      f.Choice("type", {"thrust_range", "vane_range", "thrust_efficiency", "engine_out"});
   p.t_s = f.Number("t_s", Range::NonNegative());
   if (type == "thrust_range") {
     p.type = FaultType::kThrustRange;
@@ -114,12 +123,44 @@ FaultParams ParseFault(ConfigNode& f) {
   } else if (type == "vane_range") {
     p.type = FaultType::kVaneRange;
     p.vane_max_rad = f.Number("vane_max_deg", Range::Between(0.0, 60.0)) * kDegToRad;
-  } else {
+  } else if (type == "thrust_efficiency") {
     p.type = FaultType::kThrustEfficiency;
     p.efficiency = f.Number("efficiency", Range{0.0, 1.0, true, false});
+  } else {
+    p.type = FaultType::kEngineOut;
+    const int n = vehicle.engine.engine_count;
+    if (n <= 1) {
+      f.Fail("type", "engine_out needs a vehicle with engine_count > 1 ('" + vehicle.name +
+                         "' has " + std::to_string(n) + ")");
+    }
+    if (++engine_outs > n - 1) {
+      f.Fail("type", "more engine_out faults than engines that can stop (" + std::to_string(n) +
+                         " engines, at most " + std::to_string(n - 1) + ")");
+    }
   }
   f.Finish();
   return p;
+}
+
+void ParseDispersions(ConfigNode n, const VehicleParams& vehicle, DispersionParams& d) {
+  const Range scale{0.0, 10.0, true, false};  // (0, 10]: a zero would remove the term
+  d.drag_scale = n.Number("drag_scale", 1.0, Range::Between(0.0, 10.0));
+  d.cd_axial_scale = n.Number("cd_axial_scale", 1.0, Range::Between(0.0, 10.0));
+  d.cd_lateral_scale = n.Number("cd_lateral_scale", 1.0, Range::Between(0.0, 10.0));
+  d.cop_offset_m = n.Number("cop_offset_m", 0.0, Range::Between(-1.0, 1.0));
+  d.com_offset_m = n.Number("com_offset_m", 0.0, Range::Between(-0.5, 0.5));
+  if (vehicle.engine.lever_thrust_m + d.com_offset_m <= 0.0) {
+    n.Fail("com_offset_m", "moves the CoM to or below the vane hinge line (l_T = " +
+                               FormatShortest(vehicle.engine.lever_thrust_m) + " m)");
+  }
+  d.inertia_scale = n.Number("inertia_scale", 1.0, scale);
+  d.engine_tau_scale = n.Number("engine_tau_scale", 1.0, scale);
+  d.thrust_efficiency = n.Number("thrust_efficiency", 1.0, Range{0.0, 1.2, true, false});
+  d.tsfc_scale = n.Number("tsfc_scale", 1.0, scale);
+  d.vane_tau_scale = n.Number("vane_tau_scale", 1.0, scale);
+  d.sensor_noise_scale = n.Number("sensor_noise_scale", 1.0, Range::Between(0.0, 100.0));
+  d.sensor_bias_scale = n.Number("sensor_bias_scale", 1.0, Range::Between(0.0, 100.0));
+  n.Finish();
 }
 
 void ParseOpenLoop(ConfigNode& n, OpenLoopParams& p) {
@@ -144,7 +185,8 @@ void ParseOpenLoop(ConfigNode& n, OpenLoopParams& p) {
 
 }  // namespace
 
-SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header) {
+SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header,
+                                 const VehicleParams& vehicle) {
   SimMissionParams m;
   m.header = header;
   if (auto integ = root.OptionalChild("integrator")) ParseIntegrator(*integ, m.integrator);
@@ -157,18 +199,12 @@ SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header) 
   if (auto init = root.OptionalChild("initial")) ParseInitial(*init, m.initial);
   if (auto env = root.OptionalChild("environment")) ParseEnvironment(*env, m.environment);
   if (auto sens = root.OptionalChild("sensors")) ParseSensors(*sens, m.sensors);
-  for (ConfigNode& f : root.List("faults")) m.faults.push_back(ParseFault(f));
+  int engine_outs = 0;
+  for (ConfigNode& f : root.List("faults")) m.faults.push_back(ParseFault(f, vehicle, engine_outs));
   std::stable_sort(m.faults.begin(), m.faults.end(),
                    [](const FaultParams& a, const FaultParams& b) { return a.t_s < b.t_s; });
-  if (auto disp = root.OptionalChild("dispersions")) {
-    m.dispersions.drag_scale = disp->Number("drag_scale", 1.0, Range::Between(0.0, 10.0));
-    m.dispersions.cop_offset_m = disp->Number("cop_offset_m", 0.0, Range::Between(-1.0, 1.0));
-    m.dispersions.engine_tau_scale =
-        disp->Number("engine_tau_scale", 1.0, Range{0.0, 10.0, true, false});
-    m.dispersions.sensor_noise_scale =
-        disp->Number("sensor_noise_scale", 1.0, Range::Between(0.0, 100.0));
-    disp->Finish();
-  }
+  // Section: every dispersion the run used is in config.resolved.yaml, defaults included.
+  ParseDispersions(root.Section("dispersions"), vehicle, m.dispersions);
   if (auto ol = root.OptionalChild("open_loop")) ParseOpenLoop(*ol, m.open_loop);
   root.Ignore("flight_sw");
   root.Ignore("pass_criteria");
@@ -179,7 +215,7 @@ SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header) 
 LoadedMission LoadSimMission(const std::string& mission_path, const std::string& vehicle_override,
                              const std::vector<ConfigOverride>& overrides) {
   MissionDocument doc = LoadMissionDocument(mission_path, vehicle_override, overrides);
-  SimMissionParams mission = ParseSimMission(doc.root, doc.header);
+  SimMissionParams mission = ParseSimMission(doc.root, doc.header, doc.vehicle);
   return LoadedMission{doc.vehicle, std::move(mission), doc.vehicle_root, doc.root, mission_path};
 }
 

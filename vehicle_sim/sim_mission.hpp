@@ -33,7 +33,8 @@ struct InitialStateParams {
   Vec3 r_I_m = Vec3::Zero();     ///< default: takeoff pad
   bool r_given = false;
   Vec3 v_I_mps = Vec3::Zero();
-  Quat q_BI = Quat(1, 0, 0, 0);
+  Quat q_BI = Quat(1, 0, 0, 0);  ///< `q_BI`, or upright turned by `heading_deg` about Up (I_x)
+  double heading_rad = 0.0;      ///< the `heading_deg` read (0 when q_BI is given)
   Vec3 w_B_radps = Vec3::Zero();
   double mass_kg = 0.0;          ///< 0: wet mass
   bool engine_running = false;   ///< start with the engine running (skips the start sequence)
@@ -91,7 +92,7 @@ struct SensorParams {
   double thrust_bias_N = 0.0;
 };
 
-enum class FaultType { kThrustRange, kVaneRange, kThrustEfficiency };
+enum class FaultType { kThrustRange, kVaneRange, kThrustEfficiency, kEngineOut };
 
 struct FaultParams {
   FaultType type = FaultType::kThrustRange;
@@ -100,14 +101,24 @@ struct FaultParams {
   double thrust_max_N = 0.0;
   double vane_max_rad = 0.0;   ///< kVaneRange: new symmetric vane limit
   double efficiency = 1.0;     ///< kThrustEfficiency: thrust produced per gross thrust (0, 1]
+  // kEngineOut: one more engine of the lumped set stops (vehicles with engine_count > 1 only).
 };
 
-/// Parameters a campaign perturbs (1 / 0 = nominal).
+/// Truth-model parameters a campaign perturbs (1 / 0 = nominal). The flight software's design
+/// model never sees them (docs/vehicle_sim.md, "Faults and dispersions").
 struct DispersionParams {
   double drag_scale = 1.0;          ///< multiplies both CdA values
+  double cd_axial_scale = 1.0;      ///< multiplies CdA_axial (on top of drag_scale)
+  double cd_lateral_scale = 1.0;    ///< multiplies CdA_lateral (on top of drag_scale)
   double cop_offset_m = 0.0;        ///< added to l_P
+  double com_offset_m = 0.0;        ///< CoM moved along +x_B: l_T + d, l_P - d
+  double inertia_scale = 1.0;       ///< multiplies the three principal inertias
   double engine_tau_scale = 1.0;    ///< multiplies the engine time constant
+  double thrust_efficiency = 1.0;   ///< hidden produced/gross thrust factor (0, 1.2], not reported
+  double tsfc_scale = 1.0;          ///< multiplies alpha (fuel flow per gross thrust)
+  double vane_tau_scale = 1.0;      ///< multiplies the vane servo time constant
   double sensor_noise_scale = 1.0;  ///< multiplies every noise sigma (not the biases)
+  double sensor_bias_scale = 1.0;   ///< multiplies every sensor bias
 };
 
 struct OpenLoopPoint {
@@ -138,9 +149,11 @@ struct SimMissionParams {
   OpenLoopParams open_loop;
 };
 
-/// Reads the simulator's keys of a mission file (the header already read), ignores flight_sw and
-/// pass_criteria, rejects every other key of the file.
-[[nodiscard]] SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header);
+/// Reads the simulator's keys of a mission file (the header and `vehicle` already read), ignores
+/// flight_sw and pass_criteria, rejects every other key of the file. The vehicle is needed to
+/// validate what depends on it (engine_out needs engine_count > 1; the CoM offset stays above l_T).
+[[nodiscard]] SimMissionParams ParseSimMission(ConfigNode& root, const MissionHeader& header,
+                                               const VehicleParams& vehicle);
 
 struct LoadedMission {
   VehicleParams vehicle;

@@ -82,8 +82,10 @@ TEST_CASE("vane range fault cuts the deflection at its time", "[vehicle_sim][fau
   CHECK(sim.Truth().thrust_gross_N == Approx(600.0).margin(1e-6));
 }
 
-TEST_CASE("thrust efficiency fault scales produced thrust, not fuel flow, from its time",
+TEST_CASE("thrust efficiency fault: the command is produced thrust within the reported range",
           "[vehicle_sim][faults]") {
+  // One meaning (issue 10 #1): efficiency e = produced / gross thrust; the engine status reports
+  // e x [T_min, T_max]; a command T in that range produces T in steady state, burning fuel for T / e.
   SimMissionParams m = Airborne(800.0);
   FaultParams f = Fault(FaultType::kThrustEfficiency, 1.005);
   f.efficiency = 0.8;
@@ -93,16 +95,97 @@ TEST_CASE("thrust efficiency fault scales produced thrust, not fuel flow, from i
   VehicleSimulator sim(v, m);
   RunTo(sim, kNsPerSecond, Cmd(800.0));
   CHECK(sim.Truth().thrust_N == Approx(800.0).margin(1e-6));
+  CHECK(sim.Sense().thrust_max_N == 900.0);
   const double v_up_1 = sim.Truth().v_I_mps[0];
   RunTo(sim, kNsPerSecond + kDt, Cmd(800.0));
-  CHECK(sim.Truth().thrust_N == Approx(640.0).margin(1e-6));
-  CHECK(sim.Truth().mass_kg == Approx(61.6 - 4.0e-5 * 800.0 * 1.01).epsilon(1e-12));
-  CHECK(sim.Sense().thrust_N == Approx(640.0).margin(1e-6));
-  CHECK(sim.Sense().thrust_max_N == Approx(720.0));
-  // Acceleration switched exactly at 1.005 s: dv = (800 * 0.005 + 640 * 0.005) / m - g * 0.01
-  // (drag on a 1000 m high vehicle at a few m/s is below 1e-4 m/s over 10 ms).
-  const double dv = (800.0 * 0.005 + 640.0 * 0.005) / 61.6 - kG * 0.01;
+  // From 1.005 s the gross thrust lags from 800 N towards 800 / 0.8 = 1000 N, clamped to 900 N
+  // ((900 - 800) / 0.35 < 600 N/s: no rate limit): T_g = 900 - 100 exp(-(t - 1.005) / 0.35).
+  const double tau = 0.35, dt = 0.005;
+  const double tg = 900.0 - 100.0 * std::exp(-dt / tau);
+  const double tg_integral = 900.0 * dt - 100.0 * tau * (1.0 - std::exp(-dt / tau));
+  CHECK(sim.Truth().thrust_gross_N == Approx(tg).margin(1e-6));
+  CHECK(sim.Truth().thrust_N == Approx(0.8 * tg).margin(1e-6));
+  CHECK(sim.Truth().mass_kg == Approx(61.6 - 4.0e-5 * (800.0 * 1.005 + tg_integral)).epsilon(1e-12));
+  const msg::SensorFrame s = sim.Sense();
+  CHECK(s.thrust_N == Approx(0.8 * tg).margin(1e-6));
+  CHECK(s.thrust_min_N == Approx(0.8 * 130.0));
+  CHECK(s.thrust_max_N == Approx(0.8 * 900.0));
+  // Acceleration switched exactly at 1.005 s (drag at a few m/s is below 1e-4 m/s over 10 ms).
+  const double dv = (800.0 * dt + 0.8 * tg_integral) / 61.6 - kG * 0.01;
   CHECK(sim.Truth().v_I_mps[0] - v_up_1 == Approx(dv).margin(2e-4));
+}
+
+TEST_CASE("thrust efficiency 0.85: the reported maximum commanded is the thrust produced",
+          "[vehicle_sim][faults][check_case]") {
+  // The defect of issue 10 #1: the range was reported scaled, the command clamped to the unscaled
+  // range and the efficiency applied again: 765 N commanded gave 650 N and the vehicle crashed.
+  SimMissionParams m = Airborne(600.0);
+  FaultParams f = Fault(FaultType::kThrustEfficiency, 0.5);
+  f.efficiency = 0.85;
+  m.faults = {f};
+  VehicleParams v = TestVehicle();
+  v.aero.ram_drag_s_per_m = 0.0;
+  VehicleSimulator sim(v, m);
+  RunTo(sim, kNsPerSecond, Cmd(600.0));
+  const msg::SensorFrame s = sim.Sense();
+  CHECK(s.thrust_min_N == Approx(0.85 * 130.0));
+  CHECK(s.thrust_max_N == Approx(765.0));
+  RunTo(sim, 8 * kNsPerSecond, Cmd(s.thrust_max_N));
+  CHECK(sim.Truth().thrust_N == Approx(765.0).margin(1e-3));
+  CHECK(sim.Truth().thrust_gross_N == Approx(900.0).margin(1e-3));
+  CHECK(sim.Sense().thrust_N == Approx(765.0).margin(1e-3));  // measured = produced (no noise)
+  // Inside the range: 500 N produced from 500 / 0.85 N gross, fuel flow alpha x gross.
+  RunTo(sim, 14 * kNsPerSecond, Cmd(500.0));
+  CHECK(sim.Truth().thrust_N == Approx(500.0).margin(1e-3));
+  const double m0 = sim.Truth().mass_kg;
+  RunTo(sim, 15 * kNsPerSecond, Cmd(500.0));
+  CHECK(m0 - sim.Truth().mass_kg == Approx(4.0e-5 * 500.0 / 0.85).epsilon(1e-6));
+  // Below the reported minimum the engine idles: 0.85 x 130 N produced.
+  RunTo(sim, 21 * kNsPerSecond, Cmd(50.0));
+  CHECK(sim.Truth().thrust_N == Approx(0.85 * 130.0).margin(1e-3));
+}
+
+TEST_CASE("engine_out on a three-engine vehicle: range, spool rate and fuel flow scale by 2/3",
+          "[vehicle_sim][faults][check_case]") {
+  VehicleParams v = TestVehicle();
+  v.engine.engine_count = 3;
+  v.engine.thrust_min_N = 390.0;
+  v.engine.thrust_max_N = 2700.0;
+  v.engine.thrust_rate_max_Nps = 1800.0;
+  v.mass = {126.62, 108.0, Vec3(5.7, 18.0, 18.0), 1.2};
+  v.aero.ram_drag_s_per_m = 0.0;
+  SimMissionParams m = Airborne(1200.0);
+  m.faults = {Fault(FaultType::kEngineOut, 1.005)};
+  VehicleSimulator sim(v, m);
+  RunTo(sim, kNsPerSecond, Cmd(1200.0));
+  CHECK(sim.Sense().thrust_max_N == 2700.0);
+  CHECK(sim.Truth().engines_running == 3);
+  RunTo(sim, kNsPerSecond + kDt, Cmd(1200.0));
+  // At 1.005 s one engine's thrust is gone at once (1200 -> 800 N); the two left lag back towards
+  // 1200 N ((1200 - 800) / 0.35 = 1143 N/s, below their 1200 N/s rate limit).
+  const double tg1 = 1200.0 - 400.0 * std::exp(-0.005 / 0.35);
+  CHECK(sim.Truth().thrust_gross_N == Approx(tg1).margin(1e-6));
+  CHECK(sim.Truth().engines_running == 2);
+  const msg::SensorFrame s = sim.Sense();
+  CHECK(s.thrust_min_N == 260.0);   // 390 x 2 / 3, exactly like a thrust_range fault reports it
+  CHECK(s.thrust_max_N == 1800.0);  // 2700 x 2 / 3
+  CHECK(sim.Counters().faults_applied == 1);
+  // Full thrust asked: the spool rate is 2 / 3 of 1800 N/s while the lag asks for more.
+  RunTo(sim, kNsPerSecond + 11 * kDt, Cmd(1800.0));
+  CHECK(sim.Truth().thrust_gross_N == Approx(tg1 + 1200.0 * 0.1).margin(1e-6));
+  // Steady state at the new maximum, and a command above it is clamped there.
+  RunTo(sim, 6 * kNsPerSecond, Cmd(2700.0));
+  CHECK(sim.Truth().thrust_N == Approx(1800.0).margin(1e-3));
+  const double m0 = sim.Truth().mass_kg;
+  RunTo(sim, 7 * kNsPerSecond, Cmd(2700.0));
+  CHECK(m0 - sim.Truth().mass_kg == Approx(4.0e-5 * 1800.0).epsilon(1e-6));  // 2/3 of full flow
+}
+
+TEST_CASE("engine_out on a single-engine vehicle is refused by the simulator",
+          "[vehicle_sim][faults]") {
+  SimMissionParams m = Airborne(600.0);
+  m.faults = {Fault(FaultType::kEngineOut, 1.0)};
+  CHECK_THROWS_AS(VehicleSimulator(TestVehicle(), m), std::invalid_argument);
 }
 
 TEST_CASE("resting on the pad does not sink or drift until thrust exceeds weight",
@@ -304,6 +387,40 @@ TEST_CASE("same seed and commands give bit-identical frames; another seed does n
   CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(msg::SensorFrame)) == 0);
   CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(msg::SensorFrame)) != 0);
   CHECK(a.back().step == 300);
+}
+
+TEST_CASE("the sensor seed alone changes the noise, not the truth (turbulence off)",
+          "[vehicle_sim][sensors][determinism]") {
+  // The turbulence stream has its own seed: with turbulence off only the sensor stream can make two
+  // seeds differ, so this fails if the sensor generator ignores the mission seed.
+  auto run = [](std::uint64_t seed, std::vector<StateVector>& truth) {
+    SimMissionParams m = Airborne(620.0);
+    m.initial.r_I_m = Vec3(10, 0, 0);
+    m.header.seed = seed;
+    m.sensors.position_noise_m = 0.05;
+    m.sensors.rate_noise_radps = 0.01;
+    m.sensors.thrust_noise_N = 2.0;
+    m.integrator.rel_tol = m.integrator.abs_tol = 1e-6;
+    VehicleSimulator sim(TestVehicle(), m);
+    std::vector<msg::SensorFrame> frames;
+    for (int k = 0; k < 100; ++k) {
+      frames.push_back(sim.Sense());
+      sim.Advance(sim.Now() + kDt, Cmd(620.0 + 30.0 * std::sin(0.01 * k)));  // not from the frames
+      truth.push_back(sim.State());
+    }
+    return frames;
+  };
+  std::vector<StateVector> ta, tb, tc;
+  const auto a = run(5, ta), b = run(5, tb), c = run(6, tc);
+  REQUIRE(ta.size() == tc.size());
+  CHECK(std::memcmp(ta.data(), tc.data(), ta.size() * sizeof(StateVector)) == 0);  // same truth
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(msg::SensorFrame)) == 0);
+  int differing = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    differing += (a[k].r_I_m[0] != c[k].r_I_m[0] && a[k].w_B_radps[2] != c[k].w_B_radps[2] &&
+                  a[k].thrust_N != c[k].thrust_N) ? 1 : 0;
+  }
+  CHECK(differing == 100);
 }
 
 TEST_CASE("bad commands and times are counted, never thrown", "[vehicle_sim][robustness]") {

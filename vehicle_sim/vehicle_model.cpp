@@ -29,14 +29,16 @@ void ComputeForces(const double* x, const ModelInput& in, const ModelParams& p, 
   ModelForces& f = k.f;
 
   // Propulsion: deflections clamped to the available limit (mechanical stop), vane drag loss
-  // nu_D (dp^2 + dy^2) / dmax^2 capped at nu_D (eq. 18), efficiency factor (fault).
+  // nu_D (dp^2 + dy^2) / dmax^2 capped at nu_D (eq. 18), efficiency: the fault's factor times the
+  // hidden dispersion (produced thrust = efficiency x gross thrust; fuel flows from the gross).
   const double lim = in.vane_max_rad;
   const double dp = Clamp(x[kVanePitch], -lim, lim);
   const double dy = Clamp(x[kVaneYaw], -lim, lim);
   const double dr = Clamp(x[kVaneRoll], -lim, lim);
   const double dmax2 = p.vane_design_max_rad * p.vane_design_max_rad;
   f.vane_loss_fraction = std::min(p.nu_D * (dp * dp + dy * dy) / dmax2, p.nu_D);
-  f.thrust_N = in.efficiency * std::max(x[kThrustGross], 0.0) * (1.0 - f.vane_loss_fraction);
+  f.thrust_N = p.thrust_efficiency * in.efficiency * std::max(x[kThrustGross], 0.0) *
+               (1.0 - f.vane_loss_fraction);
   f.thrust_B_N = f.thrust_N * ThrustDirectionBody(dp, dy);
   f.thrust_max_at_h_N = in.thrust_max_N * (1.0 - p.beta_per_m * h_m);
 
@@ -64,20 +66,21 @@ ModelParams MakeModelParams(const VehicleParams& v, const EnvironmentParams& env
                             const DispersionParams& disp) {
   ModelParams p;
   p.mass_dry_kg = v.mass.mass_dry_kg;
-  p.inertia_kgm2 = v.mass.inertia_diag_kgm2;
   p.gravity_mps2 = env.gravity_mps2;
-  p.lever_thrust_m = v.engine.lever_thrust_m;
-  p.lever_pressure_m = v.aero.lever_pressure_m + disp.cop_offset_m;
-  p.cd_area_axial_m2 = v.aero.cd_area_axial_m2 * disp.drag_scale;
-  p.cd_area_lateral_m2 = v.aero.cd_area_lateral_m2 * disp.drag_scale;
+  p.inertia_kgm2 = v.mass.inertia_diag_kgm2 * disp.inertia_scale;
+  // CoM moved by +d along x_B (towards the nose): the thrust point is d further away, the CoP d closer.
+  p.lever_thrust_m = v.engine.lever_thrust_m + disp.com_offset_m;
+  p.lever_pressure_m = v.aero.lever_pressure_m + disp.cop_offset_m - disp.com_offset_m;
+  p.cd_area_axial_m2 = v.aero.cd_area_axial_m2 * disp.drag_scale * disp.cd_axial_scale;
+  p.cd_area_lateral_m2 = v.aero.cd_area_lateral_m2 * disp.drag_scale * disp.cd_lateral_scale;
   p.ram_drag_s_per_m = v.aero.ram_drag_s_per_m;
-  p.alpha_s_per_m = v.engine.alpha_s_per_m;
+  p.alpha_s_per_m = v.engine.alpha_s_per_m * disp.tsfc_scale;
   p.beta_per_m = v.engine.beta_per_m;
   p.nu_D = v.engine.nu_D;
   p.vane_design_max_rad = v.vanes.deflection_max_rad;
   p.engine_tau_s = v.engine.time_constant_s * disp.engine_tau_scale;
-  p.engine_rate_Nps = v.engine.thrust_rate_max_Nps;
-  p.vane_tau_s = v.vanes.time_constant_s;
+  p.vane_tau_s = v.vanes.time_constant_s * disp.vane_tau_scale;
+  p.thrust_efficiency = disp.thrust_efficiency;
   p.vane_rate_radps = v.vanes.rate_max_radps;
   p.roll_gain_m = v.vanes.roll_gain_m;
   p.pad_altitude_m = env.atmosphere.pad_altitude_m;
@@ -134,13 +137,14 @@ void Derivatives(const double* x, const ModelInput& in, const ModelParams& p, do
       target = in.thrust_min_N;
       break;
     case ThrustTarget::kCommand:
-      target = Clamp(in.thrust_cmd_N, in.thrust_min_N, std::max(f.thrust_max_at_h_N, in.thrust_min_N));
+      target = Clamp(in.thrust_cmd_gross_N, in.thrust_min_N,
+                     std::max(f.thrust_max_at_h_N, in.thrust_min_N));
       break;
     case ThrustTarget::kZero:
       target = 0.0;
       break;
   }
-  xdot[kThrustGross] = LagRate(x[kThrustGross], target, p.engine_tau_s, p.engine_rate_Nps);
+  xdot[kThrustGross] = LagRate(x[kThrustGross], target, p.engine_tau_s, in.thrust_rate_max_Nps);
   // Vane servos: lag + rate limit towards the command clamped to the available limit.
   for (int i = 0; i < 3; ++i) {
     const double cmd = Clamp(in.vane_cmd_rad[i], -in.vane_max_rad, in.vane_max_rad);

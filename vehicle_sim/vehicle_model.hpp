@@ -27,20 +27,20 @@ using StateVector = std::array<double, kNumStates>;
 /// Model constants, derived once from the vehicle file, the mission environment and dispersions.
 struct ModelParams {
   double mass_dry_kg = 0.0;
-  Vec3 inertia_kgm2 = Vec3::Ones();
+  Vec3 inertia_kgm2 = Vec3::Ones();  ///< incl. the inertia dispersion
   double gravity_mps2 = 9.80665;
-  double lever_thrust_m = 0.0;
-  double lever_pressure_m = 0.0;     ///< l_P incl. the CoP dispersion offset
-  double cd_area_axial_m2 = 0.0;     ///< incl. the drag-scale dispersion
+  double lever_thrust_m = 0.0;       ///< l_T incl. the CoM dispersion offset
+  double lever_pressure_m = 0.0;     ///< l_P incl. the CoP and CoM dispersion offsets
+  double cd_area_axial_m2 = 0.0;     ///< incl. the drag-scale and axial/lateral dispersions
   double cd_area_lateral_m2 = 0.0;
   double ram_drag_s_per_m = 0.0;
-  double alpha_s_per_m = 0.0;
+  double alpha_s_per_m = 0.0;        ///< incl. the TSFC dispersion
   double beta_per_m = 0.0;
   double nu_D = 0.0;
   double vane_design_max_rad = 0.0;  ///< deflection at which the vane loss reaches nu_D
   double engine_tau_s = 1.0;         ///< incl. the time-constant dispersion
-  double engine_rate_Nps = 1.0;
-  double vane_tau_s = 1.0;
+  double vane_tau_s = 1.0;           ///< incl. the vane-lag dispersion
+  double thrust_efficiency = 1.0;    ///< hidden truth factor (dispersion): produced per gross thrust
   double vane_rate_radps = 1.0;
   double roll_gain_m = 0.0;
   double pad_altitude_m = 0.0;
@@ -56,10 +56,11 @@ enum class ThrustTarget { kHold, kIdle, kCommand, kZero };
 /// Inputs held constant over one integration segment (compared bytewise to skip CVodeReInit).
 struct ModelInput {
   ThrustTarget thrust_target = ThrustTarget::kHold;  ///< kHold: engine off, thrust frozen at 0
-  double thrust_cmd_N = 0.0;
-  double thrust_min_N = 0.0;      ///< currently available range (sea level), after faults
+  double thrust_cmd_gross_N = 0.0;  ///< gross thrust asked for: the command / the reported efficiency
+  double thrust_min_N = 0.0;      ///< currently available gross range (sea level), after faults
   double thrust_max_N = 0.0;
-  double efficiency = 1.0;        ///< thrust produced per gross thrust (fault)
+  double thrust_rate_max_Nps = 0.0;  ///< currently available spool rate (engine out: (n-1)/n)
+  double efficiency = 1.0;        ///< produced per gross thrust, reported (faults); x ModelParams::thrust_efficiency
   double vane_cmd_rad[3] = {};    ///< pitch, yaw, roll commands
   double vane_max_rad = 0.0;      ///< currently available vane limit (fault)
   Vec3 wind_I_mps = Vec3::Zero();

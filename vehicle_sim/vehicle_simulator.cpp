@@ -114,8 +114,15 @@ VehicleSimulator::VehicleSimulator(const VehicleParams& vehicle, const SimMissio
     for (int i = 0; i < 3; ++i) x_[kVel + i] = x_[kRate + i] = 0.0;
     x_[kPos] = 0.0;
   }
+  int engine_outs = 0;
+  for (const FaultParams& f : mission.faults) engine_outs += f.type == FaultType::kEngineOut ? 1 : 0;
+  if (engine_outs > vehicle.engine.engine_count - 1) {
+    throw std::invalid_argument("SimMissionParams: more engine_out faults than engines that can stop");
+  }
   thrust_min_avail_N_ = vehicle.engine.thrust_min_N;
   thrust_max_avail_N_ = vehicle.engine.thrust_max_N;
+  thrust_rate_avail_Nps_ = vehicle.engine.thrust_rate_max_Nps;
+  engines_running_ = vehicle.engine.engine_count;
   vane_max_avail_rad_ = vehicle.vanes.deflection_max_rad;
   if (init.engine_running) {
     engine_mode_ = EngineMode::kRunning;
@@ -205,9 +212,12 @@ ModelInput VehicleSimulator::MakeInput() const {
     case EngineMode::kShutdown:
     case EngineMode::kFailed: in.thrust_target = ThrustTarget::kZero; break;
   }
-  in.thrust_cmd_N = cmd_.thrust_cmd_N;
+  // The command is produced thrust within the reported range (efficiency x gross range): the engine
+  // is asked for the gross thrust that produces it at the reported efficiency.
+  in.thrust_cmd_gross_N = cmd_.thrust_cmd_N / efficiency_;
   in.thrust_min_N = thrust_min_avail_N_;
   in.thrust_max_N = thrust_max_avail_N_;
+  in.thrust_rate_max_Nps = thrust_rate_avail_Nps_;
   in.efficiency = efficiency_;
   in.vane_cmd_rad[0] = cmd_.vane_pitch_rad;
   in.vane_cmd_rad[1] = cmd_.vane_yaw_rad;
@@ -257,6 +267,18 @@ void VehicleSimulator::ApplyFaults(TimeNs t_ns) {
       case FaultType::kThrustEfficiency:
         efficiency_ = f.efficiency;
         break;
+      case FaultType::kEngineOut: {
+        // One of k running engines stops at once: range, spool rate and (through T_g) fuel flow of
+        // the lumped engine scale by (k-1)/k; the thrust line stays on the axis (docs).
+        const double k = engines_running_;
+        auto keep = [k](double x) { return x * (k - 1.0) / k; };  // 2700 N -> 1800 N exactly
+        --engines_running_;
+        thrust_min_avail_N_ = keep(thrust_min_avail_N_);
+        thrust_max_avail_N_ = keep(thrust_max_avail_N_);
+        thrust_rate_avail_Nps_ = keep(thrust_rate_avail_Nps_);
+        x_[kThrustGross] = keep(x_[kThrustGross]);
+        break;
+      }
     }
     ++counters_.faults_applied;
     need_reinit_ = true;
@@ -464,27 +486,31 @@ void VehicleSimulator::UpdateTruth() {
   t.thrust_min_avail_N = thrust_min_avail_N_;
   t.thrust_max_avail_N = thrust_max_avail_N_;
   t.vane_max_avail_rad = vane_max_avail_rad_;
-  t.efficiency = efficiency_;
+  t.efficiency = model_.thrust_efficiency * efficiency_;
+  t.engines_running = engines_running_;
   t.fuel_used_kg = mass_initial_kg_ - x_[kMass];
 }
 
 msg::SensorFrame VehicleSimulator::Sense() {
   const SensorParams& s = mission_.sensors;
   const double k = mission_.dispersions.sensor_noise_scale;
+  const double kb = mission_.dispersions.sensor_bias_scale;
   auto noise3 = [&](double sigma) -> Vec3 {
     const double a = normal_(sensor_rng_), b = normal_(sensor_rng_), c = normal_(sensor_rng_);
     return Vec3(a, b, c) * (k * sigma);
   };
   // Fixed draw order (14 normals per frame) keeps frames bit-identical for a given seed.
-  const Vec3 r = truth_.r_I_m + s.position_bias_m + noise3(s.position_noise_m);
-  const Vec3 v = truth_.v_I_mps + s.velocity_bias_mps + noise3(s.velocity_noise_mps);
-  const Vec3 dtheta_B = s.attitude_bias_rad + noise3(s.attitude_noise_rad);
+  const Vec3 r = truth_.r_I_m + kb * s.position_bias_m + noise3(s.position_noise_m);
+  const Vec3 v = truth_.v_I_mps + kb * s.velocity_bias_mps + noise3(s.velocity_noise_mps);
+  const Vec3 dtheta_B = kb * s.attitude_bias_rad + noise3(s.attitude_noise_rad);
   const Quat q = QuatMultiply(truth_.q_BI.normalized(), SmallRotation(dtheta_B));
-  const Vec3 w = truth_.w_B_radps + s.rate_bias_radps + noise3(s.rate_noise_radps);
-  const double m = truth_.mass_kg + s.mass_bias_kg + k * s.mass_noise_kg * normal_(sensor_rng_);
-  const double thrust_engine = efficiency_ * truth_.thrust_gross_N;
+  const Vec3 w = truth_.w_B_radps + kb * s.rate_bias_radps + noise3(s.rate_noise_radps);
+  const double m =
+      truth_.mass_kg + kb * s.mass_bias_kg + k * s.mass_noise_kg * normal_(sensor_rng_);
+  // Measured thrust: what the engine produces (truth, dispersion included), before the vane loss.
+  const double thrust_engine = truth_.efficiency * truth_.thrust_gross_N;
   const double thrust =
-      thrust_engine + s.thrust_bias_N + k * s.thrust_noise_N * normal_(sensor_rng_);
+      thrust_engine + kb * s.thrust_bias_N + k * s.thrust_noise_N * normal_(sensor_rng_);
 
   msg::SensorFrame f;
   f.t_ns = now_ns_;

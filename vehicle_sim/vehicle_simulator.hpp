@@ -73,10 +73,11 @@ struct TruthState {
   double tilt_rad = 0.0;
   msg::EngineState engine_state = msg::EngineState::kOff;
   bool on_ground = true;
-  double thrust_min_avail_N = 0.0;  ///< currently available range (after faults), sea level
+  double thrust_min_avail_N = 0.0;  ///< currently available gross range (after faults), sea level
   double thrust_max_avail_N = 0.0;
   double vane_max_avail_rad = 0.0;
-  double efficiency = 1.0;
+  double efficiency = 1.0;          ///< produced / gross thrust: fault x dispersion (truth)
+  int engines_running = 1;          ///< of the lumped set (engine_out faults stop one each)
   double fuel_used_kg = 0.0;
 };
 
@@ -146,7 +147,9 @@ class VehicleSimulator {
   double thrust_min_avail_N_ = 0.0;
   double thrust_max_avail_N_ = 0.0;
   double vane_max_avail_rad_ = 0.0;
-  double efficiency_ = 1.0;
+  double thrust_rate_avail_Nps_ = 0.0;  ///< spool-rate limit of the running engines
+  double efficiency_ = 1.0;       ///< reported efficiency (faults): the engine status and command scale
+  int engines_running_ = 1;
   std::size_t next_fault_ = 0;
   bool on_ground_ = true;
   msg::ActuatorCommand cmd_{};   ///< last valid command
