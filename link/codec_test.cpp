@@ -1,4 +1,5 @@
 // Frame codec, CRC and message serialisation: round trips, fragmentation, resync, statuses.
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <random>
@@ -256,4 +257,46 @@ TEST_CASE("encoder refuses oversize payloads and short buffers", "[link][codec]"
   CHECK(EncodeFrame(1, 0, payload, small) == 0);
   msg::SensorFrame s;
   CHECK(EncodeMessage(s, 0, small) == 0);
+}
+
+TEST_CASE("a payload of exactly the maximum length round-trips; one byte more is refused",
+          "[link][codec]") {
+  IdTable ids{};
+  ids[42] = static_cast<std::uint16_t>(kMaxPayload);
+  ids[43] = static_cast<std::uint16_t>(kMaxPayload + 1);  // an id whose length the frame cannot carry
+  std::vector<std::uint8_t> payload(kMaxPayload);
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i * 7 + 1);
+  std::vector<std::uint8_t> buf(kMaxFrameSize + 1);
+
+  const std::size_t n = EncodeFrame(42, 513, payload, buf);
+  REQUIRE(n == kMaxFrameSize);
+  CHECK(buf[6] == (kMaxPayload & 0xFFU));
+  CHECK(buf[7] == (kMaxPayload >> 8));
+  FrameDecoder dec(ids);
+  CHECK(dec.Feed({buf.data(), n}) == n);
+  Frame f;
+  REQUIRE(dec.Next(f) == DecodeStatus::kFrame);
+  CHECK(f.id == 42);
+  CHECK(f.seq == 513);
+  REQUIRE(f.payload.size() == kMaxPayload);
+  CHECK(std::equal(f.payload.begin(), f.payload.end(), payload.begin()));
+  CHECK(dec.Next(f) == DecodeStatus::kNeedMore);
+  CHECK(dec.Counters().bytes_accepted == kMaxFrameSize);
+
+  // max + 1: the encoder writes nothing; a hand-laid frame with a valid CRC is refused on its length.
+  payload.push_back(0xEE);
+  CHECK(EncodeFrame(43, 0, payload, buf) == 0);
+  std::vector<std::uint8_t> big(kMaxFrameSize + 1, 0);
+  big[0] = kSync0;
+  big[1] = kSync1;
+  big[2] = kFrameVersion;
+  big[3] = 43;
+  big[6] = static_cast<std::uint8_t>((kMaxPayload + 1) & 0xFFU);
+  big[7] = static_cast<std::uint8_t>((kMaxPayload + 1) >> 8);
+  REQUIRE(FixUpCrc(big));
+  FrameDecoder dec2(ids);
+  dec2.Feed(big);
+  CHECK(dec2.Next(f) == DecodeStatus::kBadLength);
+  CHECK(dec2.Counters().frames_accepted == 0);
+  CHECK(dec2.Counters().bad_length == 1);
 }
