@@ -9,7 +9,7 @@ mass:
                                         # Ixx = m r^2 / 2 = 5.7, Iyy = Izz = m (3 r^2 + h^2) / 12 = 18.0
   height_m: 1.2                # ref
 engine:
-  engine_count: 3              # ref
+  engine_count: 3              # ref (an engine_out fault stops one: range, rate, T_g x 2/3, docs/vehicle_sim.md)
   thrust_min_N: 390.0          # ref: 3 x 130 N idle
   thrust_max_N: 2700.0         # ref: 3 x 900 N
   thrust_rate_max_Nps: 1800.0  # assumed: 3 x 600 N/s
