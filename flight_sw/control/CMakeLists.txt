@@ -8,6 +8,7 @@ fsvf_add_library(fsvf_control
   SOURCES
     lqr.cpp
     drag_model.cpp
+    disturbance_observer.cpp
     allocation.cpp
     position_controller.cpp
     attitude_controller.cpp

@@ -33,6 +33,21 @@ AttitudeLqrScales ParseAttitude(ConfigNode& parent, const std::string& key,
   return s;
 }
 
+DisturbanceObserverParams ParseObserver(ConfigNode& parent, const DisturbanceObserverParams& d) {
+  DisturbanceObserverParams o = d;
+  if (auto n = parent.OptionalChild("disturbance_observer")) {
+    o.enabled = n->Bool("enabled", d.enabled);
+    o.bandwidth_radps = n->Number("bandwidth_radps", d.bandwidth_radps, Range{0.0, 5.0, true, false});
+    o.max_horizontal_mps2 =
+        n->Number("max_horizontal_mps2", d.max_horizontal_mps2, Range::Between(0.0, 20.0));
+    o.max_vertical_mps2 =
+        n->Number("max_vertical_mps2", d.max_vertical_mps2, Range::Between(0.0, 20.0));
+    o.liftoff_height_m = n->Number("liftoff_height_m", d.liftoff_height_m, Range::Between(0.0, 10.0));
+    n->Finish();
+  }
+  return o;
+}
+
 }  // namespace
 
 ControlParams ParseControlParams(ConfigNode& node) {
@@ -52,6 +67,7 @@ ControlParams ParseControlParams(ConfigNode& node) {
   p.aero_moment_feedforward = node.Bool("aero_moment_feedforward", p.aero_moment_feedforward);
   p.air_density_kgpm3 = node.Number("air_density_kgpm3", p.air_density_kgpm3, Range::NonNegative());
   p.gravity_mps2 = node.Number("gravity_mps2", p.gravity_mps2, Range::Positive());
+  p.disturbance_observer = ParseObserver(node, p.disturbance_observer);
   node.Finish();
   return p;
 }
@@ -76,6 +92,17 @@ void ValidateControlParams(const ControlParams& p) {
   }
   if (!(std::isfinite(p.air_density_kgpm3) && p.air_density_kgpm3 >= 0.0)) fail("air density < 0");
   if (!pos(p.gravity_mps2)) fail("gravity_mps2 must be > 0");
+  const DisturbanceObserverParams& o = p.disturbance_observer;
+  // Above ~5 rad/s the filter would reach into the attitude loop's band (6.7-7.3 rad/s).
+  if (!(pos(o.bandwidth_radps) && o.bandwidth_radps <= 5.0)) {
+    fail("disturbance_observer.bandwidth_radps in (0, 5]");
+  }
+  if (!(o.bandwidth_radps * p.period_s <= 0.5)) {
+    fail("disturbance_observer.bandwidth_radps * period_s must be <= 0.5");
+  }
+  for (const double b : {o.max_horizontal_mps2, o.max_vertical_mps2, o.liftoff_height_m}) {
+    if (!(std::isfinite(b) && b >= 0.0)) fail("disturbance_observer bounds must be >= 0");
+  }
 }
 
 }  // namespace fsvf::control

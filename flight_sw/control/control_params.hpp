@@ -23,6 +23,22 @@ struct AttitudeLqrScales {
   double torque_scale_Nm = 40.0;
 };
 
+/// Disturbance observer of the position loop (docs/control.md): a steady-state Kalman filter per I axis
+/// on v' = a_model + d, d' = white noise, driven by the measured velocity and the force the vehicle
+/// produces (measured thrust through the commanded vanes along the measured attitude, + predicted
+/// drag). Its estimate d is subtracted in the feed-forward, so a persistent unmodelled force (wind not
+/// passed in, mass or drag error) leaves no steady-state error. Gains from the dual Riccati equation
+/// with the noise ratio that puts the filter's poles at bandwidth_radps (Butterworth, zeta 0.71).
+struct DisturbanceObserverParams {
+  bool enabled = true;
+  double bandwidth_radps = 1.0;       ///< continuous-equivalent natural frequency of the filter
+  double max_horizontal_mps2 = 4.0;   ///< bound on |d| East-North (tan 25 deg g = 4.6 m/s^2)
+  double max_vertical_mps2 = 3.0;     ///< bound on |d| Up
+  /// The estimate runs once the vehicle is this far above where control started (on the pad, the
+  /// ground reaction would be taken for a disturbance); held at zero until then.
+  double liftoff_height_m = 0.5;
+};
+
 struct ControlParams {
   double period_s = 0.01;   ///< G&C period (set by the caller from the top-level gnc_rate_hz)
   PositionLqrScales horizontal{1.0, 1.0, 1.0};   ///< East and North axes
@@ -38,6 +54,7 @@ struct ControlParams {
   bool drag_feedforward = true;                  ///< compensate predicted aero + ram drag
   bool aero_moment_feedforward = true;           ///< compensate the drag moment about the CoM (l_P)
   double air_density_kgpm3 = 1.225;              ///< for the drag prediction
+  DisturbanceObserverParams disturbance_observer;
   double gravity_mps2 = 9.80665;                 ///< g acts along -Up
 };
 

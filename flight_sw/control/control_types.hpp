@@ -21,6 +21,8 @@ struct ControlOutput {
   bool invalid_input = false;          ///< non-finite reference/state/limits: safe command (hover
                                        ///< thrust of the design mass, vanes centred) was output
   Vec3 drag_pred_I_N = Vec3::Zero();   ///< predicted aero + ram drag compensated in force_des_I_N
+  Vec3 disturbance_est_I_mps2 = Vec3::Zero();  ///< observer's estimate cancelled in force_des_I_N
+  bool disturbance_est_active = false;  ///< the observer was estimating (airborne, enabled)
 };
 
 }  // namespace fsvf::control

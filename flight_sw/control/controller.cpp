@@ -12,7 +12,8 @@ Controller::Controller(const VehicleParams& design_model, const ControlParams& p
     : vehicle_(design_model),
       params_(params),
       position_(design_model, params),
-      attitude_(design_model, params) {
+      attitude_(design_model, params),
+      observer_(params.disturbance_observer, params.period_s) {
   if (!(vehicle_.engine.lever_thrust_m > 0.0)) throw ConfigError("control: lever_thrust_m <= 0");
   if (!(vehicle_.vanes.roll_gain_m > 0.0)) throw ConfigError("control: roll_gain_m <= 0");
 }
@@ -28,8 +29,47 @@ bool Finite(const gnc::PositionReference& ref, const gnc::NavState& nav, const g
 }
 }  // namespace
 
+void Controller::ResetDisturbanceEstimate(bool airborne) {
+  estimate_ = DisturbanceObserverState{};
+  estimate_.start_airborne = airborne;
+}
+
+ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) {
+  if (!params_.disturbance_observer.enabled || !Finite(ref, nav, limits, wind_est_I_mps)) {
+    return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero());
+  }
+  estimate_ = observer_.Correct(estimate_, nav.t_ns, nav.r_I_m, nav.v_I_mps);
+  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2);
+  out.disturbance_est_active = estimate_.airborne;
+  estimate_ = observer_.Predict(estimate_, ModelAcceleration(nav, out));
+  return out;
+}
+
 ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) const {
+  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2);
+  out.disturbance_est_active = estimate_.airborne;
+  return out;
+}
+
+Vec3 Controller::ModelAcceleration(const gnc::NavState& nav, const ControlOutput& out) const {
+  // The produced thrust is the measured gross thrust (the command if none; it carries the spool lag
+  // and a thrust-efficiency loss) less the vane loss, along the desired force after the limits: the
+  // attitude loop's steady errors (an uncompensated aero moment turns the jet off f_des) are then
+  // part of the estimate and cancelled too. Plus the predicted drag, and gravity.
+  const double gross_N = nav.thrust_N > 0.0 ? nav.thrust_N : out.thrust_cmd_N;
+  const double produced_N =
+      gross_N * (1.0 - VaneLossFraction(vehicle_, out.vane_pitch_rad, out.vane_yaw_rad));
+  const double f_norm = out.force_des_I_N.norm();
+  const Vec3 dir_I = f_norm > 0.0 ? Vec3(out.force_des_I_N / f_norm) : Vec3::UnitX();
+  const Vec3 g_I(-params_.gravity_mps2, 0.0, 0.0);
+  return (produced_N * dir_I + out.drag_pred_I_N) / position_.Mass(nav) + g_I;
+}
+
+ControlOutput Controller::Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                   const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
+                                   const Vec3& disturbance_I_mps2) const {
   ControlOutput out;
   if (!Finite(ref, nav, limits, wind_est_I_mps)) {
     // Cyclic path: no exception; a status flag and a command that cannot be NaN.
@@ -46,8 +86,9 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::Nav
   gnc::EngineLimits lim = limits;
   lim.thrust_max_N *= std::max(0.0, 1.0 - vehicle_.engine.beta_per_m * std::max(nav.r_I_m.x(), 0.0));
   lim.thrust_max_N = std::max(lim.thrust_max_N, lim.thrust_min_N);
-  const PositionOutput pos = position_.Step(ref, nav, lim, wind_est_I_mps);
+  const PositionOutput pos = position_.Step(ref, nav, lim, wind_est_I_mps, disturbance_I_mps2);
   out.force_des_I_N = pos.force_des_I_N;
+  out.disturbance_est_I_mps2 = disturbance_I_mps2;
   out.drag_pred_I_N = pos.drag_pred_I_N;
   out.tilt_limited = pos.tilt_limited;
   out.thrust_limited = pos.thrust_limited;

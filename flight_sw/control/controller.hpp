@@ -6,6 +6,7 @@
 #include "flight_sw/control/attitude_controller.hpp"
 #include "flight_sw/control/control_params.hpp"
 #include "flight_sw/control/control_types.hpp"
+#include "flight_sw/control/disturbance_observer.hpp"
 #include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/control/position_controller.hpp"
 
@@ -16,19 +17,42 @@ class Controller {
   /// Computes the LQR gains (Riccati) from the design model; throws ConfigError/invalid_argument.
   Controller(const VehicleParams& design_model, const ControlParams& params);
 
+  /// One G&C period: updates the disturbance observer with this sample, computes the command with
+  /// its estimate, then predicts the observer over the period with the force the command produces.
+  /// Call once per period, with consecutive nav.t_ns (a gap restarts the estimate).
+  [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                   const gnc::EngineLimits& limits,
+                                   const Vec3& wind_est_I_mps = Vec3::Zero());
+
+  /// The same law with the disturbance estimate held as it is (no observer update): for analysis
+  /// and for tests of the LQR chain alone (a new controller's estimate is zero).
   [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits,
                                    const Vec3& wind_est_I_mps = Vec3::Zero()) const;
 
+  /// Forgets the estimate. airborne: at the next sample estimate at once (control starts in flight)
+  /// instead of waiting for liftoff_height_m of climb.
+  void ResetDisturbanceEstimate(bool airborne);
+
+  [[nodiscard]] const DisturbanceObserverState& DisturbanceEstimate() const { return estimate_; }
+  [[nodiscard]] const DisturbanceObserver& Observer() const { return observer_; }
   [[nodiscard]] const PositionController& Position() const { return position_; }
   [[nodiscard]] const AttitudeController& Attitude() const { return attitude_; }
   [[nodiscard]] const ControlParams& Params() const { return params_; }
 
  private:
+  [[nodiscard]] ControlOutput Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                       const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
+                                       const Vec3& disturbance_I_mps2) const;
+  /// Acceleration of the force the command produces over the period (observer input).
+  [[nodiscard]] Vec3 ModelAcceleration(const gnc::NavState& nav, const ControlOutput& out) const;
+
   VehicleParams vehicle_;
   ControlParams params_;
   PositionController position_;
   AttitudeController attitude_;
+  DisturbanceObserver observer_;
+  DisturbanceObserverState estimate_;
 };
 
 }  // namespace fsvf::control

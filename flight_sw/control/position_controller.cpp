@@ -69,7 +69,8 @@ Vec3 LimitForce(const Vec3& force_I_N, double tilt_max_rad, double thrust_min_N,
 
 PositionOutput PositionController::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                         const gnc::EngineLimits& limits,
-                                        const Vec3& wind_est_I_mps) const {
+                                        const Vec3& wind_est_I_mps,
+                                        const Vec3& disturbance_est_I_mps2) const {
   PositionOutput out;
   const double m = Mass(nav);
   const Vec3 e_r = ref.r_I_m - nav.r_I_m;
@@ -90,7 +91,8 @@ PositionOutput PositionController::Step(const gnc::PositionReference& ref, const
   a_cmd.z() += k_horizontal_(1) * (dv_h.y() + e_v.z());
   out.accel_cmd_I_mps2 = a_cmd;
   const Vec3 g_I(-params_.gravity_mps2, 0.0, 0.0);
-  Vec3 f = m * (a_cmd - g_I);
+  // The estimated disturbance is cancelled like gravity: the feedback then sees the nominal plant.
+  Vec3 f = m * (a_cmd - disturbance_est_I_mps2 - g_I);
   if (params_.drag_feedforward) {
     // Ram drag scales with the thrust; the measured one if available, else the undragged demand.
     const double thrust_N = nav.thrust_N > 0.0 ? nav.thrust_N : f.norm();

@@ -2,7 +2,8 @@
 // Position controller: per-axis LQR on the translational double integrator (input = acceleration,
 // gains from the discrete Riccati equation at the G&C period), with feed-forward of the reference
 // acceleration and of the predicted drag:
-//   f_des_I = m (a_ref + K_r (r_ref - r) + K_v (v_ref - v) - g_I) - D_pred_I
+//   f_des_I = m (a_ref + K_r (r_ref - r) + K_v (v_ref - v) - d_est_I - g_I) - D_pred_I
+// (d_est_I: the disturbance observer's estimate of the unmodelled acceleration, disturbance_observer.hpp)
 // written as K_v (sat((K_r / K_v) (r_ref - r)) + v_ref - v): the position error's velocity correction
 // is bounded by the closing-speed limits (identical to the LQR law below them).
 // then limited: vertical component kept >= thrust_min cos(tilt_max), horizontal part cut back to the
@@ -30,7 +31,8 @@ class PositionController {
   PositionController(const VehicleParams& design_model, const ControlParams& params);
 
   [[nodiscard]] PositionOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
-                                    const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) const;
+                                    const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
+                                    const Vec3& disturbance_est_I_mps2 = Vec3::Zero()) const;
 
   /// Gains [k_r 1/s^2, k_v 1/s] of the horizontal (East, North) and vertical (Up) axes.
   [[nodiscard]] const Eigen::RowVector2d& GainHorizontal() const { return k_horizontal_; }
