@@ -13,9 +13,9 @@ PlanResult WarmStartSolver::Solve(const PlanRequest& request) {
   const bool warm = have_previous_ && shift_s >= 0.0 &&
                     (request.problem.rf_I_m - previous_rf_I_m_).norm() < 1e-6 &&
                     shift_s < previous_.points.back().t_s - 1.0;
-  Trajectory guess;
-  if (warm) guess = Shifted(previous_, shift_s, nodes_);
-  out.result = guidance_.Solve(request.problem, warm ? &guess : nullptr);
+  guess_.points.clear();
+  if (warm) guess_ = Shifted(previous_, shift_s, nodes_);
+  out.result = guidance_.Solve(request.problem, warm ? &guess_ : nullptr);
   have_previous_ = IsFlyable(out.result);
   if (have_previous_) {
     previous_ = out.result.trajectory;

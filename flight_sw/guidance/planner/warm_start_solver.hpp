@@ -14,6 +14,9 @@ class WarmStartSolver {
  public:
   explicit WarmStartSolver(const SolverOptions& options);
   [[nodiscard]] PlanResult Solve(const PlanRequest& request);
+  /// The warm-start guess the last Solve handed to the optimiser (empty after a cold solve): the
+  /// previous plan shifted to the new t_apply, sampled at the new nodes. For tests and logs.
+  [[nodiscard]] const Trajectory& LastGuess() const { return guess_; }
 
  private:
   OptimalGuidance guidance_;
@@ -22,6 +25,7 @@ class WarmStartSolver {
   TimeNs previous_t_apply_ns_ = 0;
   Vec3 previous_rf_I_m_ = Vec3::Zero();
   Trajectory previous_;
+  Trajectory guess_;
 };
 
 }  // namespace fsvf::guidance
