@@ -1,0 +1,14 @@
+# Campaigns: plan (campaign file -> scenarios), run (worker processes flying the FES in memory),
+# merge (runs.csv, solves.csv, summary.json with statistics and coverage, junit.xml). docs/campaign.md.
+fsvf_add_library(fsvf_campaign
+  SOURCES campaign_spec.cpp plan.cpp csv.cpp stats.cpp result.cpp runner.cpp merge.cpp
+  DEPS fsvf_fes fsvf_mission_file fsvf_mode_selector fsvf_common fmt::fmt nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)
+
+fsvf_add_executable(campaign
+  SOURCES campaign_main.cpp
+  DEPS fsvf_campaign)
+
+fsvf_add_test(campaign_test
+  SOURCES campaign_test.cpp
+  DEPS fsvf_campaign
+  LABELS campaign)

@@ -1,0 +1,378 @@
+#include "facility/campaign/merge.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/config/config_node.hpp"
+#include "facility/campaign/csv.hpp"
+#include "facility/campaign/result.hpp"
+#include "facility/campaign/stats.hpp"
+#include "flight_sw/mvm/mode_selector.hpp"
+
+namespace fsvf::campaign {
+namespace {
+
+void WriteAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename");
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A JSON value as a CSV cell: null -> empty, numbers shortest round-trip, strings as they are.
+std::string Cell(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number()) return FormatShortest(v.get<double>());
+  return v.dump();
+}
+
+std::string Xml(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::vector<std::string> SplitSemi(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ';')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& RunsColumns() {
+  static const std::vector<std::string> k = {
+      "id", "class", "variant", "vehicle", "index", "seed", "status", "verdict", "reason", "expected",
+      "landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg", "flight_time_s",
+      "plans_applied", "solves", "iterations_median", "iterations_max", "solve_ms_median", "solve_ms_mean",
+      "solve_ms_max", "solve_ms_min", "replan_reasons", "modes", "emergency", "min_error", "infeasibility",
+      "command_digest", "wall_s", "facility", "requirements", "factor", "rerun", "touchdown_r_east_m",
+      "touchdown_r_north_m", "pad_east_m", "pad_north_m"};
+  return k;
+}
+
+std::vector<std::string> CriteriaOfFailure(const std::string& s) {
+  auto starts = [&](const char* p) { return s.rfind(p, 0) == 0; };
+  if (starts("no touchdown")) return {"landing_error", "touchdown_pad", "touchdown_vz", "tilt", "rate"};
+  if (starts("touched down nearest pad")) return {"touchdown_pad"};
+  if (starts("landing error")) return {"landing_error"};
+  if (starts("touchdown vertical speed")) return {"touchdown_vz"};
+  if (starts("tilt at touchdown")) return {"tilt"};
+  if (starts("angular rate norm")) return {"rate"};
+  if (s.find("plans applied") != std::string::npos || starts("no plan applied")) return {"plans"};
+  return {"outcome"};  // expected/unexpected emergency, min-error, no takeoff, and anything new
+}
+
+void WriteCampaignMeta(const std::string& out_dir, const CampaignSpec& spec) {
+  nlohmann::json j;
+  j["campaign"] = spec.name;
+  j["campaign_file"] = spec.path;
+  j["campaign_seed"] = spec.seed;
+  j["timeout_s"] = spec.timeout_s;
+  j["requirements"] = nlohmann::json::array();
+  for (const Requirement& r : spec.requirements) {
+    j["requirements"].push_back({{"id", r.id}, {"criterion", r.criterion}, {"text", r.text}});
+  }
+  WriteAtomic(out_dir + "/campaign.json", j.dump(1) + "\n");
+}
+
+void WriteSelection(const std::string& out_dir, const std::vector<Scenario>& rows) {
+  std::string text;
+  for (const Scenario& s : rows) text += s.id + "\n";
+  WriteAtomic(out_dir + "/selection.txt", text);
+}
+
+nlohmann::json Merge(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::vector<Scenario> manifest = ReadManifest(dir + "/manifest.csv");
+  const nlohmann::json meta = nlohmann::json::parse(ReadText(dir + "/campaign.json"));
+  nlohmann::json run_info = nlohmann::json::object();
+  if (fs::exists(dir + "/run.json")) run_info = nlohmann::json::parse(ReadText(dir + "/run.json"));
+  std::vector<Scenario> rows;
+  if (fs::exists(dir + "/selection.txt")) {
+    std::set<std::string> sel;
+    std::stringstream ss(ReadText(dir + "/selection.txt"));
+    std::string id;
+    while (std::getline(ss, id)) {
+      if (!id.empty()) sel.insert(id);
+    }
+    for (const Scenario& s : manifest) {
+      if (sel.count(s.id)) rows.push_back(s);
+    }
+  } else {
+    rows = manifest;
+  }
+  std::map<std::string, std::string> criterion_of;  // requirement id -> criterion
+  for (const auto& r : meta["requirements"]) criterion_of[r["id"]] = r["criterion"];
+
+  const std::vector<std::string> dnames = DispersedNames(rows);
+  std::vector<std::string> header = RunsColumns();
+  for (const std::string& d : dnames) header.push_back("d." + d);
+  std::string runs_csv = CsvLine(header);
+  std::string solves_csv = CsvLine({"id", "facility", "index", "reason", "kind", "status", "iterations", "solve_ms"});
+
+  nlohmann::json summary;
+  int passed = 0, failed = 0, errored = 0;
+  struct Group { int planned = 0, passed = 0, failed = 0, errored = 0; };
+  std::map<std::string, Group> groups;
+  std::vector<std::string> group_order;
+  std::map<std::string, Group> per_class;
+  std::map<std::string, std::vector<double>> solve_ms, iterations;  // per facility
+  std::map<std::string, int> mode_runs, transition_runs, reason_runs;
+  std::map<std::string, Group> req;
+  int emergency = 0, min_error = 0, infeasible = 0;
+  nlohmann::json failures = nlohmann::json::array();
+  std::map<std::string, std::vector<std::string>> junit;  // class.variant -> testcases
+  std::map<std::string, std::array<int, 3>> junit_counts;  // tests, failures, errors
+  std::string facility_name = run_info.value("facility", "fes");
+  std::set<std::string> ids_seen;
+  bool reconciled = true;
+
+  for (const Scenario& s : rows) {
+    if (!ids_seen.insert(s.id).second) reconciled = false;  // duplicate ids
+    std::string err;
+    const auto res = ReadResult(dir, s.id, err);
+    nlohmann::json r = res ? *res
+                           : ErroredResult(s, err.empty() ? "no result (never run, or the run was lost)" : err, 0.0,
+                                           facility_name);
+    const std::string status = r["status"];
+    const nlohmann::json& m = r["metrics"];
+    auto metric = [&](const char* k) { return m.contains(k) ? m[k] : nlohmann::json(nullptr); };
+    if (status == "passed") ++passed;
+    else if (status == "failed") ++failed;
+    else ++errored;
+    const std::string gkey = s.cls + "|" + s.variant + "|" + s.vehicle;
+    if (!groups.count(gkey)) group_order.push_back(gkey);
+    for (Group* g : {&groups[gkey], &per_class[s.cls], &per_class["overall"]}) {
+      ++g->planned;
+      if (status == "passed") ++g->passed;
+      else if (status == "failed") ++g->failed;
+      else ++g->errored;
+    }
+    const std::string fac = r.value("facility", facility_name);
+    for (const auto& sv : r["solves"]) {
+      solves_csv += CsvLine({s.id, fac, Cell(sv["index"]), Cell(sv["reason"]), Cell(sv["kind"]), Cell(sv["status"]),
+                             Cell(sv["iterations"]), Cell(sv["solve_ms"])});
+      solve_ms[fac].push_back(sv["solve_ms"].get<double>());
+      iterations[fac].push_back(sv["iterations"].get<double>());
+    }
+    if (status != "errored") {
+      // Counted once per run (a run that enters a mode twice exercised it once).
+      std::set<std::string> modes_seen, transitions_seen, reasons_seen;
+      for (const std::string& mode : SplitSemi(Cell(metric("modes")))) {
+        if (modes_seen.insert(mode).second) ++mode_runs[mode];
+      }
+      for (const auto& t : r["transitions"]) {
+        const std::string name = t.get<std::string>();
+        if (transitions_seen.insert(name).second) ++transition_runs[name];
+      }
+      for (const std::string& why : SplitSemi(Cell(metric("replan_reasons")))) {
+        if (reasons_seen.insert(why).second) ++reason_runs[why];
+      }
+      if (metric("emergency") == 1) ++emergency;
+      if (metric("min_error") == 1) ++min_error;
+      if (!metric("infeasibility").is_null()) ++infeasible;
+    }
+    // Requirements this row verifies: failed when one of the verdict's sentences breaks its criterion.
+    std::set<std::string> broken;
+    for (const auto& f : r["failures"]) {
+      for (const std::string& c : CriteriaOfFailure(f.get<std::string>())) broken.insert(c);
+    }
+    for (const std::string& id : s.requirements) {
+      Group& g = req[id];
+      ++g.planned;
+      if (status == "errored") ++g.errored;
+      else if (broken.count(criterion_of[id])) ++g.failed;
+      else ++g.passed;
+    }
+    const std::string rerun = RerunCommand(s);
+    if (status != "passed") failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun}});
+
+    std::vector<std::string> f = {s.id, s.cls, s.variant, s.vehicle, std::to_string(s.index), std::to_string(s.seed),
+                                  status, Cell(r["verdict"]), Cell(r["reason"]), s.expected};
+    for (const char* k : {"landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg",
+                          "flight_time_s", "plans_applied", "solves", "iterations_median", "iterations_max",
+                          "solve_ms_median", "solve_ms_mean", "solve_ms_max", "solve_ms_min", "replan_reasons",
+                          "modes", "emergency", "min_error", "infeasibility", "command_digest"}) {
+      f.push_back(Cell(metric(k)));
+    }
+    f.push_back(Cell(r["wall_s"]));
+    f.push_back(fac);
+    f.push_back(Join(s.requirements, ";"));
+    f.push_back(s.factor);
+    f.push_back(rerun);
+    f.push_back(Cell(metric("touchdown_r_east_m")));
+    f.push_back(Cell(metric("touchdown_r_north_m")));
+    f.push_back(FormatShortest(s.pad_east_m));
+    f.push_back(FormatShortest(s.pad_north_m));
+    for (const std::string& d : dnames) {
+      const auto it = std::find_if(s.dispersed.begin(), s.dispersed.end(), [&](const auto& p) { return p.first == d; });
+      f.push_back(it == s.dispersed.end() ? "" : FormatShortest(it->second));
+    }
+    runs_csv += CsvLine(f);
+
+    const std::string suite = s.cls + "." + s.variant;
+    std::string tc = "    <testcase name=\"" + Xml(s.id) + "\" classname=\"" + Xml(suite) + "\" time=\"" +
+                     Cell(r["wall_s"]) + "\">";
+    auto& jc = junit_counts[suite];
+    ++jc[0];
+    if (status == "failed") {
+      ++jc[1];
+      tc += "<failure message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</failure>";
+    } else if (status == "errored") {
+      ++jc[2];
+      tc += "<error message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</error>";
+    }
+    junit[suite].push_back(tc + "</testcase>\n");
+  }
+  // Result files that belong to no row of the plan: the merge would not account for them.
+  if (fs::exists(dir + "/results")) {
+    std::set<std::string> all_ids;
+    for (const Scenario& s : manifest) all_ids.insert(s.id);
+    for (const auto& e : fs::directory_iterator(dir + "/results")) {
+      const std::string name = e.path().filename().string();
+      if (e.path().extension() == ".json" && !all_ids.count(e.path().stem().string())) reconciled = false;
+      (void)name;
+    }
+  }
+  const int planned = static_cast<int>(rows.size());
+  reconciled = reconciled && planned == passed + failed + errored;
+
+  summary["campaign"] = meta["campaign"];
+  summary["campaign_seed"] = meta["campaign_seed"];
+  summary["facility"] = facility_name;
+  summary["planned"] = planned;
+  summary["passed"] = passed;
+  summary["failed"] = failed;
+  summary["errored"] = errored;
+  summary["reconciled"] = reconciled;
+  const double wall = run_info.value("wall_time_s", 0.0);
+  summary["wall_time_s"] = wall;
+  summary["scenarios_per_s"] = wall > 0 ? run_info.value("scenarios_run", 0) / wall : 0.0;
+  summary["jobs"] = run_info.value("jobs", 0);
+  summary["git_revision"] = FSVF_GIT_REVISION;
+  summary["groups"] = nlohmann::json::array();
+  for (const std::string& g : group_order) {
+    const std::string cls = g.substr(0, g.find('|'));
+    const std::string rest = g.substr(g.find('|') + 1);
+    const Group& x = groups[g];
+    summary["groups"].push_back({{"class", cls}, {"variant", rest.substr(0, rest.find('|'))},
+                                 {"vehicle", rest.substr(rest.find('|') + 1)}, {"planned", x.planned},
+                                 {"passed", x.passed}, {"failed", x.failed}, {"errored", x.errored}});
+  }
+  // k failures of n judged rows (errored rows count as failures: no evidence the flight was right).
+  nlohmann::json st = nlohmann::json::object();
+  for (const char* cls : {"1D", "3D", "RTG", "overall"}) {
+    const Group& x = per_class[cls];
+    const int k = x.failed + x.errored;
+    st[cls] = {{"n", x.planned}, {"passed", x.passed}, {"failed", x.failed}, {"errored", x.errored},
+               {"cp_upper_95", x.planned > 0 ? nlohmann::json(ClopperPearsonUpper(k, x.planned)) : nlohmann::json(nullptr)}};
+  }
+  summary["statistics"] = st;
+  nlohmann::json solver = nlohmann::json::object();
+  for (const auto& [fac, v] : solve_ms) {
+    const Stats a = Describe(v), b = Describe(iterations[fac]);
+    solver[fac] = {{"solves", a.count},
+                   {"solve_ms", {{"median", a.median}, {"mean", a.mean}, {"max", a.max}, {"min", a.min}}},
+                   {"iterations", {{"median", b.median}, {"mean", b.mean}, {"max", b.max}, {"min", b.min}}}};
+  }
+  summary["solver"] = solver;
+  summary["requirements"] = nlohmann::json::array();
+  for (const auto& r : meta["requirements"]) {
+    const Group& g = req[r["id"]];
+    summary["requirements"].push_back({{"id", r["id"]}, {"text", r["text"]}, {"criterion", r["criterion"]},
+                                       {"scenarios", g.planned}, {"passed", g.passed}, {"failed", g.failed},
+                                       {"errored", g.errored}});
+  }
+  nlohmann::json cov;
+  cov["modes"] = mode_runs;
+  cov["transitions"] = transition_runs;
+  cov["replan_reasons"] = reason_runs;
+  cov["emergency_landings"] = emergency;
+  cov["min_error_landings"] = min_error;
+  cov["declared_infeasible"] = infeasible;
+  std::vector<std::string> never;
+  for (int i = 0; i < mvm::kModeCount; ++i) {
+    const std::string name = mvm::ModeName(mvm::ModeFromIndex(i));
+    if (!mode_runs.count(name)) never.push_back("mode " + name);
+  }
+  std::set<std::string> table_transitions;
+  for (const mvm::ModeRow& row : mvm::GetModeRows()) {
+    if (row.entry.disposition == mvm::Disposition::kTransition && row.entry.next != row.mode) {
+      table_transitions.insert(std::string(mvm::ModeName(row.mode)) + "->" + mvm::ModeName(row.entry.next));
+    }
+  }
+  for (const std::string& t : table_transitions) {
+    if (!transition_runs.count(t)) never.push_back("transition " + t);
+  }
+  for (const char* why : {"first_plan", "phase_change", "tracking_error", "propulsion_fault", "retarget", "retry"}) {
+    if (!reason_runs.count(why)) never.push_back(std::string("replan reason ") + why);
+  }
+  if (emergency == 0) never.push_back("emergency landing");
+  if (min_error == 0) never.push_back("min-error landing");
+  if (infeasible == 0) never.push_back("declared infeasibility");
+  cov["never_exercised"] = never;
+  summary["coverage"] = cov;
+  summary["failures"] = failures;
+
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" + Xml(meta["campaign"].get<std::string>()) +
+                    "\" tests=\"" + std::to_string(planned) + "\" failures=\"" + std::to_string(failed) +
+                    "\" errors=\"" + std::to_string(errored) + "\">\n";
+  for (const auto& [suite, cases] : junit) {
+    const auto& jc = junit_counts[suite];
+    xml += "  <testsuite name=\"" + Xml(suite) + "\" tests=\"" + std::to_string(jc[0]) + "\" failures=\"" +
+           std::to_string(jc[1]) + "\" errors=\"" + std::to_string(jc[2]) + "\">\n";
+    for (const std::string& c : cases) xml += c;
+    xml += "  </testsuite>\n";
+  }
+  xml += "</testsuites>\n";
+
+  WriteAtomic(dir + "/runs.csv", runs_csv);
+  WriteAtomic(dir + "/solves.csv", solves_csv);
+  WriteAtomic(dir + "/junit.xml", xml);
+  WriteAtomic(dir + "/summary.json", summary.dump(1) + "\n");
+  return summary;
+}
+
+int MergeExitCode(const nlohmann::json& summary) {
+  if (summary["errored"].get<int>() > 0 || !summary["reconciled"].get<bool>()) return 3;
+  return summary["failed"].get<int>() > 0 ? 1 : 0;
+}
+
+}  // namespace fsvf::campaign

@@ -1,0 +1,30 @@
+#pragma once
+// Aggregates a campaign folder: results/*.json + manifest.csv (+ selection.txt, campaign.json) ->
+// runs.csv, solves.csv, summary.json, junit.xml. Formats: docs/campaign.md.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "facility/campaign/campaign_spec.hpp"
+#include "facility/campaign/plan.hpp"
+
+namespace fsvf::campaign {
+
+/// The columns of runs.csv before the d.NAME columns (the report's contract: append only).
+[[nodiscard]] const std::vector<std::string>& RunsColumns();
+
+/// Requirement criteria a verdict failure sentence breaks ("no touchdown" breaks every landing one).
+[[nodiscard]] std::vector<std::string> CriteriaOfFailure(const std::string& sentence);
+
+/// campaign.json: what merge needs of the campaign file (name, seed, requirements).
+void WriteCampaignMeta(const std::string& out_dir, const CampaignSpec& spec);
+/// The selection run last (selection.txt: ids) or every manifest row.
+void WriteSelection(const std::string& out_dir, const std::vector<Scenario>& rows);
+
+/// Writes the merged outputs; returns summary.json's object. Exit code: MergeExitCode(summary).
+[[nodiscard]] nlohmann::json Merge(const std::string& out_dir);
+/// 0 all passed, 1 some failed, 3 errored rows or not reconciled.
+[[nodiscard]] int MergeExitCode(const nlohmann::json& summary);
+
+}  // namespace fsvf::campaign

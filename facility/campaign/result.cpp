@@ -1,0 +1,149 @@
+#include "facility/campaign/result.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "facility/campaign/stats.hpp"
+#include "flight_sw/mvm/mode_selector.hpp"
+
+namespace fsvf::campaign {
+namespace {
+
+template <typename T>
+nlohmann::json Opt(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+nlohmann::json Base(const Scenario& s, double wall_s, const std::string& facility) {
+  return {{"id", s.id}, {"index", s.index}, {"seed", s.seed}, {"facility", facility}, {"wall_s", wall_s}};
+}
+
+}  // namespace
+
+nlohmann::json FlownResult(const Scenario& s, const facility::FesResult& r, double wall_s,
+                           const std::string& facility) {
+  nlohmann::json j = Base(s, wall_s, facility);
+  const run::RunRecord& rec = r.record;
+  const bool pass = rec.verdict && rec.verdict->pass;
+  j["status"] = !rec.valid ? "errored" : (pass ? "passed" : "failed");
+  j["verdict"] = rec.verdict ? (pass ? "pass" : "fail") : nlohmann::json(nullptr);
+  std::vector<std::string> reasons = rec.verdict ? rec.verdict->failures : std::vector<std::string>{};
+  if (!rec.valid) reasons.insert(reasons.begin(), rec.invalid_reason);
+  j["reason"] = Join(reasons, "; ");
+  j["failures"] = reasons;
+  nlohmann::json m;
+  const run::FlightFacts* f = rec.facts ? &*rec.facts : nullptr;
+  m["landing_error_m"] = f ? Opt(f->landing_error_m) : nullptr;
+  m["touchdown_vz_mps"] = f ? Opt(f->touchdown_vz_mps) : nullptr;
+  m["tilt_deg"] = f ? Opt(f->tilt_deg) : nullptr;
+  m["rate_norm_dps"] = f ? Opt(f->rate_norm_dps) : nullptr;
+  m["fuel_used_kg"] = f ? Opt(f->fuel_used_kg) : nullptr;
+  const bool td = rec.sim && rec.sim->touchdown;
+  m["flight_time_s"] = td ? nlohmann::json(rec.sim->touchdown->t_s) : nlohmann::json(nullptr);
+  m["touchdown_r_east_m"] = td ? nlohmann::json(rec.sim->touchdown->r_I_m.y()) : nlohmann::json(nullptr);
+  m["touchdown_r_north_m"] = td ? nlohmann::json(rec.sim->touchdown->r_I_m.z()) : nlohmann::json(nullptr);
+  m["plans_applied"] = f ? nlohmann::json(f->plans_applied) : nlohmann::json(nullptr);
+  m["emergency"] = f ? nlohmann::json(f->emergency ? 1 : 0) : nlohmann::json(nullptr);
+  m["min_error"] = f ? nlohmann::json(f->min_error_used ? 1 : 0) : nlohmann::json(nullptr);
+  // A declared infeasibility, when the flight software reports one in the record (issue 10).
+  m["infeasibility"] = rec.details.contains("infeasibility") && rec.details["infeasibility"].is_string()
+                           ? rec.details["infeasibility"]
+                           : nlohmann::json(nullptr);
+  m["command_digest"] = Opt(rec.command_digest);
+  std::vector<double> it, ms;
+  nlohmann::json solves = nlohmann::json::array();
+  std::vector<std::string> reasons_requested;
+  for (std::size_t i = 0; i < r.solves.size(); ++i) {
+    const fsw::PlanRecord& p = r.solves[i];
+    it.push_back(p.iterations);
+    ms.push_back(p.solve_ms);
+    reasons_requested.push_back(p.reason);
+    solves.push_back({{"index", i}, {"reason", p.reason}, {"kind", p.kind}, {"status", p.status},
+                      {"iterations", p.iterations}, {"solve_ms", p.solve_ms}});
+  }
+  const Stats si = Describe(it), sm = Describe(ms);
+  const bool any = !r.solves.empty();
+  m["solves"] = r.solves.size();
+  m["iterations_median"] = any ? nlohmann::json(si.median) : nlohmann::json(nullptr);
+  m["iterations_max"] = any ? nlohmann::json(si.max) : nlohmann::json(nullptr);
+  m["solve_ms_median"] = any ? nlohmann::json(sm.median) : nlohmann::json(nullptr);
+  m["solve_ms_mean"] = any ? nlohmann::json(sm.mean) : nlohmann::json(nullptr);
+  m["solve_ms_max"] = any ? nlohmann::json(sm.max) : nlohmann::json(nullptr);
+  m["solve_ms_min"] = any ? nlohmann::json(sm.min) : nlohmann::json(nullptr);
+  m["replan_reasons"] = Join(reasons_requested, ";");
+  std::vector<std::string> modes, transitions;
+  if (rec.fsw) {
+    for (std::size_t i = 0; i < rec.fsw->mode_sequence.size(); ++i) {
+      modes.emplace_back(mvm::ModeName(static_cast<mvm::Mode>(rec.fsw->mode_sequence[i])));
+      if (i > 0) transitions.push_back(modes[i - 1] + "->" + modes[i]);
+    }
+  }
+  m["modes"] = Join(modes, ";");
+  j["metrics"] = m;
+  j["solves"] = solves;
+  j["transitions"] = transitions;
+  return j;
+}
+
+nlohmann::json ErroredResult(const Scenario& s, const std::string& reason, double wall_s,
+                             const std::string& facility) {
+  nlohmann::json j = Base(s, wall_s, facility);
+  j["status"] = "errored";
+  j["verdict"] = nullptr;
+  j["reason"] = reason;
+  j["failures"] = nlohmann::json::array();
+  j["metrics"] = nlohmann::json::object();
+  j["solves"] = nlohmann::json::array();
+  j["transitions"] = nlohmann::json::array();
+  return j;
+}
+
+std::string ResultPath(const std::string& out_dir, const std::string& id) {
+  return out_dir + "/results/" + id + ".json";
+}
+
+void WriteResult(const std::string& out_dir, const std::string& id, const nlohmann::json& result) {
+  const std::string path = ResultPath(out_dir, id);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << result.dump() << '\n';
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename " + tmp);
+}
+
+std::optional<nlohmann::json> ReadResult(const std::string& out_dir, const std::string& id, std::string& error) {
+  error.clear();
+  const std::string path = ResultPath(out_dir, id);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const std::exception& e) {
+    error = "corrupt result file " + path + ": " + e.what();
+    return std::nullopt;
+  }
+  const bool ok = j.is_object() && j.contains("id") && j["id"] == id && j.contains("status") &&
+                  j["status"].is_string() && j.contains("metrics") && j["metrics"].is_object() &&
+                  (j["status"] == "passed" || j["status"] == "failed" || j["status"] == "errored");
+  if (!ok) {
+    error = "corrupt result file " + path + ": not a result of row " + id;
+    return std::nullopt;
+  }
+  return j;
+}
+
+}  // namespace fsvf::campaign

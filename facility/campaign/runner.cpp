@@ -1,0 +1,268 @@
+#include "facility/campaign/runner.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include "common/config/config_node.hpp"
+#include "facility/campaign/result.hpp"
+
+namespace fsvf::campaign {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool Contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int to_fd = -1, from_fd = -1;
+  int row = -1;  // row in flight, -1 idle
+  Clock::time_point started;
+  std::string buffer;
+};
+
+void WorkerLoop(const std::vector<Scenario>& rows, const RunOptions& o, int in_fd, int out_fd) {
+  std::string buf;
+  char c = 0;
+  for (;;) {
+    const ssize_t n = read(in_fd, &c, 1);
+    if (n <= 0) _exit(0);  // parent gone or done
+    if (c != '\n') {
+      buf += c;
+      continue;
+    }
+    const int i = std::stoi(buf);
+    buf.clear();
+    const Scenario& s = rows[static_cast<std::size_t>(i)];
+    if (Contains(o.inject_crash, s.id)) raise(SIGSEGV);
+    if (Contains(o.inject_hang, s.id)) std::this_thread::sleep_for(std::chrono::hours(1));
+    nlohmann::json r = FlyRow(s, o);
+    std::string status = r["status"].get<std::string>();
+    try {
+      WriteResult(o.out_dir, s.id, r);
+    } catch (const std::exception& e) {
+      status = "errored";
+    }
+    const std::string line = std::to_string(i) + " " + status + "\n";
+    if (write(out_fd, line.data(), line.size()) < 0) _exit(3);
+  }
+}
+
+void Spawn(Worker& w, const std::vector<Scenario>& rows, const RunOptions& o, std::vector<Worker>& all) {
+  int down[2], up[2];
+  if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    for (const Worker& other : all) {  // a worker holds only its own pipes
+      if (other.to_fd >= 0) close(other.to_fd);
+      if (other.from_fd >= 0) close(other.from_fd);
+    }
+    close(down[1]);
+    close(up[0]);
+    WorkerLoop(rows, o, down[0], up[1]);
+    _exit(0);
+  }
+  close(down[0]);
+  close(up[1]);
+  w.pid = pid;
+  w.to_fd = down[1];
+  w.from_fd = up[0];
+  w.row = -1;
+  w.buffer.clear();
+}
+
+void Retire(Worker& w, bool kill_it) {
+  if (w.pid <= 0) return;
+  if (kill_it) kill(w.pid, SIGKILL);
+  close(w.to_fd);
+  close(w.from_fd);
+  int st = 0;
+  waitpid(w.pid, &st, 0);
+  w = Worker{};
+}
+
+std::string DeathReason(int status) {
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return "worker killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  }
+  if (WIFEXITED(status)) return "worker exited with code " + std::to_string(WEXITSTATUS(status));
+  return "worker lost";
+}
+
+}  // namespace
+
+nlohmann::json FlyRow(const Scenario& s, const RunOptions& o) {
+  const auto t0 = Clock::now();
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& text : s.overrides) overrides.push_back(ParseOverride(text));
+  overrides.push_back(SeedOverride(std::to_string(s.seed)));
+  facility::MissionFile m;
+  try {
+    m = facility::LoadMissionFile(s.base, s.vehicle_file, overrides);
+  } catch (const std::exception& e) {
+    return ErroredResult(s, std::string("bad scenario input: ") + e.what(), Since(t0), o.facility);
+  }
+  try {
+    facility::FesOptions fo;
+    fo.out_dir.clear();
+    fo.plot = false;
+    facility::FesResult r = facility::RunFes(m, fo);
+    nlohmann::json j = FlownResult(s, r, Since(t0), o.facility);
+    const bool failed = j["status"] != "passed";
+    const bool sample = !failed && o.sample_folders > 0 && s.index % std::max(1, 2576 / o.sample_folders) == 0;
+    if ((failed && o.failure_folders) || sample) {
+      // The run folder of a failure (or a sample): fly again writing it; the digest must not change.
+      fo.out_dir = o.out_dir + "/runs/" + s.id;
+      const facility::FesResult again = facility::RunFes(m, fo);
+      j["run_folder"] = fo.out_dir;
+      if (again.record.command_digest != r.record.command_digest) {
+        j["status"] = "errored";
+        j["reason"] = "non-deterministic: digest " + *r.record.command_digest + " then " +
+                      again.record.command_digest.value_or("none");
+      }
+    }
+    j["wall_s"] = Since(t0);
+    return j;
+  } catch (const std::exception& e) {
+    return ErroredResult(s, std::string("facility fault: ") + e.what(), Since(t0), o.facility);
+  }
+}
+
+RunCounts RunRows(const std::vector<Scenario>& rows, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  fs::create_directories(o.out_dir + "/results");
+  RunCounts c;
+  c.total = static_cast<int>(rows.size());
+  const auto t0 = Clock::now();
+  std::vector<int> todo;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::string err;
+    const auto prev = o.resume ? ReadResult(o.out_dir, rows[i].id, err) : std::nullopt;
+    if (prev && (*prev)["status"] != "errored") {  // errored rows are infrastructure: run again
+      ++c.skipped;
+      continue;
+    }
+    todo.push_back(static_cast<int>(i));
+  }
+  signal(SIGPIPE, SIG_IGN);
+  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
+  std::vector<Worker> workers(static_cast<std::size_t>(todo.empty() ? 0 : jobs));
+  for (Worker& w : workers) Spawn(w, rows, o, workers);
+  std::size_t next = 0;
+  int done = 0;
+  double last_print = -1.0;
+  auto record = [&](const std::string& status) {
+    ++done;
+    if (status == "passed") ++c.passed;
+    else if (status == "failed") ++c.failed;
+    else ++c.errored;
+  };
+  auto progress = [&](bool force, const std::string& row_id, const std::string& status) {
+    const double t = Since(t0);
+    const double rate = t > 0 ? done / t : 0.0;
+    const int left = static_cast<int>(todo.size()) - done;
+    const double eta = rate > 0 ? left / rate : 0.0;
+    char line[256];
+    std::snprintf(line, sizeof line, "%d/%zu done, %d passed, %d failed, %d errored, %.2f rows/s, ETA %.0f s",
+                  done + c.skipped, rows.size(), c.passed, c.failed, c.errored, rate, eta);
+    if (o.progress_tty) {
+      if (force || t - last_print > 0.2) {
+        std::fprintf(stderr, "\r%s   ", line);
+        last_print = t;
+      }
+    } else if (!row_id.empty()) {
+      std::fprintf(stderr, "campaign: %s %s (%s)\n", row_id.c_str(), status.c_str(), line);
+    }
+  };
+  auto fail_row = [&](Worker& w, const std::string& reason) {
+    const Scenario& s = rows[static_cast<std::size_t>(w.row)];
+    WriteResult(o.out_dir, s.id, ErroredResult(s, reason, Since(w.started), o.facility));
+    record("errored");
+    progress(false, s.id, "errored: " + reason);
+  };
+  while (done < static_cast<int>(todo.size())) {
+    for (Worker& w : workers) {  // hand out work
+      if (w.pid > 0 && w.row < 0 && next < todo.size()) {
+        w.row = todo[next++];
+        w.started = Clock::now();
+        const std::string line = std::to_string(w.row) + "\n";
+        if (write(w.to_fd, line.data(), line.size()) < 0) {
+          fail_row(w, "worker pipe closed before the run");
+          Retire(w, true);
+          Spawn(w, rows, o, workers);
+        }
+      }
+    }
+    std::vector<pollfd> fds;
+    for (const Worker& w : workers) fds.push_back({w.from_fd, POLLIN, 0});
+    (void)poll(fds.data(), fds.size(), 100);
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      Worker& w = workers[k];
+      if (w.pid <= 0) continue;
+      if (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) {
+        char buf[256];
+        const ssize_t n = read(w.from_fd, buf, sizeof buf);
+        if (n > 0) {
+          w.buffer.append(buf, static_cast<std::size_t>(n));
+          std::size_t nl = 0;
+          while ((nl = w.buffer.find('\n')) != std::string::npos) {
+            const std::string line = w.buffer.substr(0, nl);
+            w.buffer.erase(0, nl + 1);
+            const std::string status = line.substr(line.find(' ') + 1);
+            const Scenario& s = rows[static_cast<std::size_t>(w.row)];
+            record(status);
+            progress(false, s.id, status);
+            w.row = -1;
+          }
+        } else {  // EOF: the worker died
+          int st = 0;
+          waitpid(w.pid, &st, 0);
+          const std::string why = DeathReason(st);
+          close(w.to_fd);
+          close(w.from_fd);
+          const int row = w.row;
+          w = Worker{};
+          w.row = row;
+          if (row >= 0) fail_row(w, why + " while flying the row");
+          w.row = -1;
+          if (next < todo.size()) Spawn(w, rows, o, workers);
+        }
+        continue;
+      }
+      if (w.row >= 0 && Since(w.started) > o.timeout_s) {
+        char why[96];
+        std::snprintf(why, sizeof why, "timeout: over the %.0f s wall-clock limit per scenario", o.timeout_s);
+        fail_row(w, why);
+        Retire(w, true);
+        if (next < todo.size()) Spawn(w, rows, o, workers);
+      }
+    }
+    progress(false, "", "");
+  }
+  for (Worker& w : workers) Retire(w, false);
+  if (o.progress_tty) {
+    progress(true, "", "");
+    std::fprintf(stderr, "\n");
+  }
+  c.wall_s = Since(t0);
+  return c;
+}
+
+}  // namespace fsvf::campaign
