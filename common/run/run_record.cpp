@@ -46,6 +46,11 @@ class Reader {
     if (IsNull(key)) return std::nullopt;
     return Get<T>(key);
   }
+  template <typename T>
+  [[nodiscard]] std::optional<T> GetOptIfPresent(const std::string& key) const {
+    if (!j_.is_object() || j_.find(key) == j_.end()) return std::nullopt;
+    return GetOpt<T>(key);
+  }
   [[nodiscard]] Vec3 Vector(const std::string& key) const {
     const auto v = Get<std::vector<double>>(key);
     if (v.size() != 3) Fail(key, "expected 3 numbers");
@@ -111,7 +116,12 @@ json ToJson(const FswFacts& f) {
   }
   return {{"mode_sequence", f.mode_sequence}, {"final_mode", f.final_mode},
           {"emergency", f.emergency},         {"plans_applied", f.PlansApplied()},
-          {"min_error_used", f.MinErrorUsed()}, {"plans", plans}};
+          {"min_error_used", f.MinErrorUsed()}, {"plans", plans},
+          {"declared_infeasibility", Opt(f.declared_infeasibility)},
+          {"declared_at_s", Opt(f.declared_at_s)},
+          {"safe_action", Opt(f.safe_action)},
+          {"retargets_accepted", f.retargets_accepted},
+          {"retargets_rejected", f.retargets_rejected}};
 }
 
 FswFacts FswFactsFromJson(const Reader& r) {
@@ -119,6 +129,12 @@ FswFacts FswFactsFromJson(const Reader& r) {
   f.mode_sequence = r.Get<std::vector<int>>("mode_sequence");
   f.final_mode = r.Get<int>("final_mode");
   f.emergency = r.Get<bool>("emergency");
+  // Added keys: a record written before them has none (absent = not declared).
+  f.declared_infeasibility = r.GetOptIfPresent<std::string>("declared_infeasibility");
+  f.declared_at_s = r.GetOptIfPresent<double>("declared_at_s");
+  f.safe_action = r.GetOptIfPresent<std::string>("safe_action");
+  f.retargets_accepted = r.GetOptIfPresent<int>("retargets_accepted").value_or(0);
+  f.retargets_rejected = r.GetOptIfPresent<int>("retargets_rejected").value_or(0);
   const json& plans = r.At("plans");
   if (!plans.is_array()) r.Fail("plans", "expected an array");
   for (std::size_t i = 0; i < plans.size(); ++i) {
@@ -212,6 +228,22 @@ std::string VerdictText(const RunRecord& r) {
   return r.verdict->pass ? "PASS" : "FAIL";
 }
 
+std::string OutcomeText(const RunRecord& r) {
+  if (!r.valid) return "invalid: " + r.invalid_reason;
+  if (!r.verdict) return "no verdict";
+  if (r.verdict->pass) {
+    if (r.verdict->declared_infeasibility) {
+      return "infeasible, declared and handled: " + *r.verdict->declared_infeasibility;
+    }
+    return "pass";
+  }
+  std::string s = "fail: ";
+  for (std::size_t i = 0; i < r.verdict->failures.size(); ++i) {
+    s += (i ? "; " : "") + r.verdict->failures[i];
+  }
+  return s;
+}
+
 int ExitCode(const RunRecord& r) {
   if (!r.valid) return 3;
   if (r.verdict && !r.verdict->pass) return 1;
@@ -229,6 +261,7 @@ nlohmann::json ToJson(const RunRecord& r) {
   j["invalid_reason"] = r.valid ? json(nullptr) : json(r.invalid_reason);
   j["pass"] = (r.verdict && r.valid) ? json(r.verdict->pass) : json(nullptr);
   j["verdict"] = VerdictText(r);
+  j["outcome"] = OutcomeText(r);
   j["failures"] = r.verdict ? json(r.verdict->failures) : json(nullptr);
   j["criteria"] = r.criteria;
   // The judged facts, flat (a campaign row is this record flattened); null where they do not exist.
@@ -249,6 +282,10 @@ nlohmann::json ToJson(const RunRecord& r) {
   j["min_error_used"] = fact(f.min_error_used);
   j["emergency"] = fact(f.emergency);
   j["final_mode"] = fact(f.final_mode);
+  j["touchdown_t_s"] = fact(Opt(f.touchdown_t_s));
+  j["declared_infeasibility"] = fact(Opt(f.declared_infeasibility));
+  j["declared_at_s"] = fact(Opt(f.declared_at_s));
+  j["safe_action"] = fact(Opt(f.safe_action));
   j["sim"] = r.sim ? ToJson(*r.sim) : json(nullptr);
   j["flight"] = r.fsw ? ToJson(*r.fsw) : json(nullptr);
   j["command_digest"] = Opt(r.command_digest);
@@ -285,6 +322,9 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
     Verdict v;
     v.failures = rd.Get<std::vector<std::string>>("failures");
     v.pass = rd.IsNull("pass") ? v.failures.empty() : rd.Get<bool>("pass");
+    const std::string outcome = rd.GetOptIfPresent<std::string>("outcome").value_or("");
+    const std::string declared = "infeasible, declared and handled: ";
+    if (v.pass && outcome.rfind(declared, 0) == 0) v.declared_infeasibility = outcome.substr(declared.size());
     r.verdict = v;
   }
   r.criteria = rd.At("criteria");
@@ -303,6 +343,10 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
     f.min_error_used = rd.Get<bool>("min_error_used");
     f.emergency = rd.Get<bool>("emergency");
     f.final_mode = rd.Get<int>("final_mode");
+    f.touchdown_t_s = rd.GetOptIfPresent<double>("touchdown_t_s");
+    f.declared_infeasibility = rd.GetOptIfPresent<std::string>("declared_infeasibility");
+    f.declared_at_s = rd.GetOptIfPresent<double>("declared_at_s");
+    f.safe_action = rd.GetOptIfPresent<std::string>("safe_action");
     r.facts = f;
   }
   if (!rd.IsNull("sim")) r.sim = SimFactsFromJson(rd.Child("sim"));

@@ -80,6 +80,13 @@ struct FswFacts {
   int final_mode = -1;
   bool emergency = false;
   std::vector<PlanOutcome> plans;   ///< in the order the results were handled
+  /// Declared infeasibility (thrust_below_weight, min_thrust_above_weight, fuel_short, unreachable),
+  /// when, and the safe action taken; nullopt: none declared.
+  std::optional<std::string> declared_infeasibility;
+  std::optional<double> declared_at_s;
+  std::optional<std::string> safe_action;
+  int retargets_accepted = 0;       ///< in landing guidance (divert)
+  int retargets_rejected = 0;
   [[nodiscard]] int PlansApplied() const;
   [[nodiscard]] std::vector<std::string> AppliedReasons() const;
   [[nodiscard]] bool MinErrorUsed() const;
@@ -101,11 +108,17 @@ struct FlightFacts {
   bool min_error_used = false;
   bool emergency = false;
   int final_mode = -1;
+  std::optional<double> touchdown_t_s;           ///< mission time of the touchdown
+  std::optional<std::string> declared_infeasibility;  ///< as the flight software declared it
+  std::optional<double> declared_at_s;
+  std::optional<std::string> safe_action;
 };
 
 struct Verdict {
   bool pass = false;
   std::vector<std::string> failures;  ///< one sentence per unmet criterion
+  /// Set when the mission expects a declared infeasibility and the flight declared and handled it.
+  std::optional<std::string> declared_infeasibility;
 };
 
 struct RunRecord {
@@ -135,8 +148,11 @@ struct RunRecord {
   nlohmann::json details = nlohmann::json::object();
 };
 
-/// "PASS", "FAIL", "INVALID: reason" or "no verdict".
+/// "PASS", "FAIL", "INVALID: reason" or "no verdict" (summary.json `verdict`, stable).
 [[nodiscard]] std::string VerdictText(const RunRecord& r);
+/// In words (summary.json `outcome`, the one-line summary): "pass", "infeasible, declared and handled:
+/// REASON", "fail: FAILURES" (joined with "; "), "invalid: reason" or "no verdict".
+[[nodiscard]] std::string OutcomeText(const RunRecord& r);
 /// Exit code of a judged run: 0 pass, 1 verdict fail, 3 invalid run (2 is bad input, earlier).
 [[nodiscard]] int ExitCode(const RunRecord& r);
 

@@ -42,7 +42,7 @@ RunRecord FullRecord() {
   ff.plans_applied = 2;
   ff.plan_reasons = {"first_plan", "retarget"};
   r.facts = ff;
-  r.verdict = Verdict{false, {"landing error 1.2 m > 1 m"}};
+  r.verdict = Verdict{false, {"landing error 1.2 m > 1 m"}, std::nullopt};
   r.criteria = {{"expect", "landing"}};
   r.command_digest = "0123456789abcdef";
   r.commands = 4242;
@@ -80,7 +80,7 @@ TEST_CASE("Facts that do not exist are null, never 0", "[run_record]") {
   r.sim = s;
   FlightFacts f;  // judged, but no touchdown: no landing error, no touchdown speed
   r.facts = f;
-  r.verdict = Verdict{false, {"no touchdown"}};
+  r.verdict = Verdict{false, {"no touchdown"}, std::nullopt};
   const nlohmann::json j = ToJson(r);
   CHECK(j["landing_error_m"].is_null());
   CHECK(j["touchdown_vz_mps"].is_null());

@@ -14,6 +14,7 @@ const char* ToString(ExpectedOutcome e) {
     case ExpectedOutcome::kEmergencyLanding: return "emergency_landing";
     case ExpectedOutcome::kMinErrorLanding: return "min_error_landing";
     case ExpectedOutcome::kNoTakeoff: return "no_takeoff";
+    case ExpectedOutcome::kDeclaredInfeasible: return "declared_infeasible";
   }
   return "?";
 }
@@ -21,11 +22,22 @@ const char* ToString(ExpectedOutcome e) {
 PassCriteria ParsePassCriteria(ConfigNode& n) {
   PassCriteria c;
   const std::string e =
-      n.Choice("expect", {"landing", "emergency_landing", "min_error_landing", "no_takeoff"});
+      n.Choice("expect", {"landing", "emergency_landing", "min_error_landing", "no_takeoff",
+                          "declared_infeasible"});
   if (e == "landing") c.expect = ExpectedOutcome::kLanding;
   if (e == "emergency_landing") c.expect = ExpectedOutcome::kEmergencyLanding;
   if (e == "min_error_landing") c.expect = ExpectedOutcome::kMinErrorLanding;
   if (e == "no_takeoff") c.expect = ExpectedOutcome::kNoTakeoff;
+  if (e == "declared_infeasible") {
+    c.expect = ExpectedOutcome::kDeclaredInfeasible;
+    c.infeasibility = n.Choice("infeasibility", {"thrust_below_weight", "min_thrust_above_weight",
+                                                 "fuel_short", "unreachable"});
+    if (n.Has("declare_by_s")) c.declare_by_s = n.Number("declare_by_s", Range::NonNegative());
+    else n.Ignore("declare_by_s");
+  } else {
+    if (n.Has("infeasibility")) n.Fail("infeasibility", "only with expect: declared_infeasible");
+    if (n.Has("declare_by_s")) n.Fail("declare_by_s", "only with expect: declared_infeasible");
+  }
   c.landing_pad = n.String("landing_pad", c.landing_pad);
   c.landing_error_max_m = n.Number("landing_error_max_m", c.landing_error_max_m, Range::Positive());
   c.touchdown_vz_mps = n.Number("touchdown_vz_mps", c.touchdown_vz_mps, Range::Positive());
@@ -47,6 +59,38 @@ PassCriteria ParsePassCriteria(ConfigNode& n) {
 Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
   Verdict v;
   auto fail = [&v](std::string s) { v.failures.push_back(std::move(s)); };
+  if (c.expect == ExpectedOutcome::kDeclaredInfeasible) {
+    // Declared and handled: the expected reason, in time (before any touchdown, and by declare_by_s),
+    // with a safe action. Touchdown accuracy is not judged: the mission could not be flown.
+    if (!f.declared_infeasibility) {
+      fail(f.touched_down ? fmt::format("expected a declared infeasibility ({}): none was declared "
+                                        "(undeclared touchdown at {:.3f} m/s)",
+                                        c.infeasibility, f.touchdown_vz_mps.value_or(0.0))
+                          : fmt::format("expected a declared infeasibility ({}): none was declared",
+                                        c.infeasibility));
+      v.pass = false;
+      return v;
+    }
+    if (*f.declared_infeasibility != c.infeasibility) {
+      fail(fmt::format("declared {}, the mission expects {}", *f.declared_infeasibility, c.infeasibility));
+    }
+    if (!f.safe_action || f.safe_action->empty()) fail("declared without a safe action");
+    if (f.declared_at_s && f.touchdown_t_s && !(*f.declared_at_s < *f.touchdown_t_s)) {
+      fail(fmt::format("declared at {:.2f} s, not before the touchdown at {:.2f} s", *f.declared_at_s,
+                       *f.touchdown_t_s));
+    }
+    if (c.declare_by_s && f.declared_at_s && *f.declared_at_s > *c.declare_by_s) {
+      fail(fmt::format("declared at {:.2f} s, later than {:.2f} s", *f.declared_at_s, *c.declare_by_s));
+    }
+    v.pass = v.failures.empty();
+    if (v.pass) v.declared_infeasibility = c.infeasibility;
+    return v;
+  }
+  // A feasible mission declared infeasible is a flight-software failure.
+  if (f.declared_infeasibility && *f.declared_infeasibility != "unreachable") {
+    fail(fmt::format("declared infeasible ({}) at {:.2f} s, the mission expects {}",
+                     *f.declared_infeasibility, f.declared_at_s.value_or(0.0), ToString(c.expect)));
+  }
   if (c.expect == ExpectedOutcome::kNoTakeoff) {
     if (f.ever_airborne || f.max_altitude_m > c.ground_altitude_max_m) {
       fail(fmt::format("expected no takeoff, but the vehicle rose to {:.2f} m", f.max_altitude_m));
@@ -133,6 +177,10 @@ FlightFacts JoinFacts(const PassCriteria& c, const std::vector<PadParams>& pads,
   f.min_error_used = fsw.MinErrorUsed();
   f.emergency = fsw.emergency;
   f.final_mode = fsw.final_mode;
+  if (sim.touchdown) f.touchdown_t_s = sim.touchdown->t_s;
+  f.declared_infeasibility = fsw.declared_infeasibility;
+  f.declared_at_s = fsw.declared_at_s;
+  f.safe_action = fsw.safe_action;
   return f;
 }
 
@@ -146,7 +194,10 @@ void Judge(const PassCriteria& c, const std::vector<PadParams>& pads, run::RunRe
 }
 
 std::string OneLineSummary(const run::RunRecord& r) {
-  std::string s = fmt::format("{} ({}): {}", r.mission, run::RunKindLabel(r.kind), run::VerdictText(r));
+  // "PASS" for a pass (terminals and scripts read it); otherwise the outcome in words.
+  const bool plain_pass = r.valid && r.verdict && r.verdict->pass && !r.verdict->declared_infeasibility;
+  std::string s = fmt::format("{} ({}): {}", r.mission, run::RunKindLabel(r.kind),
+                              plain_pass ? run::VerdictText(r) : run::OutcomeText(r));
   if (r.facts) {
     const run::FlightFacts& f = *r.facts;
     if (f.landing_error_m) {
@@ -173,7 +224,9 @@ nlohmann::json ToJson(const PassCriteria& c) {
           {"rate_norm_max_dps", c.rate_norm_max_dps},
           {"min_plans_applied", c.min_plans_applied},
           {"required_plan_reasons", c.required_plan_reasons},
-          {"ground_altitude_max_m", c.ground_altitude_max_m}};
+          {"ground_altitude_max_m", c.ground_altitude_max_m},
+          {"infeasibility", c.infeasibility.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.infeasibility)},
+          {"declare_by_s", c.declare_by_s ? nlohmann::json(*c.declare_by_s) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace fsvf::facility

@@ -1,6 +1,7 @@
 #pragma once
 // What a mission requires of a flight (`pass_criteria:` of a mission file), and the verdict.
 // Every mission states its expected outcome, so `pass` means the flight did what the mission requires.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ enum class ExpectedOutcome {
   kEmergencyLanding,  ///< solver failure in mode 2, touchdown on the closest abort pad
   kMinErrorLanding,   ///< fuel-short: min-landing-error guidance used, touchdown within the stated error
   kNoTakeoff,         ///< no trajectory during warm-up: never leaves the ground, ends idle / engine off
+  kDeclaredInfeasible,  ///< the mission cannot be flown: the flight software declares `infeasibility`
+                        ///< before any touchdown and takes its safe action
 };
 
 struct PassCriteria {
@@ -30,6 +33,10 @@ struct PassCriteria {
   int min_plans_applied = 1;
   std::vector<std::string> required_plan_reasons;  ///< e.g. retarget, propulsion_fault, tracking_error
   double ground_altitude_max_m = 0.05;  ///< kNoTakeoff: the CoM never rises above this
+  /// kDeclaredInfeasible: thrust_below_weight, min_thrust_above_weight, fuel_short or unreachable.
+  std::string infeasibility;
+  /// kDeclaredInfeasible: optional latest mission time of the declaration (absent: before touchdown).
+  std::optional<double> declare_by_s;
 };
 
 [[nodiscard]] PassCriteria ParsePassCriteria(ConfigNode& criteria);

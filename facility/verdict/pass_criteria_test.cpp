@@ -159,3 +159,109 @@ TEST_CASE("Joined facts measure to the criteria's pad and say nothing without a 
   CHECK_FALSE(v.pass);
   CHECK(v.failures == std::vector<std::string>{"no touchdown"});
 }
+
+namespace {
+
+// A mission that cannot be flown (thrust below weight), declared at 33.2 s, touchdown at 40 s.
+FlightFacts DeclaredFlight(const char* why = "thrust_below_weight") {
+  FlightFacts f = GoodLanding();
+  f.landing_error_m = 12.0;   // not judged: the mission could not be flown
+  f.touchdown_vz_mps = 7.5;
+  f.touchdown_t_s = 40.0;
+  f.declared_infeasibility = why;
+  f.declared_at_s = 33.2;
+  f.safe_action = "vertical_landing";
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("Declared infeasibility: passes when the expected reason is declared in time with a safe action",
+          "[fes][pass_criteria]") {
+  const PassCriteria c = Parse("expect: declared_infeasible\ninfeasibility: thrust_below_weight\n");
+  CHECK(c.expect == ExpectedOutcome::kDeclaredInfeasible);
+  CHECK(c.infeasibility == "thrust_below_weight");
+  const Verdict ok = Evaluate(c, DeclaredFlight());
+  CHECK(ok.pass);
+  REQUIRE(ok.declared_infeasibility.has_value());
+  CHECK(*ok.declared_infeasibility == "thrust_below_weight");
+
+  // An undeclared crash of an infeasible mission is a failure, in words.
+  FlightFacts crash = DeclaredFlight();
+  crash.declared_infeasibility.reset();
+  crash.declared_at_s.reset();
+  crash.safe_action.reset();
+  const Verdict undeclared = Evaluate(c, crash);
+  CHECK_FALSE(undeclared.pass);
+  REQUIRE(undeclared.failures.size() == 1);
+  CHECK_THAT(undeclared.failures[0], Catch::Contains("none was declared (undeclared touchdown at 7.500 m/s)"));
+  // Another reason, or no safe action, fails.
+  CHECK_FALSE(Evaluate(c, DeclaredFlight("fuel_short")).pass);
+  FlightFacts no_action = DeclaredFlight();
+  no_action.safe_action = "";
+  CHECK_FALSE(Evaluate(c, no_action).pass);
+  // In time: strictly before the touchdown (binary-exact edge).
+  FlightFacts at_touchdown = DeclaredFlight();
+  at_touchdown.declared_at_s = 40.0;
+  CHECK_FALSE(Evaluate(c, at_touchdown).pass);
+  at_touchdown.declared_at_s = std::nextafter(40.0, 0.0);
+  CHECK(Evaluate(c, at_touchdown).pass);
+  // declare_by_s is inclusive.
+  const PassCriteria by = Parse("expect: declared_infeasible\ninfeasibility: thrust_below_weight\ndeclare_by_s: 33.25\n");
+  FlightFacts edge = DeclaredFlight();
+  edge.declared_at_s = 33.25;
+  CHECK(Evaluate(by, edge).pass);
+  edge.declared_at_s = std::nextafter(33.25, 34.0);
+  CHECK_FALSE(Evaluate(by, edge).pass);
+  // No touchdown (flight termination, the run ended in the air): declared suffices.
+  FlightFacts terminated = DeclaredFlight("min_thrust_above_weight");
+  terminated.touched_down = false;
+  terminated.touchdown_t_s.reset();
+  terminated.safe_action = "flight_termination";
+  CHECK(Evaluate(Parse("expect: declared_infeasible\ninfeasibility: min_thrust_above_weight\n"), terminated).pass);
+}
+
+TEST_CASE("A feasible mission that declares infeasibility, or crashes, fails", "[fes][pass_criteria]") {
+  const PassCriteria c = Parse("expect: landing\n");
+  FlightFacts f = GoodLanding();
+  f.declared_infeasibility = "thrust_below_weight";
+  f.declared_at_s = 20.0;
+  const Verdict v = Evaluate(c, f);
+  CHECK_FALSE(v.pass);
+  CHECK_THAT(v.failures[0], Catch::Contains("declared infeasible (thrust_below_weight) at 20.00 s"));
+  FlightFacts crash = GoodLanding();
+  crash.touchdown_vz_mps = 11.0;
+  CHECK_FALSE(Evaluate(c, crash).pass);
+  CHECK_FALSE(Evaluate(c, crash).declared_infeasibility.has_value());
+}
+
+TEST_CASE("infeasibility and declare_by_s only with expect: declared_infeasible; the reason is checked",
+          "[fes][pass_criteria]") {
+  auto error = [](const std::string& yaml) -> std::string {
+    try {
+      (void)Parse(yaml);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  CHECK_THAT(error("expect: landing\ninfeasibility: fuel_short\n"),
+             Catch::Contains("criteria.yaml:2:16: infeasibility: only with expect: declared_infeasible"));
+  CHECK_THAT(error("expect: declared_infeasible\ninfeasibility: too_heavy\n"), Catch::Contains("infeasibility"));
+  CHECK_THAT(error("expect: declared_infeasible\n"), Catch::Contains("infeasibility"));
+}
+
+TEST_CASE("The outcome in words: pass, declared and handled, fail", "[fes][pass_criteria]") {
+  fsvf::run::RunRecord r;
+  r.verdict = Evaluate(Parse("expect: declared_infeasible\ninfeasibility: thrust_below_weight\n"), DeclaredFlight());
+  CHECK(fsvf::run::OutcomeText(r) == "infeasible, declared and handled: thrust_below_weight");
+  CHECK(fsvf::run::VerdictText(r) == "PASS");
+  CHECK_THAT(OneLineSummary(r), Catch::Contains("infeasible, declared and handled: thrust_below_weight"));
+  FlightFacts late = GoodLanding();
+  late.landing_error_m = 1.5;
+  r.verdict = Evaluate(Parse("expect: landing\n"), late);
+  CHECK(fsvf::run::OutcomeText(r) == "fail: landing error 1.500 m > 1.000 m (pad landing)");
+  CHECK_THAT(OneLineSummary(r), Catch::Contains("fail: landing error 1.500 m"));
+  r.verdict = Evaluate(Parse("expect: landing\n"), GoodLanding());
+  CHECK(fsvf::run::OutcomeText(r) == "pass");
+}

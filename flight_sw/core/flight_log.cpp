@@ -84,6 +84,9 @@ const char* MvmEventKindName(MvmEventKind k) {
     case MvmEventKind::kPlanDiscarded: return "plan_discarded";
     case MvmEventKind::kEmergency: return "emergency";
     case MvmEventKind::kEngineFailure: return "engine_failure";
+    case MvmEventKind::kPadStatus: return "pad_status";
+    case MvmEventKind::kRetarget: return "retarget";
+    case MvmEventKind::kInfeasible: return "infeasible";
   }
   return "?";
 }

@@ -64,6 +64,9 @@ enum class MvmEventKind : std::uint8_t {
   kPlanDiscarded,
   kEmergency,
   kEngineFailure,
+  kPadStatus,      ///< a descent plan reached the pad or not (what: reached/unreachable, value: miss [m])
+  kRetarget,       ///< a retarget command (what: accepted/rejected/divert_done, detail: reason)
+  kInfeasible,     ///< declared infeasibility (what: reason, detail: safe action)
 };
 [[nodiscard]] const char* MvmEventKindName(MvmEventKind k);
 

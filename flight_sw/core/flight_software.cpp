@@ -46,6 +46,7 @@ FlightSoftware::FlightSoftware(const VehicleParams& design_model, const FlightSw
       controller_(design_model, params.control),
       modes_(ToModeManager(params)),
       targets_(design_model, params),
+      monitor_(params.monitor, params.control.gravity_mps2),
       takeoff_(ToTakeoff(params.takeoff)),
       landing_(ToLanding(params.landing)),
       first_plan_retries_left_(params.replan.first_plan_retries) {
@@ -61,7 +62,9 @@ FlightSoftware::FlightSoftware(const VehicleParams& design_model, const FlightSw
 msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
   const gnc::EngineLimits lim = ReadFrame(f);
   HandleDueResult(f.t_ns);  // a plan due now is switched in (or fails / is discarded)
+  MonitorFeasibility(f);    // thrust range against the weight: declared once, in any mode
   RunModeLogic(f);          // guards -> transitions -> actions
+  if (modes_.Current() == mvm::Mode::kLanding) UpdateLanding(f.t_ns);  // retargets, divert
 
   const mvm::Mode mode = modes_.Current();
   const ModeGuidance g = Guide(mode, f, lim);
@@ -120,6 +123,9 @@ mvm::GuardInputs FlightSoftware::GuardInputsOf(const msg::SensorFrame& f) const 
   if (in.descent_plan_active) {
     in.plan_end_ns = active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
   }
+  in.infeasible_land = declared_ == mvm::Declared::kThrustBelowWeight ||
+                       declared_ == mvm::Declared::kFuelShort;
+  in.infeasible_terminate = declared_ == mvm::Declared::kMinThrustAboveWeight;
   return in;
 }
 
@@ -145,6 +151,14 @@ void FlightSoftware::RunModeLogic(const msg::SensorFrame& f) {
                        mvm::SignalName(tr->event.signal), mvm::ActionName(tr->event.action),
                        LandingPad()));
     Perform(tr->effects, t);
+    if (tr->event.action == mvm::Action::kBeginLanding) {
+      targets_.BeginLanding(nav_.r_I_m);
+      if (targets_.Diverting()) {
+        ++counters_.diverts;
+        Event(MakeMvmEvent(t, MvmEventKind::kRetarget, ModeCode(), ModeCode(), "divert",
+                           "landing_begins_off_pad", LandingPad()));
+      }
+    }
     in = GuardInputsOf(f);
   }
 }
@@ -154,7 +168,13 @@ void FlightSoftware::Perform(const mvm::ActionEffects& effects, TimeNs t_ns) {
   if (effects.anchor_first_plan) {
     // The first plan starts where takeoff guidance hands over: now.
     active_.t0_ns = t_ns;
-    targets_.OnPlanApplied(active_.spec, active_.result, t_ns);
+    LogPadStatus(targets_.OnPlanApplied(active_.spec, active_.result, t_ns), t_ns);
+  }
+  if (effects.safe_landing || effects.emergency_landing) {
+    // No more plans: cancel the outstanding request; a late result will be discarded.
+    outstanding_.active = false;
+    outbox_.reset();
+    have_result_ = false;
   }
   if (effects.emergency_landing) {
     const int pad = targets_.BeginEmergency(nav_.r_I_m);
@@ -208,6 +228,19 @@ FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::Se
         guidance::LandingParams fast = landing_;
         fast.descent_rate_mps = params_.landing.emergency_descent_rate_mps;
         g.ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, true);
+      } else if (targets_.Diverting()) {
+        // Hover-taxi to the pad (velocity reference, slowing within 2 s of it), then land.
+        const Vec3& pad = targets_.LandingPad_I_m();
+        const Eigen::Vector2d d(pad.y() - nav_.r_I_m.y(), pad.z() - nav_.r_I_m.z());
+        const double dist_m = d.norm();
+        const double speed_mps = std::min(params_.landing.divert_speed_mps, 0.5 * dist_m);
+        g.ref.r_I_m = nav_.r_I_m;
+        g.ref.v_I_mps = Vec3(0.0, 0.0, 0.0);
+        if (dist_m > 0.0) {
+          g.ref.v_I_mps.y() = d.x() / dist_m * speed_mps;
+          g.ref.v_I_mps.z() = d.y() / dist_m * speed_mps;
+        }
+        g.ref.a_I_mps2 = Vec3::Zero();
       } else {
         g.ref = guidance::LandingReference(landing_, targets_.LandingPad_I_m(), nav_,
                                            targets_.PadReachable());
@@ -219,6 +252,68 @@ FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::Se
       break;
   }
   return g;
+}
+
+// The safe action of each declaration, by the mode it was declared in (docs/flight_sw.md).
+namespace {
+const char* SafeAction(mvm::Declared why, mvm::Mode m) {
+  using mvm::Declared;
+  using mvm::Mode;
+  const bool on_ground = m == Mode::kEngineOff || m == Mode::kEngineStartup || m == Mode::kIdle;
+  switch (why) {
+    case Declared::kThrustBelowWeight:
+    case Declared::kFuelShort:
+      return on_ground ? "no_takeoff" : "vertical_landing";
+    case Declared::kMinThrustAboveWeight:
+      return on_ground ? "engine_shutdown" : "flight_termination";
+    case Declared::kUnreachable:
+      return "min_error_landing";
+    case Declared::kNone:
+      break;
+  }
+  return "";
+}
+}  // namespace
+
+void FlightSoftware::Declare(mvm::Declared why, TimeNs t_ns) {
+  if (declared_ != mvm::Declared::kNone && declared_ != mvm::Declared::kUnreachable) return;
+  if (why == mvm::Declared::kUnreachable && declared_ == mvm::Declared::kUnreachable) return;
+  declared_ = why;
+  const bool stop_plans = why != mvm::Declared::kUnreachable;  // a min-error plan is still flown
+  if (stop_plans) {
+    targets_.DeclareInfeasible();
+    outstanding_.active = false;
+    outbox_.reset();
+    have_result_ = false;
+  }
+  Event(MakeMvmEvent(t_ns, MvmEventKind::kInfeasible, ModeCode(), ModeCode(), mvm::DeclaredName(why),
+                     SafeAction(why, modes_.Current()), LandingPad()));
+}
+
+void FlightSoftware::MonitorFeasibility(const msg::SensorFrame& f) {
+  mvm::MonitorInput in;
+  in.t_ns = f.t_ns;
+  in.engine_running = f.engine_state == msg::EngineState::kRunning;
+  in.limits = limits_;
+  in.mass_kg = nav_.mass_kg;
+  const mvm::Declared why = monitor_.Update(in);
+  if (why != mvm::Declared::kNone) Declare(why, f.t_ns);
+}
+
+void FlightSoftware::UpdateLanding(TimeNs t_ns) {
+  if (const auto d = targets_.UpdateLanding(t_ns, nav_.r_I_m, nav_.mass_kg)) {
+    ++(d->accepted ? counters_.retargets_accepted : counters_.retargets_rejected);
+    if (d->accepted && targets_.Diverting()) ++counters_.diverts;
+    MvmEvent e = MakeMvmEvent(t_ns, MvmEventKind::kRetarget, ModeCode(), ModeCode(),
+                              d->accepted ? "accepted" : "rejected", d->reason,
+                              static_cast<std::int16_t>(d->pad));
+    e.value = d->distance_m;
+    Event(e);
+  }
+  if (targets_.UpdateDivert(nav_.r_I_m)) {
+    Event(MakeMvmEvent(t_ns, MvmEventKind::kRetarget, ModeCode(), ModeCode(), "divert_done", "",
+                       LandingPad()));
+  }
 }
 
 // Optimal guidance: the target manager decides on replanning (plans start at t_apply).
@@ -342,6 +437,16 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
                        mvm::ReasonName(spec.reason), pad, plan));
     log_.solver_event = SolverEvent::kFailed;
     const mvm::Mode m = modes_.Current();
+    // The solver's certificate names a thrust infeasibility: declare it (the safe action, no retries).
+    if (!injected && r.status == guidance::SolveStatus::kInfeasible &&
+        (r.infeasibility == guidance::Infeasibility::kThrustBelowWeight ||
+         r.infeasibility == guidance::Infeasibility::kMinThrustAboveWeight)) {
+      Declare(r.infeasibility == guidance::Infeasibility::kThrustBelowWeight
+                  ? mvm::Declared::kThrustBelowWeight
+                  : mvm::Declared::kMinThrustAboveWeight,
+              t_ns);
+      return;
+    }
     if (m == mvm::Mode::kEngineStartup) {
       if (first_plan_retries_left_ > 0) {
         --first_plan_retries_left_;
@@ -372,8 +477,21 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
   if (first) {
     first_plan_ready_ = true;  // anchored in time when optimal guidance begins
   } else {
-    targets_.OnPlanApplied(spec, active_.result, active_.t0_ns);
+    LogPadStatus(targets_.OnPlanApplied(spec, active_.result, active_.t0_ns), t_ns);
   }
+}
+
+void FlightSoftware::LogPadStatus(mvm::PadStatus status, TimeNs t_ns) {
+  if (status == mvm::PadStatus::kNotDescent) return;
+  const bool min_error = active_.result.kind == guidance::ProblemKind::kMinLandingError;
+  if (!min_error) return;  // a min-fuel descent plan ends on the pad by construction
+  // Why landing guidance will (not) hold the pad: the min-error plan's miss against kPadReachedTol_m.
+  MvmEvent e = MakeMvmEvent(t_ns, MvmEventKind::kPadStatus, ModeCode(), ModeCode(),
+                            status == mvm::PadStatus::kReached ? "reached" : "unreachable",
+                            "min_error_plan_miss", LandingPad(),
+                            {active_.id, active_.t0_ns, active_.result.landing_error_m, 0});
+  Event(e);
+  if (status == mvm::PadStatus::kUnreachable) Declare(mvm::Declared::kUnreachable, t_ns);
 }
 
 // ---- helpers -----------------------------------------------------------------------------------

@@ -26,6 +26,7 @@
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 #include "flight_sw/guidance/planner/plan_types.hpp"
 #include "flight_sw/guidance/takeoff_landing/takeoff_landing.hpp"
+#include "flight_sw/mvm/feasibility_monitor.hpp"
 #include "flight_sw/mvm/mode_manager.hpp"
 #include "flight_sw/mvm/mode_selector.hpp"
 #include "flight_sw/mvm/target_manager.hpp"
@@ -42,6 +43,9 @@ struct FlightSwCounters {
   std::uint64_t requests_overwritten = 0;  ///< a request replaced before anyone took it
   std::uint64_t events_dropped = 0;      ///< event vector full
   std::uint64_t non_monotonic_frames = 0;
+  std::uint64_t retargets_accepted = 0;  ///< in landing guidance: flown as a divert
+  std::uint64_t retargets_rejected = 0;  ///< in landing guidance: too low, too far, fuel, emergency
+  std::uint64_t diverts = 0;             ///< landing diverts begun (accepted retargets, late replans)
 };
 
 class FlightSoftware {
@@ -70,6 +74,8 @@ class FlightSoftware {
   [[nodiscard]] const guidance::Trajectory& ActivePlan() const { return active_.result.trajectory; }
   [[nodiscard]] TimeNs ActivePlanStart() const { return active_.t0_ns; }
   [[nodiscard]] const FlightSwParams& Params() const { return params_; }
+  /// The declared infeasibility (kNone if none).
+  [[nodiscard]] mvm::Declared DeclaredInfeasibility() const { return declared_; }
 
  private:
   struct Outstanding {
@@ -102,6 +108,10 @@ class FlightSoftware {
   [[nodiscard]] ModeGuidance Guide(mvm::Mode mode, const msg::SensorFrame& f,
                                    const gnc::EngineLimits& lim) const;
   void Replan(TimeNs t_ns);
+  void MonitorFeasibility(const msg::SensorFrame& f);
+  void Declare(mvm::Declared why, TimeNs t_ns);
+  void UpdateLanding(TimeNs t_ns);
+  void LogPadStatus(mvm::PadStatus status, TimeNs t_ns);
   void WriteLog(const msg::SensorFrame& f, const msg::ActuatorCommand& cmd, const ModeGuidance& g,
                 const control::ControlOutput& out);
 
@@ -117,6 +127,8 @@ class FlightSoftware {
   control::Controller controller_;
   mvm::ModeManager modes_;
   mvm::TargetManager targets_;
+  mvm::FeasibilityMonitor monitor_;
+  mvm::Declared declared_ = mvm::Declared::kNone;
   guidance::TakeoffParams takeoff_;
   guidance::LandingParams landing_;
 

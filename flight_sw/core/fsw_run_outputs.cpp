@@ -35,6 +35,16 @@ run::FswFacts FswFactsOf(const std::vector<MvmEvent>& events, mvm::Mode final_mo
       case MvmEventKind::kEmergency:
         f.emergency = true;
         break;
+      case MvmEventKind::kInfeasible:
+        // The last declaration stands (a thrust declaration may follow an unreachable pad).
+        f.declared_infeasibility = std::string(e.what);
+        f.declared_at_s = NsToSeconds(e.t_ns);
+        f.safe_action = std::string(e.detail);
+        break;
+      case MvmEventKind::kRetarget:
+        if (std::string(e.what) == "accepted") ++f.retargets_accepted;
+        if (std::string(e.what) == "rejected") ++f.retargets_rejected;
+        break;
       default:
         break;
     }
@@ -51,7 +61,10 @@ nlohmann::json ToJson(const FlightSwCounters& c) {
           {"plans_discarded", c.plans_discarded},
           {"requests_overwritten", c.requests_overwritten},
           {"events_dropped", c.events_dropped},
-          {"non_monotonic_frames", c.non_monotonic_frames}};
+          {"non_monotonic_frames", c.non_monotonic_frames},
+          {"retargets_accepted", c.retargets_accepted},
+          {"retargets_rejected", c.retargets_rejected},
+          {"diverts", c.diverts}};
 }
 
 void WriteFlightSwOutputs(const std::filesystem::path& dir, const std::string& mission_name,

@@ -5,7 +5,7 @@ fsvf_add_library(fsvf_mode_selector
   DEPS fsvf_common)
 
 fsvf_add_library(fsvf_mvm
-  SOURCES target_manager.cpp
+  SOURCES target_manager.cpp feasibility_monitor.cpp
   DEPS fsvf_mode_selector fsvf_fsw_config fsvf_gnc_types fsvf_params fsvf_optimal_guidance)
 
 fsvf_add_test(mode_selector_test

@@ -29,6 +29,9 @@ ActionEffects EffectsOf(Action action) {
     case Action::kEmergencyLanding:
       e.emergency_landing = true;
       break;
+    case Action::kSafeLanding:
+      e.safe_landing = true;
+      break;
     case Action::kShutdownEngine:
       e.engine_request = msg::EngineRequest::kShutdown;
       break;
@@ -90,6 +93,10 @@ bool ModeManager::Holds(Signal signal, const GuardInputs& in) {
       return airborne_seen_ && (in.touchdown || in.on_ground);
     case Signal::kIdleTimeout:
       return m == Mode::kIdle && t - selector_.ModeEntryTime() >= params_.idle_time_ns;
+    case Signal::kInfeasibleLand:
+      return in.infeasible_land;
+    case Signal::kInfeasibleTerminate:
+      return in.infeasible_terminate;
   }
   return false;
 }

@@ -45,6 +45,8 @@ struct GuardInputs {
   bool solver_failure = false;       ///< a solve failed in this period, or the forced failure
   bool descent_plan_active = false;  ///< a plan of the descent phase is being flown
   TimeNs plan_end_ns = 0;            ///< its end (valid if descent_plan_active)
+  bool infeasible_land = false;      ///< declared: thrust below weight, fuel short (FeasibilityMonitor)
+  bool infeasible_terminate = false; ///< declared: minimum thrust above weight
 };
 
 /// What the start of a period found (the caller logs them as events).
@@ -59,6 +61,7 @@ struct ActionEffects {
   bool request_first_plan = false;  ///< kStartEngine: ask for the first plan
   bool anchor_first_plan = false;   ///< kBeginOptimal: the first plan starts now
   bool emergency_landing = false;   ///< kEmergencyLanding: closest abort pad, no more plans
+  bool safe_landing = false;        ///< kSafeLanding: land where the vehicle is, no more plans
 };
 [[nodiscard]] ActionEffects EffectsOf(Action action);
 
@@ -70,9 +73,9 @@ struct ModeTransition {
 /// The order in which the guards are evaluated in every period.
 inline constexpr std::array<Signal, kSignalCount> kGuardOrder = {
     Signal::kEngineFailure,         Signal::kStartCommand,           Signal::kShutdownCommand,
-    Signal::kFirstTrajectoryReady,  Signal::kStartupTimeout,         Signal::kTakeoffAltitudeReached,
-    Signal::kSolverFailure,         Signal::kLandingAltitudeReached, Signal::kTouchdown,
-    Signal::kIdleTimeout,
+    Signal::kInfeasibleTerminate,   Signal::kInfeasibleLand,         Signal::kFirstTrajectoryReady,
+    Signal::kStartupTimeout,        Signal::kTakeoffAltitudeReached, Signal::kSolverFailure,
+    Signal::kLandingAltitudeReached, Signal::kTouchdown,             Signal::kIdleTimeout,
 };
 
 class ModeManager {

@@ -26,6 +26,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kEngineOff, S::kShutdownCommand, Ignore("already off")},
     {M::kEngineOff, S::kSolverFailure, Ignore("no plan in use")},
     {M::kEngineOff, S::kEngineFailure, Ignore("already off")},
+    {M::kEngineOff, S::kInfeasibleLand, Ignore("on the ground, engine off")},
+    {M::kEngineOff, S::kInfeasibleTerminate, Ignore("engine already off")},
     // 0 engine startup: first plan solved during warm-up; no plan by the timeout -> idle, never fly.
     {M::kEngineStartup, S::kStartCommand, Ignore("already starting")},
     {M::kEngineStartup, S::kFirstTrajectoryReady, Go(M::kTakeoff, A::kBeginTakeoff, "takeoff")},
@@ -37,6 +39,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kEngineStartup, S::kShutdownCommand, Go(M::kEngineOff, A::kShutdownEngine, "abort start")},
     {M::kEngineStartup, S::kSolverFailure, Ignore("first plan retried until the timeout")},
     {M::kEngineStartup, S::kEngineFailure, Go(M::kEngineOff, A::kShutdownEngine, "start failed")},
+    {M::kEngineStartup, S::kInfeasibleLand, Go(M::kIdle, A::kEnterIdle, "infeasible: never take off")},
+    {M::kEngineStartup, S::kInfeasibleTerminate, Go(M::kEngineOff, A::kShutdownEngine, "infeasible: abort start")},
     // 1 takeoff guidance: vertical climb over the pad to the end altitude.
     {M::kTakeoff, S::kStartCommand, Ignore("already running")},
     {M::kTakeoff, S::kFirstTrajectoryReady, Ignore("plan already held")},
@@ -48,6 +52,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kTakeoff, S::kShutdownCommand, Ignore("no shutdown in flight")},
     {M::kTakeoff, S::kSolverFailure, Go(M::kLanding, A::kEmergencyLanding, "emergency landing")},
     {M::kTakeoff, S::kEngineFailure, Ignore("no recovery possible; logged")},
+    {M::kTakeoff, S::kInfeasibleLand, Go(M::kLanding, A::kSafeLanding, "infeasible: land where it is")},
+    {M::kTakeoff, S::kInfeasibleTerminate, Go(M::kEngineOff, A::kShutdownEngine, "infeasible: flight termination")},
     // 2 optimal guidance: plans from the target manager; solver failure -> closest abort pad.
     {M::kOptimal, S::kStartCommand, Ignore("already running")},
     {M::kOptimal, S::kFirstTrajectoryReady, Ignore("plan already held")},
@@ -59,6 +65,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kOptimal, S::kShutdownCommand, Ignore("no shutdown in flight")},
     {M::kOptimal, S::kSolverFailure, Go(M::kLanding, A::kEmergencyLanding, "emergency landing")},
     {M::kOptimal, S::kEngineFailure, Ignore("no recovery possible; logged")},
+    {M::kOptimal, S::kInfeasibleLand, Go(M::kLanding, A::kSafeLanding, "infeasible: land where it is")},
+    {M::kOptimal, S::kInfeasibleTerminate, Go(M::kEngineOff, A::kShutdownEngine, "infeasible: flight termination")},
     // 3 landing guidance: hold the pad (or null lateral velocity), descend, touch down.
     {M::kLanding, S::kStartCommand, Ignore("already running")},
     {M::kLanding, S::kFirstTrajectoryReady, Ignore("no plans in landing")},
@@ -70,6 +78,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kLanding, S::kShutdownCommand, Ignore("no shutdown in flight")},
     {M::kLanding, S::kSolverFailure, Ignore("no solver used in landing")},
     {M::kLanding, S::kEngineFailure, Ignore("no recovery possible; logged")},
+    {M::kLanding, S::kInfeasibleLand, Ignore("already landing (vertical from now on)")},
+    {M::kLanding, S::kInfeasibleTerminate, Go(M::kEngineOff, A::kShutdownEngine, "infeasible: flight termination")},
     // 4 idle: on the pad, engine at minimum, until the idle time or a command.
     {M::kIdle, S::kStartCommand, Ignore("one flight per run")},
     {M::kIdle, S::kFirstTrajectoryReady, Ignore("no takeoff from idle")},
@@ -81,6 +91,8 @@ constexpr std::array<ModeRow, kModeRowCount> kRows = {{
     {M::kIdle, S::kShutdownCommand, Go(M::kEngineOff, A::kShutdownEngine, "shutdown command")},
     {M::kIdle, S::kSolverFailure, Ignore("no plan in use")},
     {M::kIdle, S::kEngineFailure, Go(M::kEngineOff, A::kShutdownEngine, "engine failed on pad")},
+    {M::kIdle, S::kInfeasibleLand, Ignore("on the pad")},
+    {M::kIdle, S::kInfeasibleTerminate, Go(M::kEngineOff, A::kShutdownEngine, "infeasible: engine off")},
 }};
 
 constexpr ModeTable BuildTable() {
@@ -127,6 +139,8 @@ const char* SignalName(Signal s) {
     case Signal::kShutdownCommand: return "shutdown_command";
     case Signal::kSolverFailure: return "solver_failure";
     case Signal::kEngineFailure: return "engine_failure";
+    case Signal::kInfeasibleLand: return "infeasible_land";
+    case Signal::kInfeasibleTerminate: return "infeasible_terminate";
   }
   return "?";
 }
@@ -141,6 +155,7 @@ const char* ActionName(Action a) {
     case Action::kEmergencyLanding: return "emergency_landing";
     case Action::kEnterIdle: return "enter_idle";
     case Action::kShutdownEngine: return "shutdown_engine";
+    case Action::kSafeLanding: return "safe_landing";
   }
   return "?";
 }

@@ -36,8 +36,10 @@ enum class Signal : std::uint8_t {
   kShutdownCommand,          ///< operator / mission shutdown command
   kSolverFailure,            ///< solver failed or threw (or forced by the mission)
   kEngineFailure,            ///< engine reports kFailed
+  kInfeasibleLand,           ///< declared: thrust below weight / fuel short -> land where it is
+  kInfeasibleTerminate,      ///< declared: minimum thrust above weight -> the engine must be cut
 };
-inline constexpr int kSignalCount = 10;
+inline constexpr int kSignalCount = 12;
 
 /// What the flight software does on a transition.
 enum class Action : std::uint8_t {
@@ -49,6 +51,7 @@ enum class Action : std::uint8_t {
   kEmergencyLanding,   ///< landing guidance over the closest abort pad, no more plans
   kEnterIdle,          ///< engine at minimum, start the idle timer
   kShutdownEngine,     ///< cut fuel
+  kSafeLanding,        ///< declared infeasible: vertical landing where the vehicle is, no more plans
 };
 
 enum class Disposition : std::uint8_t {

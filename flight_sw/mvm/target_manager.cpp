@@ -159,15 +159,16 @@ std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
   const auto& rts = params_.targets.retargets;
   while (next_retarget_ < static_cast<int>(rts.size()) &&
          in.t_ns >= rts[static_cast<std::size_t>(next_retarget_)].t_ns) {
-    if (!emergency_) {
+    if (!emergency_ && !declared_) {
       landing_pad_ = rts[static_cast<std::size_t>(next_retarget_)].pad_index;
       pad_reachable_ = true;
+      committed_min_error_ = false;
       // In ascent the descent plan will simply use the new pad.
       retarget_replan_pending_ = phase_ == Phase::kDescent;
     }
     ++next_retarget_;
   }
-  if (emergency_ || in.request_outstanding || in.plan == nullptr || !have_plan_) return std::nullopt;
+  if (emergency_ || declared_ || in.request_outstanding || in.plan == nullptr || !have_plan_) return std::nullopt;
 
   const TimeNs lead_ns = SecondsToNs(params_.replan.planning_lead_s);
   const TimeNs t_apply = in.t_ns + lead_ns;
@@ -184,7 +185,11 @@ std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
   if (room && LimitsChanged(Effective(in.limits), plan_limits_)) {
     return Make(ReplanReason::kPropulsionFault, phase_, t_apply, in);
   }
-  if (room && in.t_ns - plan_applied_ns_ >= SecondsToNs(params_.replan.min_interval_s)) {
+  // A min-error descent spends all the fuel above the landing reserve: a replan from a deviated state
+  // can only predict a larger miss (fuel_short: 3 m -> 7 m -> 32 m, then a failed solve and an
+  // emergency landing that ran out of fuel); the controller tracks the plan instead.
+  if (room && !committed_min_error_ &&
+      in.t_ns - plan_applied_ns_ >= SecondsToNs(params_.replan.min_interval_s)) {
     const guidance::TrajectoryPoint ref =
         guidance::Sample(*in.plan, NsToSeconds(in.t_ns - in.plan_t0_ns));
     const double e_r = (in.r_I_m - ref.r_I_m).norm();
@@ -196,8 +201,8 @@ std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
   return std::nullopt;
 }
 
-void TargetManager::OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result,
-                                  TimeNs t0_ns) {
+PadStatus TargetManager::OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result,
+                                       TimeNs t0_ns) {
   phase_ = spec.phase;
   plan_limits_ = spec.limits;
   have_plan_ = true;
@@ -205,8 +210,75 @@ void TargetManager::OnPlanApplied(const PlanSpec& spec, const guidance::SolveRes
   const double tf_s = result.trajectory.points.empty() ? result.tf_s
                                                        : result.trajectory.points.back().t_s;
   plan_end_ns_ = t0_ns + SecondsToNs(tf_s);
-  pad_reachable_ = !(spec.phase == Phase::kDescent &&
-                     result.kind == guidance::ProblemKind::kMinLandingError);
+  if (spec.phase != Phase::kDescent) return PadStatus::kNotDescent;
+  // Only a min-error plan that misses the pad gives it up; a min-error plan that reaches it (the
+  // min-fuel problem failed on the cone, say) keeps landing guidance holding the pad (defect 2).
+  const bool min_error = result.kind == guidance::ProblemKind::kMinLandingError;
+  committed_min_error_ = min_error;
+  pad_reachable_ = !(min_error && !(result.landing_error_m < kPadReachedTol_m));
+  return pad_reachable_ ? PadStatus::kReached : PadStatus::kUnreachable;
+}
+
+namespace {
+double Horizontal(const Vec3& a, const Vec3& b) { return std::hypot(a.y() - b.y(), a.z() - b.z()); }
+}  // namespace
+
+std::optional<RetargetDecision> TargetManager::UpdateLanding(TimeNs t_ns, const Vec3& r_I_m,
+                                                             double mass_kg) {
+  std::optional<RetargetDecision> out;
+  const auto& rts = params_.targets.retargets;
+  const fsw::LandingConfig& l = params_.landing;
+  while (next_retarget_ < static_cast<int>(rts.size()) &&
+         t_ns >= rts[static_cast<std::size_t>(next_retarget_)].t_ns) {
+    RetargetDecision d;
+    d.pad = rts[static_cast<std::size_t>(next_retarget_)].pad_index;
+    const Vec3& pad = params_.targets.pads[static_cast<std::size_t>(d.pad)].r_I_m;
+    d.distance_m = Horizontal(pad, r_I_m);
+    const double h_m = r_I_m.x() - pad.x();
+    // Fuel of the divert at hover (taxi at divert speed, 2 s to settle, the descent), 50 % margin.
+    const double g0 = params_.control.gravity_mps2;
+    const double t_s = d.distance_m / l.divert_speed_mps + 2.0 + std::max(h_m, 0.0) / l.descent_rate_mps;
+    const double need_kg = 1.5 * vehicle_.engine.alpha_s_per_m * mass_kg * g0 * t_s;
+    if (emergency_) {
+      d.reason = "emergency_landing";
+    } else if (declared_) {
+      d.reason = "declared_infeasible";
+    } else if (!(h_m > l.divert_min_height_m)) {
+      d.reason = "too_low";
+    } else if (d.distance_m > l.divert_max_distance_m) {
+      d.reason = "too_far";
+    } else if (mass_kg - vehicle_.mass.mass_dry_kg < need_kg) {
+      d.reason = "fuel";
+    } else {
+      d.accepted = true;
+      d.reason = "divert";
+      landing_pad_ = d.pad;
+      pad_reachable_ = true;
+      committed_min_error_ = false;
+      diverting_ = d.distance_m > kDivertDone_m;
+    }
+    ++next_retarget_;
+    out = d;
+  }
+  return out;
+}
+
+void TargetManager::BeginLanding(const Vec3& r_I_m) {
+  diverting_ = !emergency_ && !declared_ && pad_reachable_ &&
+               Horizontal(LandingPad_I_m(), r_I_m) > kDivertStart_m;
+}
+
+bool TargetManager::UpdateDivert(const Vec3& r_I_m) {
+  if (!diverting_ || Horizontal(LandingPad_I_m(), r_I_m) >= kDivertDone_m) return false;
+  diverting_ = false;
+  return true;
+}
+
+void TargetManager::DeclareInfeasible() {
+  declared_ = true;
+  retarget_replan_pending_ = false;
+  diverting_ = false;
+  pad_reachable_ = false;  // land where the vehicle is
 }
 
 void TargetManager::OnPlanRejected(const PlanSpec& spec) {

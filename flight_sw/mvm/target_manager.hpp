@@ -44,6 +44,24 @@ struct PlanSpec {
   guidance::OptimalProblem problem;
 };
 
+/// A descent plan ending closer than this to the pad (horizontally) reaches it, whatever its kind.
+inline constexpr double kPadReachedTol_m = 0.1;
+/// Landing guidance diverts (hover-taxi, then descends) while the pad is farther than this ...
+inline constexpr double kDivertStart_m = 2.0;
+/// ... and until it is closer than this.
+inline constexpr double kDivertDone_m = 0.5;
+
+/// What an applied plan says of the pad (logged as a pad_status event).
+enum class PadStatus : std::uint8_t { kNotDescent, kReached, kUnreachable };
+
+/// A retarget command that came while landing guidance was active: accepted (divert) or rejected.
+struct RetargetDecision {
+  bool accepted = false;
+  const char* reason = "";  ///< static: divert, emergency_landing, declared_infeasible, too_low, too_far, fuel
+  int pad = -1;             ///< the commanded pad
+  double distance_m = 0;    ///< horizontal distance to it
+};
+
 /// Inputs of one G&C period in optimal guidance.
 struct TargetManagerInput {
   TimeNs t_ns = 0;
@@ -65,8 +83,26 @@ class TargetManager {
   /// One period of optimal guidance: a plan request, or nothing. Never allocates.
   [[nodiscard]] std::optional<PlanSpec> Update(const TargetManagerInput& in);
 
-  /// The flight software applied the plan it asked for with `spec` (at t0_ns).
-  void OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result, TimeNs t0_ns);
+  /// The flight software applied the plan it asked for with `spec` (at t0_ns). A min-error descent
+  /// plan that misses the pad by kPadReachedTol_m or more marks it unreachable (never a reached one).
+  PadStatus OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result, TimeNs t0_ns);
+
+  /// Landing guidance (mode 3): consumes the retarget commands due at t and decides each (policy in
+  /// docs/flight_sw.md, "Retargets"); returns the decision of the last one due, if any.
+  [[nodiscard]] std::optional<RetargetDecision> UpdateLanding(TimeNs t_ns, const Vec3& r_I_m,
+                                                              double mass_kg);
+  /// Landing guidance begins: divert first if the pad is more than kDivertStart_m away (a retarget
+  /// replan that came too late for optimal guidance).
+  void BeginLanding(const Vec3& r_I_m);
+  /// True when the divert ended on this call (the pad is within kDivertDone_m).
+  bool UpdateDivert(const Vec3& r_I_m);
+  [[nodiscard]] bool Diverting() const { return diverting_; }
+
+  /// Declared infeasible: no more plans, landing guidance lands where the vehicle is.
+  void DeclareInfeasible();
+  [[nodiscard]] bool Declared() const { return declared_; }
+  /// A min-error descent is being flown (fuel committed): no tracking-error replans.
+  [[nodiscard]] bool CommittedMinError() const { return committed_min_error_; }
 
   /// The plan asked for with `spec` was not flown (late, discarded): re-arm its trigger.
   void OnPlanRejected(const PlanSpec& spec);
@@ -112,6 +148,9 @@ class TargetManager {
   bool pad_reachable_ = true;
   bool emergency_ = false;
   bool retarget_replan_pending_ = false;
+  bool diverting_ = false;
+  bool declared_ = false;
+  bool committed_min_error_ = false;
   gnc::EngineLimits plan_limits_{};   // limits the flown plan was computed with
   TimeNs plan_applied_ns_ = 0;
   TimeNs plan_end_ns_ = 0;

@@ -1,6 +1,10 @@
 #include "flight_sw/mvm/target_manager.hpp"
+#include "flight_sw/mvm/feasibility_monitor.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
 
 #include "flight_sw/test_support/flight_sw_fixture.hpp"
 
@@ -30,8 +34,10 @@ guidance::Trajectory Line(const Vec3& r0, const Vec3& v, double tf_s) {
 }
 
 guidance::SolveResult ResultOf(const guidance::Trajectory& tr,
-                               guidance::ProblemKind kind = guidance::ProblemKind::kMinFuel) {
+                               guidance::ProblemKind kind = guidance::ProblemKind::kMinFuel,
+                               double landing_error_m = 0.0) {
   guidance::SolveResult r;
+  r.landing_error_m = landing_error_m;
   r.status = guidance::SolveStatus::kSuccess;
   r.kind = kind;
   r.trajectory = tr;
@@ -206,10 +212,111 @@ TEST_CASE("A fuel-starved descent plan (min landing error) marks the pad unreach
   s.reason = ReplanReason::kTrackingError;
   s.phase = Phase::kDescent;
   s.limits = kNominal;
-  f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinLandingError), f.t0);
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinLandingError, 3.27), f.t0) ==
+        PadStatus::kUnreachable);
   CHECK_FALSE(f.tm.PadReachable());
-  f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinFuel), f.t0);
+  CHECK(f.tm.CommittedMinError());
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinFuel), f.t0) ==
+        PadStatus::kReached);
   CHECK(f.tm.PadReachable());
+  CHECK_FALSE(f.tm.CommittedMinError());
+}
+
+// Defect 2: a min-error plan that reaches the pad (the min-fuel problem failed on the glide cone) was
+// called unreachable, landing guidance stopped holding the pad and the vehicle landed metres off.
+TEST_CASE("A min-error descent plan that reaches the pad keeps it reachable", "[mvm][target_manager]") {
+  Flying f(ThreePadParams(), Phase::kDescent);
+  PlanSpec s;
+  s.reason = ReplanReason::kRetarget;
+  s.phase = Phase::kDescent;
+  s.limits = kNominal;
+  const auto kMinError = guidance::ProblemKind::kMinLandingError;
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, kMinError, 0.0), f.t0) == PadStatus::kReached);
+  CHECK(f.tm.PadReachable());
+  // The edge, binary-exact: below the tolerance reaches, at it does not.
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, kMinError, std::nextafter(kPadReachedTol_m, 0.0)),
+                           f.t0) == PadStatus::kReached);
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, kMinError, kPadReachedTol_m), f.t0) ==
+        PadStatus::kUnreachable);
+  CHECK_FALSE(f.tm.PadReachable());
+  // An ascent plan says nothing of the pad.
+  s.phase = Phase::kAscent;
+  CHECK(f.tm.OnPlanApplied(s, ResultOf(f.plan, kMinError, 50.0), f.t0) == PadStatus::kNotDescent);
+}
+
+TEST_CASE("A min-error descent is not replanned for tracking errors (fuel committed)",
+          "[mvm][target_manager]") {
+  Flying f(ThreePadParams(), Phase::kDescent);
+  PlanSpec s;
+  s.reason = ReplanReason::kPhaseChange;
+  s.phase = Phase::kDescent;
+  s.limits = kNominal;
+  (void)f.tm.OnPlanApplied(s, ResultOf(f.plan, guidance::ProblemKind::kMinLandingError, 3.0), f.t0);
+  CHECK_FALSE(f.tm.Update(f.At(5.0, Vec3(0, 10, 0))).has_value());
+  // A min-fuel plan with the same deviation is replanned.
+  (void)f.tm.OnPlanApplied(s, ResultOf(f.plan), f.t0);
+  const auto r = f.tm.Update(f.At(5.0, Vec3(0, 10, 0)));
+  REQUIRE(r.has_value());
+  CHECK(r->reason == ReplanReason::kTrackingError);
+}
+
+// Defect 4: retargets while landing guidance was active were never looked at.
+TEST_CASE("Retargets in landing guidance: accepted as a divert when feasible, else rejected with a reason",
+          "[mvm][target_manager]") {
+  fsw::FlightSwParams p = ThreePadParams();
+  // Pads (Up, East, North): 0 takeoff [0,0,0], 1 landing [0,-100,50], 2 [0,-40,-40], 3 [0,30,0].
+  p.targets.retargets = {{20 * kNsPerSecond, 3}, {21 * kNsPerSecond, 1}, {22 * kNsPerSecond, 2}};
+  p.landing.divert_max_distance_m = 30.0;
+  p.landing.divert_min_height_m = 1.0;
+  TargetManager tm(DtvVehicle(), p);
+  const double m = DtvVehicle().mass.mass_wet_kg;
+  CHECK_FALSE(tm.UpdateLanding(19 * kNsPerSecond, Vec3(3, 10, 0), m).has_value());
+  // 20 m from pad 3 at 3 m: accepted, divert.
+  auto d = tm.UpdateLanding(20 * kNsPerSecond, Vec3(3, 10, 0), m);
+  REQUIRE(d.has_value());
+  CHECK(d->accepted);
+  CHECK(std::string(d->reason) == "divert");
+  CHECK(d->distance_m == 20.0);
+  CHECK(tm.LandingPadIndex() == 3);
+  CHECK(tm.Diverting());
+  CHECK_FALSE(tm.UpdateDivert(Vec3(3, 29.4, 0)));  // 0.6 m away: still diverting
+  CHECK(tm.UpdateDivert(Vec3(3, 29.6, 0)));        // 0.4 m: done, once
+  CHECK_FALSE(tm.Diverting());
+  // Pad 1 is 111.8 m away: too far.
+  d = tm.UpdateLanding(21 * kNsPerSecond, Vec3(3, 30, 0), m);
+  REQUIRE(d.has_value());
+  CHECK_FALSE(d->accepted);
+  CHECK(std::string(d->reason) == "too_far");
+  CHECK(tm.LandingPadIndex() == 3);
+  // At 1 m (the minimum height) the divert is refused.
+  d = tm.UpdateLanding(22 * kNsPerSecond, Vec3(1.0, -30, -30), m);
+  REQUIRE(d.has_value());
+  CHECK(std::string(d->reason) == "too_low");
+  CHECK(tm.LandingPadIndex() == 3);
+}
+
+TEST_CASE("Landing divert: refused without the fuel, or after a declaration", "[mvm][target_manager]") {
+  fsw::FlightSwParams p = ThreePadParams();
+  p.targets.retargets = {{20 * kNsPerSecond, 3}, {21 * kNsPerSecond, 2}};
+  TargetManager tm(DtvVehicle(), p);
+  const double dry = DtvVehicle().mass.mass_dry_kg;
+  // 20 m at 1.5 m/s + 2 s + 3 m at 0.5 m/s = 21.3 s at hover: 1.5 alpha m g t = 0.65 kg; 0.1 kg left.
+  auto d = tm.UpdateLanding(20 * kNsPerSecond, Vec3(3, 10, 0), dry + 0.1);
+  REQUIRE(d.has_value());
+  CHECK(std::string(d->reason) == "fuel");
+  tm.DeclareInfeasible();
+  d = tm.UpdateLanding(21 * kNsPerSecond, Vec3(3, -39, -39), DtvVehicle().mass.mass_wet_kg);
+  REQUIRE(d.has_value());
+  CHECK(std::string(d->reason) == "declared_infeasible");
+  CHECK_FALSE(tm.PadReachable());
+}
+
+TEST_CASE("Landing guidance that begins far from the pad diverts first", "[mvm][target_manager]") {
+  TargetManager tm(DtvVehicle(), ThreePadParams());
+  tm.BeginLanding(tm.LandingPad_I_m() + Vec3(4, 1.0, 1.0));  // 1.41 m: lands directly
+  CHECK_FALSE(tm.Diverting());
+  tm.BeginLanding(tm.LandingPad_I_m() + Vec3(4, 3.0, 0.0));
+  CHECK(tm.Diverting());
 }
 
 TEST_CASE("Emergency landing picks the horizontally closest abort pad and stops replanning",
@@ -228,4 +335,69 @@ TEST_CASE("Emergency landing picks the horizontally closest abort pad and stops 
   CHECK(f.tm.LandingPad_I_m().isApprox(Vec3(0, 30, 0)));
   CHECK_FALSE(f.tm.Update(f.At(5.0, Vec3(0, 10, 0))).has_value());
   CHECK_FALSE(f.tm.Update(f.At(19.9)).has_value());
+}
+
+// Defect 7: thrust below weight / minimum thrust above weight were never named; the monitor reads the
+// frame's ranges against the mass estimate. Hand-computed edges: m = 60 kg, g = 10 m/s^2, margins 5 %:
+// T_max < 1.05 * 600 = 630 N is below weight; T_min * 1.05 > 600 N (T_min > 571.43 N) is above it.
+TEST_CASE("Feasibility monitor: thrust below weight and minimum thrust above weight, confirmed",
+          "[mvm][feasibility]") {
+  fsw::MonitorParams p;
+  p.hover_margin = 0.05;
+  p.descent_margin = 0.05;
+  p.confirm_s = 0.2;
+  FeasibilityMonitor mon(p, 10.0);
+  CHECK(mon.ThrustBelowWeight({130.0, std::nextafter(630.0, 0.0), 0.5}, 60.0));
+  CHECK_FALSE(mon.ThrustBelowWeight({130.0, 630.0, 0.5}, 60.0));
+  CHECK(mon.MinThrustAboveWeight({572.0, 900.0, 0.5}, 60.0));
+  CHECK_FALSE(mon.MinThrustAboveWeight({571.0, 900.0, 0.5}, 60.0));
+
+  MonitorInput in;
+  in.engine_running = true;
+  in.mass_kg = 60.0;
+  in.limits = {130.0, 900.0, 0.5};
+  for (int k = 0; k < 100; ++k) {
+    in.t_ns = k * 10 * kNsPerMs;
+    CHECK(mon.Update(in) == Declared::kNone);
+  }
+  // T_max drops to 600 N at 1.0 s: declared once, 0.2 s later.
+  in.limits.thrust_max_N = 600.0;
+  Declared got = Declared::kNone;
+  TimeNs t_declared = 0;
+  for (int k = 100; k < 200; ++k) {
+    in.t_ns = k * 10 * kNsPerMs;
+    const Declared d = mon.Update(in);
+    if (d != Declared::kNone) {
+      CHECK(got == Declared::kNone);  // once
+      got = d;
+      t_declared = in.t_ns;
+    }
+  }
+  CHECK(got == Declared::kThrustBelowWeight);
+  CHECK(t_declared == 1200 * kNsPerMs);
+  CHECK(std::string(DeclaredName(got)) == "thrust_below_weight");
+}
+
+TEST_CASE("Feasibility monitor: no judgement without a running engine; a blip is not declared",
+          "[mvm][feasibility]") {
+  FeasibilityMonitor mon(fsw::MonitorParams{}, 9.80665);
+  MonitorInput in;
+  in.mass_kg = 61.6;
+  in.limits = {700.0, 900.0, 0.5};  // min thrust above weight ...
+  in.engine_running = false;        // ... but the engine is still starting
+  for (int k = 0; k < 100; ++k) {
+    in.t_ns = k * 10 * kNsPerMs;
+    CHECK(mon.Update(in) == Declared::kNone);
+  }
+  in.engine_running = true;
+  in.t_ns = 2 * kNsPerSecond;
+  CHECK(mon.Update(in) == Declared::kNone);  // 0.1 s of it, then gone
+  in.t_ns += 100 * kNsPerMs;
+  in.limits = {130.0, 900.0, 0.5};
+  CHECK(mon.Update(in) == Declared::kNone);
+  in.limits = {700.0, 900.0, 0.5};
+  in.t_ns += 10 * kNsPerMs;
+  CHECK(mon.Update(in) == Declared::kNone);
+  in.t_ns += 200 * kNsPerMs;
+  CHECK(mon.Update(in) == Declared::kMinThrustAboveWeight);
 }
