@@ -356,6 +356,7 @@ TEST_CASE("sensor noise has the configured mean and standard deviation",
     CHECK(std::sqrt(saa[i] / n) == Approx(1.0 * kDegToRad).epsilon(0.03));
     CHECK(std::fabs(sa[i] / n) < 4 * kDegToRad / std::sqrt(n));
   }
+  CHECK(std::fabs(sv / n) < 4 * 0.4 / std::sqrt(n));  // no velocity bias configured
   CHECK(std::sqrt(svv / n) == Approx(0.4).epsilon(0.03));
   CHECK(sm / n == Approx(61.6 + 0.3).margin(4 * 0.2 / std::sqrt(n)));
   CHECK(std::sqrt(smm / n - (sm / n) * (sm / n)) == Approx(0.2).epsilon(0.03));
