@@ -43,6 +43,9 @@ PeriodStart ModeManager::BeginPeriod(const GuardInputs& in) {
   period_start_mode_ = selector_.Current();
   if (InGuidance(period_start_mode_) && !in.on_ground &&
       in.r_up_m > in.takeoff_pad_up_m + kAirborneHeight_m) {
+    // A touchdown event the simulator (or the legs) latched before this instant belongs to the
+    // lift-off (a bounce while the thrust margin crossed zero in wind), not to a landing.
+    if (!airborne_seen_) stale_touchdown_ = in.touchdown;
     airborne_seen_ = true;
   }
   PeriodStart out;
@@ -90,7 +93,8 @@ bool ModeManager::Holds(Signal signal, const GuardInputs& in) {
     }
     case Signal::kTouchdown:
       // Only believed once the vehicle has been airborne (not the weight on the legs before takeoff).
-      return airborne_seen_ && (in.touchdown || in.on_ground);
+      // The latched event counts only if it was raised after the vehicle became airborne.
+      return airborne_seen_ && ((in.touchdown && !stale_touchdown_) || in.on_ground);
     case Signal::kIdleTimeout:
       return m == Mode::kIdle && t - selector_.ModeEntryTime() >= params_.idle_time_ns;
     case Signal::kInfeasibleLand:

@@ -102,6 +102,7 @@ class ModeManager {
   bool start_issued_ = false;
   bool shutdown_issued_ = false;
   bool airborne_seen_ = false;
+  bool stale_touchdown_ = false;   // the frame's touchdown event was already set when airborne_seen_ rose
   bool engine_failure_seen_ = false;
   bool injection_done_ = false;
   msg::EngineRequest engine_request_ = msg::EngineRequest::kNone;

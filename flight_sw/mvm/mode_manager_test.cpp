@@ -88,6 +88,33 @@ TEST_CASE("Touchdown is believed only after the vehicle has been airborne in gui
   CHECK(m.Holds(Signal::kTouchdown, in));
 }
 
+TEST_CASE("A touchdown event latched at lift-off (a bounce in wind) is not a landing",
+          "[mode_manager]") {
+  // Seen in 10 m/s wind: the simulator latched a touchdown event on a bounce at lift-off; the
+  // guard then fired as soon as the vehicle was 0.5 m up and the engine went to idle at 4.5 m.
+  ModeManager m(Params());
+  GuardInputs in;
+  in.on_ground = true;
+  in.t_ns = kNsPerSecond;
+  Period(m, in);
+  in.engine_state = msg::EngineState::kRunning;
+  in.first_plan_ready = true;
+  in.t_ns += 10 * kNsPerMs;
+  Period(m, in);
+  REQUIRE(m.Current() == Mode::kTakeoff);
+  in.touchdown = true;  // the bounce: latched in every later frame
+  in.on_ground = false;
+  for (double h = 0.1; h < 4.4; h += 0.1) {
+    in.t_ns += 10 * kNsPerMs;
+    in.r_up_m = h;
+    Period(m, in);
+    REQUIRE(m.Current() == Mode::kTakeoff);
+  }
+  CHECK_FALSE(m.Holds(Signal::kTouchdown, in));
+  in.on_ground = true;  // the real landing: weight on the legs
+  CHECK(m.Holds(Signal::kTouchdown, in));
+}
+
 TEST_CASE("An engine failure is reported once and raised in every mode but engine off",
           "[mode_manager]") {
   ModeManager m(Params());
