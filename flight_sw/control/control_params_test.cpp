@@ -80,3 +80,36 @@ TEST_CASE("controller construction rejects a bad design model or period", "[cont
   p.engine.lever_thrust_m = 0.0;
   CHECK_THROWS_AS(Controller(p, c), ConfigError);
 }
+
+TEST_CASE("control section: the disturbance observer's keys", "[control][params][disturbance]") {
+  ConfigNode n = ConfigNode::LoadString(
+      "disturbance_observer: {enabled: false, bandwidth_radps: 0.7, max_horizontal_mps2: 2.5,\n"
+      "                       max_vertical_mps2: 1.5, liftoff_height_m: 0.3}\n",
+      "m.yaml");
+  const ControlParams p = ParseControlParams(n);
+  CHECK_FALSE(p.disturbance_observer.enabled);
+  CHECK(p.disturbance_observer.bandwidth_radps == 0.7);
+  CHECK(p.disturbance_observer.max_horizontal_mps2 == 2.5);
+  CHECK(p.disturbance_observer.max_vertical_mps2 == 1.5);
+  CHECK(p.disturbance_observer.liftoff_height_m == 0.3);
+  const ControlParams d;
+  CHECK(d.disturbance_observer.enabled);
+  CHECK(d.disturbance_observer.bandwidth_radps == 1.0);
+  for (const char* bad : {"disturbance_observer:\n  bandwidth_radps: 0\n",
+                          "disturbance_observer:\n  bandwidth_radps: 6\n",
+                          "disturbance_observer:\n  max_vertical_mps2: -1\n",
+                          "disturbance_observer:\n  bandwith_radps: 1\n"}) {
+    ConfigNode b = ConfigNode::LoadString(bad, "m.yaml");
+    try {
+      (void)ParseControlParams(b);
+      FAIL("no error for " << bad);
+    } catch (const ConfigError& e) {
+      CHECK(std::string(e.what()).find("m.yaml:2:") != std::string::npos);
+    }
+  }
+  // The bandwidth must stay well below the G&C rate (checked with the period set).
+  ControlParams c;
+  c.period_s = 0.2;
+  c.disturbance_observer.bandwidth_radps = 5.0;
+  CHECK_THROWS_AS(ValidateControlParams(c), ConfigError);
+}

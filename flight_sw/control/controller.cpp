@@ -42,7 +42,8 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::Nav
   estimate_ = observer_.Correct(estimate_, nav.t_ns, nav.r_I_m, nav.v_I_mps);
   ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2);
   out.disturbance_est_active = estimate_.airborne;
-  estimate_ = observer_.Predict(estimate_, ModelAcceleration(nav, out));
+  // A clipped command (tilt cone, thrust range, vanes) may not be followed: no update from it.
+  estimate_ = observer_.Predict(estimate_, ModelAcceleration(nav, out), !out.saturated);
   return out;
 }
 

@@ -66,6 +66,18 @@ TEST_CASE("Controller::Step performs no heap allocation", "[control][realtime]")
   const long after = g_allocations.load();
   CHECK(sink > 0.0);
   CHECK(after - before == 0);
+  // The stateful Step (disturbance observer updated each period) allocates nothing either.
+  Controller live(p, ControlParams{});
+  live.ResetDisturbanceEstimate(/*airborne=*/true);
+  const long before_live = g_allocations.load();
+  for (int i = 0; i < 1000; ++i) {
+    nav.t_ns += 10'000'000;
+    nav.r_I_m.y() += 0.01;
+    const ControlOutput u = live.Step(ref, nav, lim, Vec3(0.0, 3.0, 1.0));
+    sink += u.thrust_cmd_N + u.disturbance_est_I_mps2.norm();
+  }
+  CHECK(g_allocations.load() - before_live == 0);
+  CHECK(live.DisturbanceEstimate().airborne);
   // The counter sees Eigen's dynamic matrices (the Riccati solver's).
   const long b2 = g_allocations.load();
   {

@@ -2,13 +2,16 @@
 // (RK4 at 1 ms, controller at 100 Hz, engine and vane lags with rate limits unless stated).
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
 #include "common/math/rotation.hpp"
 #include "flight_sw/test_support/dtv_sim_fixture.hpp"
 #include "flight_sw/control/controller.hpp"
+#include "flight_sw/control/disturbance_observer.hpp"
 #include "flight_sw/control/lqr.hpp"
 
 using namespace fsvf;
@@ -330,4 +333,167 @@ TEST_CASE("sensor frame conversion keeps every field", "[control]") {
   CHECK(l.thrust_min_N == 300.0);
   CHECK(l.thrust_max_N == 700.0);
   CHECK(l.vane_max_rad == 0.17);
+}
+
+namespace {
+// Closed loop with a constant external force on the independent 6-DoF: the fixture's own
+// derivative plus F / m in dv, integrated by RK4 here (1 ms, controller at 100 Hz, lags on).
+// The non-const Step (disturbance observer updated every period) is the one flight software calls.
+testsim::SimState RunWithForce(const VehicleParams& p, Controller& ctrl, const Vec3& force_I_N,
+                               const Vec3& target_I_m, double duration_s) {
+  const testsim::Sim sim(p, SimOptions{});
+  testsim::SimState s = testsim::HoverState(p, target_I_m);
+  const gnc::EngineLimits lim{p.engine.thrust_min_N, p.engine.thrust_max_N,
+                              p.vanes.deflection_max_rad};
+  const double h = 1e-3;
+  auto f = [&](const testsim::SimState& x, double t_cmd, const Vec3& vanes) {
+    testsim::Sim::Deriv d = sim.F(x, t_cmd, vanes);
+    d.dv += force_I_N / x.mass_kg;
+    return d;
+  };
+  const int n = static_cast<int>(std::lround(duration_s / 0.01));
+  for (int k = 0; k < n; ++k) {
+    gnc::NavState nav;
+    nav.t_ns = SecondsToNs(k * 0.01);
+    nav.r_I_m = s.r_I_m;
+    nav.v_I_mps = s.v_I_mps;
+    nav.q_BI = s.q_BI;
+    nav.w_B_radps = s.w_B_radps;
+    nav.mass_kg = s.mass_kg;
+    nav.thrust_N = s.thrust_N;
+    const ControlOutput u = ctrl.Step(Hold(target_I_m), nav, lim);
+    const Vec3 vc(u.vane_pitch_rad, u.vane_yaw_rad, u.vane_roll_rad);
+    for (int i = 0; i < 10; ++i) {
+      const auto k1 = f(s, u.thrust_cmd_N, vc);
+      const auto k2 = f(testsim::Sim::Add(s, k1, 0.5 * h), u.thrust_cmd_N, vc);
+      const auto k3 = f(testsim::Sim::Add(s, k2, 0.5 * h), u.thrust_cmd_N, vc);
+      const auto k4 = f(testsim::Sim::Add(s, k3, h), u.thrust_cmd_N, vc);
+      s = testsim::Sim::Add(s, k1, h / 6.0);
+      s = testsim::Sim::Add(s, k2, h / 3.0);
+      s = testsim::Sim::Add(s, k3, h / 3.0);
+      s = testsim::Sim::Add(s, k4, h / 6.0);
+      s.q_BI.normalize();
+    }
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("a constant disturbance force leaves no steady-state error with the observer",
+          "[control][closed_loop][disturbance]") {
+  // 20 N towards East and 15 N down (a wind not passed in, a mass error): without the observer the
+  // LQR settles where m k_r e = F (per axis, the analytic prediction); with it, e -> 0.
+  const VehicleParams p = testsim::DtvParams();
+  const Vec3 force_I_N(-15.0, 20.0, 0.0);
+  auto steady_error = [&](bool observer) {
+    ControlParams cp;
+    cp.disturbance_observer.enabled = observer;
+    Controller ctrl(p, cp);
+    ctrl.ResetDisturbanceEstimate(/*airborne=*/true);
+    const testsim::SimState s = RunWithForce(p, ctrl, force_I_N, kStart, 25.0);
+    return std::pair<Vec3, Vec3>(s.r_I_m - kStart, ctrl.DisturbanceEstimate().d_I_mps2);
+  };
+  const auto [e_on, d_on] = steady_error(true);
+  const auto [e_off, d_off] = steady_error(false);
+  const Controller ref(p, ControlParams{});
+  const double m = p.mass.mass_wet_kg - 0.15;  // ~25 s of fuel burn at hover (alpha m g t)
+  const double e_up_pred = force_I_N.x() / (m * ref.Position().GainVertical()(0));
+  const double e_east_pred = force_I_N.y() / (m * ref.Position().GainHorizontal()(0));
+  INFO("steady error with observer " << e_on.transpose() << " (estimate " << d_on.transpose()
+                                     << " m/s^2), without " << e_off.transpose()
+                                     << ", predicted without [" << e_up_pred << ", "
+                                     << e_east_pred << "]");
+  CHECK(e_off.x() == Approx(e_up_pred).epsilon(0.03));
+  CHECK(e_off.y() == Approx(e_east_pred).epsilon(0.03));
+  CHECK(std::abs(e_off.y()) > 0.3);
+  CHECK(e_on.norm() < 0.005);
+  CHECK(d_on.x() == Approx(force_I_N.x() / m).epsilon(0.05));
+  CHECK(d_on.y() == Approx(force_I_N.y() / m).epsilon(0.05));
+  CHECK(d_off.norm() == 0.0);
+}
+
+TEST_CASE("the observer's gain puts its poles at the Butterworth pair of the bandwidth",
+          "[control][disturbance]") {
+  // Error dynamics of the a priori estimate: e+ = A (I - M C) e. Continuous equivalent s = ln z / dt
+  // must be omega e^{+-j 3 pi / 4} (omega^4 = q / r of the continuous Kalman filter).
+  for (const double w : {0.5, 1.0, 2.0}) {
+    DisturbanceObserverParams op;
+    op.bandwidth_radps = w;
+    const double dt = 0.01;
+    const DisturbanceObserver obs(op, dt);
+    Eigen::Matrix2d A;
+    A << 1.0, dt, 0.0, 1.0;
+    const Eigen::RowVector2d C(1.0, 0.0);
+    const Eigen::Matrix2d F = A * (Eigen::Matrix2d::Identity() - obs.FilterGain() * C);
+    const Eigen::Vector2cd z = F.eigenvalues();
+    for (int i = 0; i < 2; ++i) {
+      const std::complex<double> s = std::log(z(i)) / dt;
+      INFO("omega " << w << ": pole " << s);
+      CHECK(std::abs(s) == Approx(w).epsilon(0.02));
+      CHECK(std::abs(std::arg(s)) == Approx(0.75 * kPi).epsilon(0.02));
+    }
+  }
+}
+
+TEST_CASE("the observer waits for liftoff, is bounded and restarts after a gap",
+          "[control][disturbance]") {
+  DisturbanceObserverParams op;  // liftoff 0.5 m, bounds 4 / 3 m/s^2
+  const DisturbanceObserver obs(op, 0.01);
+  DisturbanceObserverState s;
+  TimeNs t = 0;
+  // On the pad with thrust below weight: the model says -5 m/s^2, the vehicle does not move.
+  for (int k = 0; k < 500; ++k, t += SecondsToNs(0.01)) {
+    s = obs.Correct(s, t, Vec3(0.0, 0.0, 0.0), Vec3::Zero());
+    s = obs.Predict(s, Vec3(-5.0, 0.0, 0.0));
+  }
+  CHECK_FALSE(s.airborne);
+  CHECK(s.d_I_mps2 == Vec3::Zero());
+  // Airborne with an unexplained 10 m/s^2 sideways and 10 m/s^2 up: the estimate saturates at the
+  // bounds (horizontal on the norm) and stays there (no growth beyond).
+  s = obs.Correct(s, t, Vec3(0.6, 0.0, 0.0), Vec3::Zero());
+  REQUIRE(s.airborne);
+  Vec3 v = Vec3::Zero();
+  for (int k = 0; k < 3000; ++k) {
+    t += SecondsToNs(0.01);
+    v += 0.01 * Vec3(10.0, 6.0, 8.0);
+    s = obs.Predict(s, Vec3::Zero());
+    s = obs.Correct(s, t, Vec3(1.0, 0.0, 0.0), v);
+  }
+  CHECK(s.d_I_mps2.x() == Approx(op.max_vertical_mps2));
+  CHECK(std::hypot(s.d_I_mps2.y(), s.d_I_mps2.z()) == Approx(op.max_horizontal_mps2));
+  // Less than a second missing in flight: estimate kept. More: restart, on the ground.
+  DisturbanceObserverState late = obs.Correct(s, t + SecondsToNs(0.5), Vec3(1.0, 0.0, 0.0), v);
+  CHECK(late.airborne);
+  CHECK(late.d_I_mps2 == s.d_I_mps2);
+  late = obs.Correct(s, t + SecondsToNs(2.0), Vec3(1.0, 0.0, 0.0), v);
+  CHECK_FALSE(late.airborne);
+  CHECK(late.d_I_mps2 == Vec3::Zero());
+}
+
+TEST_CASE("the gyroscopic term cancels w x Jw: rates on two axes", "[control][attitude]") {
+  // Roll and pitch rates, no attitude error, no yaw rate: the only yaw torque is the cancellation
+  // of the plant's -w x (J w), i.e. +(J_y - J_x) w_x w_y (hand-computed: (8 - 1.2) * 0.6 * 0.4).
+  const VehicleParams p = testsim::DtvParams();
+  const Controller ctrl(p, ControlParams{});
+  gnc::NavState nav;
+  nav.q_BI = QuatFromAxisAngle(Vec3(0.0, 1.0, 0.0), 0.05);
+  nav.w_B_radps = Vec3(0.6, 0.4, 0.0);
+  const Vec3 tau = ctrl.Attitude().Step(nav.q_BI, nav, Vec3::Zero());
+  CHECK(tau.z() == Approx(6.8 * 0.6 * 0.4).epsilon(1e-12));
+  CHECK(tau.x() == Approx(-ctrl.Attitude().Gains()(0, 1) * 0.6).epsilon(1e-12));
+
+  // Closed loop (instant actuators): the axes stay decoupled, so the yaw rate stays at zero while
+  // the roll and pitch rates decay; with the term's sign flipped the yaw axis sees twice the
+  // coupling and picks up 0.008 rad/s (measured on that mutant; 0.001 rad/s with the right sign).
+  SimOptions o;
+  o.actuator_lags = false;
+  testsim::SimState s0 = testsim::HoverState(p, kStart);
+  s0.w_B_radps = nav.w_B_radps;
+  const auto log = RunClosedLoop(p, ctrl, o, s0, 3.0,
+                                 [](double, const gnc::NavState&) { return Hold(kStart); });
+  double max_wz = 0.0;
+  for (const auto& smp : log) max_wz = std::max(max_wz, std::abs(smp.s.w_B_radps.z()));
+  INFO("max |w_z| " << max_wz << " rad/s");
+  CHECK(max_wz < 0.005);
+  CHECK(log.back().s.w_B_radps.norm() < 0.01);
 }

@@ -61,6 +61,10 @@ DisturbanceObserverState DisturbanceObserver::Correct(const DisturbanceObserverS
     o.airborne = r_I_m.x() - s.r_up_start_m > params_.liftoff_height_m;
     return o;  // the first update comes with the next sample, after a prediction from this one
   }
+  if (!s.model_valid) {
+    o.v_I_mps = v_I_mps;  // hold the estimate: the last period's force is not known
+    return o;
+  }
   const Vec3 innovation = v_I_mps - s.v_I_mps;
   o.v_I_mps = s.v_I_mps + m_(0) * innovation;
   Vec3 d = s.d_I_mps2 + m_(1) * innovation;
@@ -76,8 +80,10 @@ DisturbanceObserverState DisturbanceObserver::Correct(const DisturbanceObserverS
 }
 
 DisturbanceObserverState DisturbanceObserver::Predict(const DisturbanceObserverState& s,
-                                                      const Vec3& a_model_I_mps2) const {
+                                                      const Vec3& a_model_I_mps2,
+                                                      bool model_valid) const {
   DisturbanceObserverState o = s;
+  o.model_valid = model_valid;
   if (s.airborne) o.v_I_mps = s.v_I_mps + period_s_ * (a_model_I_mps2 + s.d_I_mps2);
   return o;
 }

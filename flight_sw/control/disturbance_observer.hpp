@@ -10,7 +10,8 @@
 //
 // The estimate is of a physical force, not of a tracking error: it does not depend on the reference,
 // so it carries over mode changes (takeoff -> optimal -> landing) and replans unchanged, and it does
-// not wind up when the command is clipped (the produced force, not the demanded one, is its input).
+// not wind up when the command is clipped: the estimate is held (and the velocity re-seeded) after
+// a period whose command was saturated, since the force model then no longer holds.
 // It is bounded (max_horizontal/vertical_mps2), reset when control starts or after a gap in the
 // samples (a gap under 1 s in flight only re-seeds the velocity), and held at zero until the vehicle
 // is liftoff_height_m above where control started.
@@ -32,6 +33,7 @@ struct DisturbanceObserverState {
   double r_up_start_m = 0.0;     ///< altitude where control started
   Vec3 v_I_mps = Vec3::Zero();   ///< after Correct: filtered velocity; after Predict: prediction
   Vec3 d_I_mps2 = Vec3::Zero();  ///< disturbance estimate (bounded), zero unless airborne
+  bool model_valid = true;       ///< the last prediction's input was a command within the limits
 };
 
 class DisturbanceObserver {
@@ -45,9 +47,12 @@ class DisturbanceObserver {
   [[nodiscard]] DisturbanceObserverState Correct(const DisturbanceObserverState& s, TimeNs t_ns,
                                                  const Vec3& r_I_m, const Vec3& v_I_mps) const;
 
-  /// Time update over one period with the modelled acceleration of that period.
+  /// Time update over one period with the modelled acceleration of that period. model_valid =
+  /// false (the command was clipped: the attitude may not follow the desired force): the next
+  /// Correct holds the estimate and re-seeds the velocity (conditional integration, anti-windup).
   [[nodiscard]] DisturbanceObserverState Predict(const DisturbanceObserverState& s,
-                                                 const Vec3& a_model_I_mps2) const;
+                                                 const Vec3& a_model_I_mps2,
+                                                 bool model_valid = true) const;
 
   /// Filter gain M = P C' / (C P C' + R) on the innovation: [velocity, disturbance 1/s].
   [[nodiscard]] const Eigen::Vector2d& FilterGain() const { return m_; }
