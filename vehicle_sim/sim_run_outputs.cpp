@@ -22,7 +22,8 @@ nlohmann::json ToJson(const SimCounters& c) {
           {"faults_applied", c.faults_applied},
           {"touchdowns", c.touchdowns},
           {"liftoffs", c.liftoffs},
-          {"missed_touchdowns", c.missed_touchdowns}};
+          {"missed_touchdowns", c.missed_touchdowns},
+          {"liftoff_bounces", c.liftoff_bounces}};
 }
 
 nlohmann::json ToJson(const TruthState& t) {

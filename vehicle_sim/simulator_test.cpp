@@ -234,6 +234,34 @@ TEST_CASE("a lift-off that falls straight back lands again, never below the grou
   CHECK(sim.Truth().r_I_m[0] == 0.0);
   CHECK(sim.Truth().v_I_mps == Vec3::Zero());
   CHECK(sim.Counters().missed_touchdowns == 1);
+  // A bounce at lift-off is not the flight's touchdown (it was latched as one, and in 10 m/s wind the
+  // flight software then believed it had landed at 4.5 m height: env wnd_04_single).
+  CHECK_FALSE(sim.Touchdown().has_value());
+  CHECK(sim.Sense().touchdown == 0);
+  CHECK(sim.Counters().liftoff_bounces >= 1);
+}
+
+TEST_CASE("the touchdown is the first contact after a climb above the arm height",
+          "[vehicle_sim][ground]") {
+  SimMissionParams m = Airborne(0.0);
+  m.initial.r_I_m = Vec3::Zero();
+  VehicleSimulator sim(TestVehicle(), m);
+  REQUIRE(sim.Truth().on_ground);
+  double max_up_m = 0.0;
+  while (sim.Now() < 2 * kNsPerSecond) {  // 800 N for 61.6 kg: ~3.2 m/s^2 up
+    REQUIRE(sim.Advance(sim.Now() + kDt, Cmd(800.0)) == StepStatus::kOk);
+    max_up_m = std::max(max_up_m, sim.Truth().r_I_m[0]);
+  }
+  REQUIRE(max_up_m > kTouchdownArmHeight_m);
+  CHECK_FALSE(sim.Touchdown().has_value());
+  while (!sim.Truth().on_ground && sim.Now() < 20 * kNsPerSecond) {
+    REQUIRE(sim.Advance(sim.Now() + kDt, Cmd(300.0)) == StepStatus::kOk);
+  }
+  REQUIRE(sim.Truth().on_ground);
+  REQUIRE(sim.Touchdown().has_value());
+  CHECK(sim.Touchdown()->vertical_speed_mps < 0.0);
+  CHECK(sim.Sense().touchdown == 1);
+  CHECK(sim.Counters().liftoff_bounces == 0);
 }
 
 TEST_CASE("engine start sequence: starting to idle, then running", "[vehicle_sim][engine]") {

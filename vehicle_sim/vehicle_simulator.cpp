@@ -110,6 +110,7 @@ VehicleSimulator::VehicleSimulator(const VehicleParams& vehicle, const SimMissio
   const Quat q = init.q_BI.normalized();
   for (int i = 0; i < 4; ++i) x_[kQuat + i] = q[i];
   on_ground_ = init.r_I_m[0] <= 0.0;
+  touchdown_armed_ = !on_ground_;  // a start in the air is a flight: its first contact is the touchdown
   if (on_ground_) {
     for (int i = 0; i < 3; ++i) x_[kVel + i] = x_[kRate + i] = 0.0;
     x_[kPos] = 0.0;
@@ -323,7 +324,13 @@ void VehicleSimulator::RecordTouchdown(double t_s) {
 void VehicleSimulator::HandleRoot(double t_s) {
   ++counters_.root_events;
   if (!on_ground_) {
-    RecordTouchdown(t_s);
+    // A contact before the first climb above the arm height is a bounce at lift-off (thrust margin
+    // crossing zero, e.g. in wind), not the flight's touchdown: counted, not recorded.
+    if (touchdown_armed_) {
+      RecordTouchdown(t_s);
+    } else {
+      ++counters_.liftoff_bounces;
+    }
     // Rest on the ground from now on: no sinking, no sliding, no rotation (attitude kept).
     x_[kPos] = 0.0;
     for (int i = 0; i < 3; ++i) x_[kVel + i] = x_[kRate + i] = 0.0;
@@ -427,6 +434,7 @@ StepStatus VehicleSimulator::Advance(TimeNs t_next_ns, const msg::ActuatorComman
       if (flag >= 0) {
         const double* y = N_VGetArrayPointer(cv_->y);
         std::copy(y, y + kNumStates, x_.begin());
+        if (x_[kPos] > kTouchdownArmHeight_m) touchdown_armed_ = true;
         // A lift-off at r_up = 0 with barely more thrust than weight starts the touchdown root at
         // g = 0, where CVODE cannot see the crossing: never let the vehicle sink through the ground.
         if (!on_ground_ && x_[kPos] < 0.0) {
@@ -440,6 +448,7 @@ StepStatus VehicleSimulator::Advance(TimeNs t_next_ns, const msg::ActuatorComman
       ++counters_.integration_failures;
       status = StepStatus::kIntegratorRecovered;
       Rk4(t_s, seg_end_s);
+      if (x_[kPos] > kTouchdownArmHeight_m) touchdown_armed_ = true;
       break;
     }
     seg_start_ns = seg_end_ns;

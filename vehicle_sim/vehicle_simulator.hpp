@@ -22,6 +22,10 @@
 
 namespace fsvf::vsim {
 
+/// Height above the ground [m] the vehicle must have reached after lift-off before a ground contact
+/// counts as the flight's touchdown (below it: a lift-off bounce, counted in liftoff_bounces).
+inline constexpr double kTouchdownArmHeight_m = 0.5;
+
 enum class StepStatus : std::uint8_t {
   kOk = 0,
   kIntegratorRecovered = 1,  ///< CVODE failed; the segment was finished with fixed-step RK4
@@ -52,6 +56,7 @@ struct SimCounters {
   std::int64_t touchdowns = 0;
   std::int64_t liftoffs = 0;
   std::int64_t missed_touchdowns = 0;  ///< below ground at a segment end, root not seen (clamped)
+  std::int64_t liftoff_bounces = 0;    ///< ground contacts before the first climb above kTouchdownArmHeight_m
 };
 
 /// True state, actuator states, environment and force breakdown at Now().
@@ -162,6 +167,7 @@ class VehicleSimulator {
 
   TruthState truth_;
   std::optional<TouchdownRecord> touchdown_;
+  bool touchdown_armed_ = false;  // the vehicle has been above kTouchdownArmHeight_m: a contact is a landing
   SimCounters counters_;
 
   friend struct CvodeCallbacks;
