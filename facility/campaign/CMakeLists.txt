@@ -12,3 +12,8 @@ fsvf_add_test(campaign_test
   SOURCES campaign_test.cpp
   DEPS fsvf_campaign
   LABELS campaign)
+
+# End to end through the executable (~15-25 s on 2 cores): errored rows, --resume, rerun.
+add_test(NAME campaign:cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli_test.sh ${CMAKE_BINARY_DIR}/bin
+         ${CMAKE_BINARY_DIR}/test_work WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(campaign:cli PROPERTIES LABELS campaign)

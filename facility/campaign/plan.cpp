@@ -116,10 +116,12 @@ std::string Vec(double up, double east, double north) {
   return "[" + Num(up) + ", " + Num(east) + ", " + Num(north) + "]";
 }
 
+constexpr double kLiftoffS = 7.0;  // start command 1 s + engine start 5 s + spool-up (fig9d: 6.98 s)
+
 // Flight time estimate for *_phase parameters: liftoff ~7 s after the start command, ascent
 // ~2 s + h/10 s, descent ~4 s + slant/7 s, landing phase ~8 s (fig9a: 52 s estimated, 49.5 s flown).
 double EstimatedFlightS(double climb_m, double pad_m) {
-  return 7.0 + (2.0 + climb_m / 10.0) + (4.0 + std::hypot(climb_m, pad_m) / 7.0) + 8.0;
+  return kLiftoffS + (2.0 + climb_m / 10.0) + (4.0 + std::hypot(climb_m, pad_m) / 7.0) + 8.0;
 }
 
 }  // namespace
@@ -223,7 +225,9 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             double e = 0, n = 0;
             bearing(num("retarget_distance_m", 50.0), num("retarget_bearing_deg", 0.0), e, n);
             set(pad("retarget"), Vec(0, e, n));
-            set("flight_sw.targets.retargets.0.t_s", Num(num("retarget_phase", 0.5) * flight_s));
+            // Phases of the flight: 0 = liftoff, 1 = estimated touchdown.
+            set("flight_sw.targets.retargets.0.t_s",
+                Num(kLiftoffS + num("retarget_phase", 0.5) * (flight_s - kLiftoffS)));
             land_pad = "retarget";
             pad_e = e;
             pad_n = n;
@@ -241,7 +245,7 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             double e = 0, n = 0;
             bearing(1.0, num("gust_bearing_deg", 0.0), e, n);
             set("environment.wind.gusts",
-                "[{start_s: " + Num(num("gust_phase", 0.5) * flight_s) + ", duration_s: " +
+                "[{start_s: " + Num(kLiftoffS + num("gust_phase", 0.5) * (flight_s - kLiftoffS)) + ", duration_s: " +
                     Num(num("gust_duration_s", 2.0)) + ", speed_mps: " + Num(num("gust_speed_mps", 10.0)) +
                     ", towards_I: " + Vec(0, e, n) + ", shape: one_minus_cos, ramp_s: 0.3}]");
           }

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# ctest campaign:cli: a stratified 18-row campaign (every class x variant x vehicle) run end to end
+# through build/bin/campaign: an injected crash, an injected hang (timeout) and a corrupt result file
+# become errored rows with their reasons; planned = passed + failed + errored; --resume reruns only
+# the rows without a valid result; rerun gives the bit-identical digest.
+#   campaign_cli_test.sh BIN_DIR WORK_DIR
+set -euo pipefail
+bin=$1; out=$2/campaign_cli
+rm -rf "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+py() { /usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); $1"; }
+crash=1D-nominal-single-0000 hang=3D-nominal-triple-0000 corrupt=1D-robust-triple-0000
+
+rc=0
+"$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out" --sample 1 --jobs 2 \
+  --timeout-s 8 --inject-crash $crash --inject-hang $hang --no-failure-folders > "$out.log" 2>&1 || rc=$?
+[ $rc -eq 3 ] || fail "run with errored rows must exit 3, got $rc"
+py "assert s['planned'] == 18 and s['planned'] == s['passed'] + s['failed'] + s['errored'] and s['reconciled'], s"
+py "r={f['id']: f['reason'] for f in s['failures']}; assert 'signal 11' in r['$crash'], r; assert 'timeout' in r['$hang'], r"
+py "assert s['errored'] == 2, s['errored']"
+grep -q "^$crash,1D,nominal,single,.*,errored," "$out/runs.csv" || fail "crash row not errored in runs.csv"
+[ "$(grep -c '<testcase ' "$out/junit.xml")" -eq 18 ] || fail "junit.xml must hold 18 testcases"
+
+# A corrupt result file is an errored row with its reason.
+echo '{"id": "broken' > "$out/results/$corrupt.json"
+rc=0; "$bin/campaign" merge --out "$out" > /dev/null || rc=$?
+[ $rc -eq 3 ] || fail "merge with a corrupt result must exit 3, got $rc"
+py "r={f['id']: f['reason'] for f in s['failures']}; assert 'corrupt result file' in r['$corrupt'], r"
+
+# --resume: finished rows are not flown again (their files untouched), the errored ones are.
+keep=$(ls "$out/results" | grep -v -e $crash -e $hang -e $corrupt | head -1)
+before=$(stat -c %Y.%s "$out/results/$keep"); sleep 1.1
+rc=0; "$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out" --sample 1 --jobs 2 --resume \
+  --no-failure-folders > "$out.resume.log" 2>&1 || rc=$?
+[ "$(stat -c %Y.%s "$out/results/$keep")" = "$before" ] || fail "--resume reran the finished row $keep"
+grep -q "ran 3 of 18 rows (15 skipped by --resume)" "$out.resume.log" || fail "--resume: $(tail -3 "$out.resume.log")"
+py "assert s['errored'] == 0 and s['planned'] == s['passed'] + s['failed'], s"
+
+# rerun: the same digest, bit for bit.
+id=$(/usr/bin/python3 -c "import csv; print(next(r['id'] for r in csv.DictReader(open('$out/runs.csv')) if r['status'] != 'errored'))")
+rc=0; "$bin/campaign" rerun "$id" --out "$out" > "$out.rerun.log" || rc=$?
+grep -q "bit-identical" "$out.rerun.log" || fail "rerun $id: $(cat "$out.rerun.log")"
+[ $rc -ne 3 ] || fail "rerun exit 3"
+echo "campaign cli: ok"
