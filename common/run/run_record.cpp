@@ -229,7 +229,7 @@ std::string VerdictText(const RunRecord& r) {
 }
 
 std::string OutcomeText(const RunRecord& r) {
-  if (!r.valid) return "invalid: " + r.invalid_reason;
+  if (!r.valid) return "INVALID: " + r.invalid_reason;  // the same word as VerdictText
   if (!r.verdict) return "no verdict";
   if (r.verdict->pass) {
     if (r.verdict->declared_infeasibility) {
