@@ -212,3 +212,25 @@ nse nse_02_triple triple 102 50 0 100 3
 nse nse_03_triple triple 103 150 0 -200 3
 nse nse_04_single single 104 20 0 10 3
 nse nse_05_triple triple 105 90 -200 0 2
+
+# --- inf_: missions that cannot be flown. The flight software must declare why (an event and
+#     `declared_infeasibility` in summary.json) and take the documented safe action (docs/flight_sw.md,
+#     "Declared infeasibility"); the touchdown itself is not judged (docs/missions.md).
+inf() {  # NAME VEH SEED ALT PAD_E PAD_N REASON DECLARE_BY_S FAULT_LINE
+  clear
+  FAULTS="  - $9"
+  EXPECT="  expect: declared_infeasible
+  infeasibility: $7
+  declare_by_s: $8
+  landing_pad: landing"
+  OUTCOME="declares $7 by $8 s and takes the safe action"
+  DESC="climb to $4 m, pad East $5 North $6, fault $9: declare $7 (dtv_$2)"
+  mission "$1" "$2" "$3" "$4" 0 0 "$5" "$6"
+}
+# inf_02: the engine status reports the range once the engine runs (~6 s): declared before any lift-off.
+# Weights: dtv_single 61.6 kg (604 N wet), dtv_triple 126.6 kg (1242 N wet).
+inf inf_00_single single 110 80 -100 0 thrust_below_weight 21.0 "{type: thrust_range, t_s: 20.0, thrust_min_N: 130.0, thrust_max_N: 500.0}"
+inf inf_01_single single 111 50 0 -50 min_thrust_above_weight 26.0 "{type: thrust_range, t_s: 25.0, thrust_min_N: 680.0, thrust_max_N: 900.0}"
+inf inf_02_single single 112 50 0 -50 thrust_below_weight 7.0 "{type: thrust_range, t_s: 0.0, thrust_min_N: 130.0, thrust_max_N: 450.0}"
+inf inf_03_triple triple 113 90 -200 0 thrust_below_weight 16.0 "{type: thrust_range, t_s: 15.0, thrust_min_N: 390.0, thrust_max_N: 1100.0}"
+inf inf_04_triple triple 114 60 -35.36 -35.36 min_thrust_above_weight 13.0 "{type: thrust_range, t_s: 12.0, thrust_min_N: 1400.0, thrust_max_N: 2700.0}"
