@@ -94,9 +94,13 @@ struct MonitorParams {
   double descent_margin = 0.05;
   /// A condition must hold this long before it is declared (sensor noise on the mass).
   double confirm_s = 0.2;
-  /// fuel_short: fuel left < fuel_reserve_factor x (planned burn to the plan's end + the vertical
-  /// landing), checked once per plan period in optimal guidance (descent plans).
-  double fuel_reserve_factor = 1.0;
+  /// fuel_short: in flight, fuel left (mass estimate - dry mass) < fuel_reserve_factor x the fuel of
+  /// a vertical landing from the current height (mvm::VerticalLandingFuel_kg: at hover thrust, at
+  /// landing.emergency_descent_rate_mps down to landing.start_altitude_m, then descent_rate_mps).
+  /// 1.5 = the 50 % margin the plans keep for their own vertical landing (target manager); > 1 also
+  /// makes the reserve shrink faster than the fuel in a steady descent, so a flight that is above it
+  /// stays above it. 0 disables the check.
+  double fuel_reserve_factor = 1.5;
 };
 
 struct FlightSwParams {

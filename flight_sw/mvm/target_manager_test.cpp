@@ -401,3 +401,109 @@ TEST_CASE("Feasibility monitor: no judgement without a running engine; a blip is
   in.t_ns += 200 * kNsPerMs;
   CHECK(mon.Update(in) == Declared::kMinThrustAboveWeight);
 }
+
+// Defect 8 (fuel_short): the reserve is the fuel of a vertical landing from here. Binary-exact model
+// (hand-computed): alpha = 2^-14 s/m, m = 64 kg, g = 8 m/s^2 -> hover burn alpha m g = 1/32 kg/s;
+// from 20 m: (20 - 4) m / 2 m/s + 4 m / 0.5 m/s = 8 s + 8 s = 16 s -> 0.5 kg; factor 1.5 -> 0.75 kg.
+// Dry mass 63.25 kg: the fuel left (0.75 kg) is exactly the reserve at 20 m (not short: strict <).
+// Climbing at 6 m/s from 17 m: idle deceleration g - T_min / m = 8 - 128 / 64 = 6 m/s^2, coast
+// 36 / 12 = 3 m -> the same 20 m.
+namespace {
+LandingFuelModel ExactFuelModel() {
+  LandingFuelModel m;
+  m.mass_dry_kg = 63.25;
+  m.alpha_s_per_m = std::ldexp(1.0, -14);
+  m.thrust_min_N = 128.0;
+  m.gravity_mps2 = 8.0;
+  m.fast_descent_rate_mps = 2.0;
+  m.slow_below_m = 4.0;
+  m.slow_descent_rate_mps = 0.5;
+  return m;
+}
+fsw::MonitorParams FuelMonitorParams() {
+  fsw::MonitorParams p;
+  p.confirm_s = 0.2;
+  p.fuel_reserve_factor = 1.5;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("Vertical landing fuel: hand-computed values (fast and slow segments, climb coast)",
+          "[mvm][feasibility][fuel]") {
+  const LandingFuelModel m = ExactFuelModel();
+  CHECK(VerticalLandingFuel_kg(m, 64.0, 20.0, 0.0) == 0.5);
+  CHECK(VerticalLandingFuel_kg(m, 64.0, 17.0, 6.0) == 0.5);   // coasts 3 m up first
+  CHECK(VerticalLandingFuel_kg(m, 64.0, 20.0, -3.0) == 0.5);  // descending: no coast
+  CHECK(VerticalLandingFuel_kg(m, 64.0, 2.0, 0.0) == 0.125);  // slow segment only: 4 s
+  CHECK(VerticalLandingFuel_kg(m, 64.0, -1.0, 0.0) == 0.0);   // below the ground: nothing
+  // The DTV design model: 52.5 kg at 30 m, g = 9.80665: 4e-5 * 52.5 * 9.80665 * (26 / 2 + 8) s.
+  LandingFuelModel dtv;
+  dtv.mass_dry_kg = 52.0;
+  dtv.alpha_s_per_m = 4.0e-5;
+  dtv.thrust_min_N = 130.0;
+  dtv.gravity_mps2 = 9.80665;
+  CHECK(VerticalLandingFuel_kg(dtv, 52.5, 30.0, 0.0) == Approx(0.432473265).epsilon(1e-12));
+}
+
+TEST_CASE("Feasibility monitor: fuel_short edge (fuel left against 1.5 x the vertical landing fuel)",
+          "[mvm][feasibility][fuel]") {
+  const FeasibilityMonitor mon(FuelMonitorParams(), 8.0, ExactFuelModel());
+  MonitorInput in;
+  in.engine_running = true;
+  in.limits = {128.0, 900.0, 0.5};
+  in.mass_kg = 64.0;
+  in.in_flight = true;
+  in.height_m = 20.0;
+  CHECK(mon.Reserve_kg(in) == 0.75);
+  CHECK_FALSE(mon.FuelShort(in));                 // fuel left == reserve
+  in.mass_kg = std::nextafter(64.0, 0.0);         // one ulp lighter: less fuel than the reserve
+  CHECK(mon.FuelShort(in));
+  in.mass_kg = 64.0;
+  in.height_m = 20.0 + std::ldexp(1.0, -20);      // 1 um higher (exact): the reserve exceeds the fuel
+  CHECK(mon.Reserve_kg(in) > 0.75);
+  CHECK(mon.FuelShort(in));
+  in.height_m = 17.0;                             // 3 m lower, but climbing at 6 m/s: the same edge
+  in.v_up_mps = 6.0;
+  CHECK(mon.Reserve_kg(in) == 0.75);
+  CHECK_FALSE(mon.FuelShort(in));
+  in.v_up_mps = 6.01;
+  CHECK(mon.FuelShort(in));
+  in.in_flight = false;                           // on the ground: never fuel_short
+  CHECK_FALSE(mon.FuelShort(in));
+  // Without a fuel model (thrust checks only) nothing is raised.
+  const FeasibilityMonitor thrust_only(FuelMonitorParams(), 8.0);
+  in.in_flight = true;
+  CHECK_FALSE(thrust_only.FuelShort(in));
+}
+
+TEST_CASE("Feasibility monitor: fuel_short declared once, confirm_s after the reserve is crossed",
+          "[mvm][feasibility][fuel]") {
+  FeasibilityMonitor mon(FuelMonitorParams(), 8.0, ExactFuelModel());
+  MonitorInput in;
+  in.engine_running = true;
+  in.limits = {128.0, 900.0, 0.5};
+  in.mass_kg = 64.0;  // 0.75 kg left
+  in.in_flight = true;
+  // A climb at 1 m/s (no coast counted below: v_up 0 keeps the arithmetic plain) from 10 m; the
+  // reserve 1.5 x (h - 4) / 2 / 32 + 0.375 kg reaches 0.75 kg at 20 m, i.e. t = 10 s.
+  Declared got = Declared::kNone;
+  TimeNs t_declared = 0;
+  int declarations = 0;
+  for (int k = 0; k <= 1500; ++k) {
+    in.t_ns = k * 10 * kNsPerMs;
+    in.height_m = 10.0 + 0.01 * k;
+    // A one-period mass blip 1 s before the crossing is not declared (confirm_s).
+    in.mass_kg = k == 900 ? 63.5 : 64.0;
+    const Declared d = mon.Update(in);
+    if (d != Declared::kNone) {
+      ++declarations;
+      got = d;
+      t_declared = in.t_ns;
+    }
+  }
+  CHECK(declarations == 1);
+  CHECK(got == Declared::kFuelShort);
+  // First short at k = 1001 (h = 20.01 m; 20.00 is the edge, not short), confirmed 0.2 s later.
+  CHECK(t_declared == (1001 + 20) * 10 * kNsPerMs);
+  CHECK(std::string(DeclaredName(got)) == "fuel_short");
+}
