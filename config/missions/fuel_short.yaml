@@ -1,15 +1,23 @@
 # Fuel-short landing target: the vehicle starts with 0.9 kg of fuel (52.9 kg, dry 52 kg) and is sent to
-# a pad 340 m West. After start-up, takeoff and the ascent to 30 m ~0.55 kg are left, of which the plans
-# keep 0.245 kg for the vertical landing (target manager reserve): not enough to fly 340 m (the
-# reachability bound makes the guidance solve the min-landing-error variant, eq. 32). The min-error
-# plans fly as far towards the pad as the fuel allows (they climb to ~74 m and glide); landing guidance
-# then only nulls the lateral velocity and lands vertically where the vehicle is.
-# Expected bound: the min-error plans predict a miss of 3 m (at the phase change) to 16 m (last replan,
-# after tracking losses); touchdown within 25 m of the pad = that prediction plus margin. A flight that
-# wasted its fuel or gave up the pad would miss by up to 340 m; with 0.3 kg more it reaches the pad.
+# a pad 340 m West. After start-up, takeoff and the ascent to 30 m ~0.65 kg are left: not enough to fly
+# 340 m (the reachability bound makes the guidance solve the min-landing-error variant, eq. 32, and the
+# pad is declared unreachable at the phase change, 13.6 s).
+# Expected outcome (changed, defect 8 of issue 10): the shortage is declared (fuel_short) and the safe
+# action, a vertical landing where the vehicle is, lands softly. Before, the min-error plans were flown
+# to the end: they climb to 74-142 m and glide on ~0.5 kg, a state from which no vertical landing is
+# possible (from 100 m it needs ~1 kg). Any loss of the plan was then fatal or off the bound: seed 5
+# lost 56 m of lateral tracking at saturated thrust and landed 53 m off (bound 25 m); at 70774fd seed 7
+# replanned into a failed solve, flew the emergency landing back towards the takeoff pad, ran its tank
+# dry at 48 s (engine_failed) and fell at 42.7 m/s, 292 m off, undeclared. The flight software now keeps
+# 1.5 x the fuel of a vertical landing from where it is (flight_sw monitor, docs/flight_sw.md) and
+# declares fuel_short when the min-error climb reaches that reserve: seeds 0-11 declare at 15.98-16.18 s
+# (~32 m, climbing), land 4-5 m from the takeoff pad at 0.498-0.503 m/s with 0.065-0.129 kg left.
+# The landing error to `far` is not judged (the pad cannot be reached); safe_touchdown judges the
+# vertical landing (0.5 +/- 0.1 m/s, upright); declare_by_s 20 s: by then every seed's min-error climb
+# was above 75 m, beyond any vertical landing on the fuel left (a later declaration is too late).
 name: fuel_short
-description: Pad 340 m away with 0.9 kg of fuel, min-landing-error guidance
-expected_outcome: min-error guidance used, touchdown within 25 m of the unreachable pad, upright at 0.5 +/- 0.1 m/s
+description: Pad 340 m away with 0.9 kg of fuel, min-landing-error plan, fuel shortage declared
+expected_outcome: fuel_short declared by 20 s, vertical landing where the vehicle is, upright at 0.5 +/- 0.1 m/s
 vehicle: ../vehicles/dtv_single.yaml
 duration_s: 150.0
 seed: 7
@@ -46,11 +54,12 @@ flight_sw:
     tf_min_s: 5.0
     tf_max_s: 90.0
 pass_criteria:
-  expect: min_error_landing
+  expect: declared_infeasible
+  infeasibility: fuel_short
+  declare_by_s: 20.0
+  safe_touchdown: true
   landing_pad: far
-  landing_error_max_m: 25.0
   touchdown_vz_mps: 0.5
   touchdown_vz_tol_mps: 0.1
   tilt_max_deg: 5.0
   rate_norm_max_dps: 10.0
-  min_plans_applied: 2

@@ -34,9 +34,11 @@ PassCriteria ParsePassCriteria(ConfigNode& n) {
                                                  "fuel_short", "unreachable"});
     if (n.Has("declare_by_s")) c.declare_by_s = n.Number("declare_by_s", Range::NonNegative());
     else n.Ignore("declare_by_s");
+    c.safe_touchdown = n.Bool("safe_touchdown", false);
   } else {
     if (n.Has("infeasibility")) n.Fail("infeasibility", "only with expect: declared_infeasible");
     if (n.Has("declare_by_s")) n.Fail("declare_by_s", "only with expect: declared_infeasible");
+    if (n.Has("safe_touchdown")) n.Fail("safe_touchdown", "only with expect: declared_infeasible");
   }
   c.landing_pad = n.String("landing_pad", c.landing_pad);
   c.landing_error_max_m = n.Number("landing_error_max_m", c.landing_error_max_m, Range::Positive());
@@ -81,6 +83,26 @@ Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
     }
     if (c.declare_by_s && f.declared_at_s && *f.declared_at_s > *c.declare_by_s) {
       fail(fmt::format("declared at {:.2f} s, later than {:.2f} s", *f.declared_at_s, *c.declare_by_s));
+    }
+    // The safe action is a landing: declared in time means it still lands softly (a tank run dry
+    // after the declaration falls: the declaration came too late).
+    if (c.safe_touchdown) {
+      if (!f.touched_down || !f.touchdown_vz_mps || !f.tilt_deg || !f.rate_norm_dps) {
+        fail("safe action: no touchdown");
+      } else {
+        if (std::fabs(*f.touchdown_vz_mps - c.touchdown_vz_mps) > c.touchdown_vz_tol_mps) {
+          fail(fmt::format("safe action: touchdown vertical speed {:.3f} m/s outside {:.2f} +/- {:.2f} m/s",
+                           *f.touchdown_vz_mps, c.touchdown_vz_mps, c.touchdown_vz_tol_mps));
+        }
+        if (*f.tilt_deg > c.tilt_max_deg) {
+          fail(fmt::format("safe action: tilt at touchdown {:.2f} deg > {:.2f} deg", *f.tilt_deg,
+                           c.tilt_max_deg));
+        }
+        if (*f.rate_norm_dps > c.rate_norm_max_dps) {
+          fail(fmt::format("safe action: angular rate norm at touchdown {:.2f} deg/s > {:.2f} deg/s",
+                           *f.rate_norm_dps, c.rate_norm_max_dps));
+        }
+      }
     }
     v.pass = v.failures.empty();
     if (v.pass) v.declared_infeasibility = c.infeasibility;
@@ -226,7 +248,8 @@ nlohmann::json ToJson(const PassCriteria& c) {
           {"required_plan_reasons", c.required_plan_reasons},
           {"ground_altitude_max_m", c.ground_altitude_max_m},
           {"infeasibility", c.infeasibility.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.infeasibility)},
-          {"declare_by_s", c.declare_by_s ? nlohmann::json(*c.declare_by_s) : nlohmann::json(nullptr)}};
+          {"declare_by_s", c.declare_by_s ? nlohmann::json(*c.declare_by_s) : nlohmann::json(nullptr)},
+          {"safe_touchdown", c.safe_touchdown}};
 }
 
 }  // namespace fsvf::facility

@@ -37,6 +37,9 @@ struct PassCriteria {
   std::string infeasibility;
   /// kDeclaredInfeasible: optional latest mission time of the declaration (absent: before touchdown).
   std::optional<double> declare_by_s;
+  /// kDeclaredInfeasible: the safe action is a landing that must succeed (fuel_short: declared while
+  /// the fuel covers a vertical landing): a touchdown within touchdown_vz +/- tol, tilt and rate.
+  bool safe_touchdown = false;
 };
 
 [[nodiscard]] PassCriteria ParsePassCriteria(ConfigNode& criteria);

@@ -265,3 +265,41 @@ TEST_CASE("The outcome in words: pass, declared and handled, fail", "[fes][pass_
   r.verdict = Evaluate(Parse("expect: landing\n"), GoodLanding());
   CHECK(fsvf::run::OutcomeText(r) == "pass");
 }
+
+// Defect 8: fuel_short is "handled" only if its vertical landing lands: with safe_touchdown the
+// touchdown limits are judged for a declared mission (a tank run dry after a late declaration falls).
+TEST_CASE("Declared infeasibility with safe_touchdown: the safe landing must be soft and upright",
+          "[verdict][pass_criteria]") {
+  const PassCriteria c = Parse(
+      "expect: declared_infeasible\ninfeasibility: fuel_short\nsafe_touchdown: true\n"
+      "touchdown_vz_mps: 0.5\ntouchdown_vz_tol_mps: 0.125\n");
+  CHECK(c.safe_touchdown);
+  FlightFacts f = DeclaredFlight("fuel_short");
+  f.landing_error_m = 335.0;  // where it was: not judged
+  f.touchdown_vz_mps = 0.625;  // binary-exact edge: inclusive
+  CHECK(Evaluate(c, f).pass);
+  f.touchdown_vz_mps = std::nextafter(0.625, 1.0);
+  const Verdict hard = Evaluate(c, f);
+  CHECK_FALSE(hard.pass);
+  REQUIRE(hard.failures.size() == 1);
+  CHECK_THAT(hard.failures[0], Catch::Contains("safe action: touchdown vertical speed"));
+  // The 70774fd crash: declared or not, 42.7 m/s is no safe landing.
+  f.touchdown_vz_mps = 42.7;
+  CHECK_FALSE(Evaluate(c, f).pass);
+  f.touchdown_vz_mps = 0.5;
+  f.tilt_deg = 5.5;
+  CHECK_FALSE(Evaluate(c, f).pass);
+  f.tilt_deg = 1.0;
+  f.touched_down = false;
+  f.touchdown_vz_mps.reset();
+  f.touchdown_t_s.reset();
+  CHECK(Evaluate(c, f).failures == std::vector<std::string>{"safe action: no touchdown"});
+  // Without the key a declared mission's touchdown is not judged (thrust_below_weight lands hard).
+  FlightFacts hard_landing = DeclaredFlight("fuel_short");
+  CHECK(Evaluate(Parse("expect: declared_infeasible\ninfeasibility: fuel_short\n"), hard_landing).pass);
+  CHECK_FALSE(Evaluate(c, hard_landing).pass);
+  CHECK(ToJson(c)["safe_touchdown"] == true);
+  // Only with expect: declared_infeasible.
+  CHECK_THROWS_WITH(Parse("expect: landing\nsafe_touchdown: true\n"),
+                    Catch::Contains("criteria.yaml:2:17: safe_touchdown: only with expect: declared_infeasible"));
+}
