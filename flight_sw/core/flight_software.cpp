@@ -46,7 +46,7 @@ FlightSoftware::FlightSoftware(const VehicleParams& design_model, const FlightSw
       controller_(design_model, params.control),
       modes_(ToModeManager(params)),
       targets_(design_model, params),
-      monitor_(params.monitor, params.control.gravity_mps2),
+      monitor_(design_model, params),
       takeoff_(ToTakeoff(params.takeoff)),
       landing_(ToLanding(params.landing)),
       first_plan_retries_left_(params.replan.first_plan_retries) {
@@ -223,11 +223,11 @@ FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::Se
       g.controlled = true;
       break;
     case Mode::kLanding:
-      if (targets_.Emergency() &&
+      if ((targets_.Emergency() || declared_ == mvm::Declared::kFuelShort) &&
           nav_.r_I_m.x() - targets_.LandingPad_I_m().x() > params_.landing.start_altitude_m) {
         guidance::LandingParams fast = landing_;
         fast.descent_rate_mps = params_.landing.emergency_descent_rate_mps;
-        g.ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, true);
+        g.ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, targets_.PadReachable());
       } else if (targets_.Diverting()) {
         // Hover-taxi to the pad (velocity reference, slowing within 2 s of it), then land.
         const Vec3& pad = targets_.LandingPad_I_m();
@@ -296,6 +296,10 @@ void FlightSoftware::MonitorFeasibility(const msg::SensorFrame& f) {
   in.engine_running = f.engine_state == msg::EngineState::kRunning;
   in.limits = limits_;
   in.mass_kg = nav_.mass_kg;
+  const mvm::Mode m = modes_.Current();
+  in.in_flight = m == mvm::Mode::kTakeoff || m == mvm::Mode::kOptimal || m == mvm::Mode::kLanding;
+  in.height_m = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
+  in.v_up_mps = nav_.v_I_mps.x();
   const mvm::Declared why = monitor_.Update(in);
   if (why != mvm::Declared::kNone) Declare(why, f.t_ns);
 }
