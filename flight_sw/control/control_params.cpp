@@ -48,6 +48,27 @@ DisturbanceObserverParams ParseObserver(ConfigNode& parent, const DisturbanceObs
   return o;
 }
 
+TouchdownAttitudeParams ParseTouchdown(ConfigNode& parent, const TouchdownAttitudeParams& d) {
+  TouchdownAttitudeParams t = d;
+  if (auto n = parent.OptionalChild("touchdown_attitude")) {
+    t.enabled = n->Bool("enabled", d.enabled);
+    t.tilt_max_rad =
+        n->Number("tilt_max_deg", d.tilt_max_rad * kRadToDeg, Range{0.0, 30.0, true, false}) *
+        kDegToRad;
+    t.height_m = n->Number("height_m", d.height_m, Range::Between(0.0, 20.0));
+    t.ramp_rad_per_m =
+        n->Number("ramp_deg_per_m", d.ramp_rad_per_m * kRadToDeg, Range::Between(0.0, 90.0)) *
+        kDegToRad;
+    t.offset_m = n->Number("offset_m", d.offset_m, Range::Between(0.0, 100.0));
+    t.offset_ramp_rad_per_m = n->Number("offset_ramp_deg_per_m",
+                                        d.offset_ramp_rad_per_m * kRadToDeg,
+                                        Range::Between(0.0, 90.0)) *
+                              kDegToRad;
+    n->Finish();
+  }
+  return t;
+}
+
 }  // namespace
 
 ControlParams ParseControlParams(ConfigNode& node) {
@@ -68,6 +89,7 @@ ControlParams ParseControlParams(ConfigNode& node) {
   p.air_density_kgpm3 = node.Number("air_density_kgpm3", p.air_density_kgpm3, Range::NonNegative());
   p.gravity_mps2 = node.Number("gravity_mps2", p.gravity_mps2, Range::Positive());
   p.disturbance_observer = ParseObserver(node, p.disturbance_observer);
+  p.touchdown_attitude = ParseTouchdown(node, p.touchdown_attitude);
   node.Finish();
   return p;
 }
@@ -102,6 +124,13 @@ void ValidateControlParams(const ControlParams& p) {
   }
   for (const double b : {o.max_horizontal_mps2, o.max_vertical_mps2, o.liftoff_height_m}) {
     if (!(std::isfinite(b) && b >= 0.0)) fail("disturbance_observer bounds must be >= 0");
+  }
+  const TouchdownAttitudeParams& t = p.touchdown_attitude;
+  if (!(t.tilt_max_rad > 0.0 && t.tilt_max_rad <= 30.0 * kDegToRad)) {
+    fail("touchdown_attitude.tilt_max_deg in (0, 30]");
+  }
+  for (const double b : {t.height_m, t.ramp_rad_per_m, t.offset_m, t.offset_ramp_rad_per_m}) {
+    if (!(std::isfinite(b) && b >= 0.0)) fail("touchdown_attitude heights, offsets, ramps must be >= 0");
   }
 }
 

@@ -39,6 +39,23 @@ struct DisturbanceObserverParams {
   double liftoff_height_m = 0.5;
 };
 
+/// Touchdown attitude (docs/control.md): below a height above the landing pad the body tilt the
+/// position loop may command is capped, so that the vehicle touches down upright in wind and
+/// turbulence (the pass criterion is 5 deg); the position loop then accepts a small drift in a gust
+/// instead of leaning into it. The cap is tilt_max_rad at and below height_m and grows by
+/// ramp_rad_per_m above it (a cone in height: the attitude is brought down progressively, within the
+/// attitude loop's bandwidth, not stepped; tuned for the 0.5 m/s landing descent). It also grows by
+/// offset_ramp_rad_per_m per metre of horizontal position error beyond offset_m: far from the pad
+/// (an emergency landing still flying to it) reaching the pad comes first.
+struct TouchdownAttitudeParams {
+  bool enabled = true;
+  double tilt_max_rad = 3.5 * kDegToRad;            ///< body-tilt cap at and below height_m
+  double height_m = 0.1;                            ///< height above the pad of the cap's floor
+  double ramp_rad_per_m = 15.0 * kDegToRad;         ///< growth of the cap per metre above height_m
+  double offset_m = 0.6;                            ///< horizontal error the cap is kept up to
+  double offset_ramp_rad_per_m = 10.0 * kDegToRad;  ///< growth per metre of error beyond offset_m
+};
+
 struct ControlParams {
   double period_s = 0.01;   ///< G&C period (set by the caller from the top-level gnc_rate_hz)
   PositionLqrScales horizontal{1.0, 1.0, 1.0};   ///< East and North axes
@@ -55,6 +72,7 @@ struct ControlParams {
   bool aero_moment_feedforward = true;           ///< compensate the drag moment about the CoM (l_P)
   double air_density_kgpm3 = 1.225;              ///< for the drag prediction
   DisturbanceObserverParams disturbance_observer;
+  TouchdownAttitudeParams touchdown_attitude;
   double gravity_mps2 = 9.80665;                 ///< g acts along -Up
 };
 

@@ -113,3 +113,33 @@ TEST_CASE("control section: the disturbance observer's keys", "[control][params]
   c.disturbance_observer.bandwidth_radps = 5.0;
   CHECK_THROWS_AS(ValidateControlParams(c), ConfigError);
 }
+
+TEST_CASE("control section: the touchdown attitude's keys", "[control][params][touchdown]") {
+  ConfigNode n = ConfigNode::LoadString(
+      "touchdown_attitude: {enabled: false, tilt_max_deg: 4, height_m: 0.2, ramp_deg_per_m: 12,\n"
+      "                     offset_m: 0.8, offset_ramp_deg_per_m: 5}\n",
+      "m.yaml");
+  const ControlParams p = ParseControlParams(n);
+  CHECK_FALSE(p.touchdown_attitude.enabled);
+  CHECK(p.touchdown_attitude.tilt_max_rad == Approx(4.0 * kDegToRad).epsilon(1e-15));
+  CHECK(p.touchdown_attitude.height_m == 0.2);
+  CHECK(p.touchdown_attitude.ramp_rad_per_m == Approx(12.0 * kDegToRad).epsilon(1e-15));
+  CHECK(p.touchdown_attitude.offset_m == 0.8);
+  CHECK(p.touchdown_attitude.offset_ramp_rad_per_m == Approx(5.0 * kDegToRad).epsilon(1e-15));
+  const ControlParams d;
+  CHECK(d.touchdown_attitude.enabled);
+  CHECK(d.touchdown_attitude.tilt_max_rad == Approx(3.5 * kDegToRad).epsilon(1e-15));
+  for (const char* bad : {"touchdown_attitude:\n  tilt_max_deg: 0\n",
+                          "touchdown_attitude:\n  tilt_max_deg: 31\n",
+                          "touchdown_attitude:\n  height_m: -1\n",
+                          "touchdown_attitude:\n  ramp_deg_per_m: -2\n",
+                          "touchdown_attitude:\n  tilt_deg: 3\n"}) {
+    ConfigNode b = ConfigNode::LoadString(bad, "m.yaml");
+    try {
+      (void)ParseControlParams(b);
+      FAIL("no error for " << bad);
+    } catch (const ConfigError& e) {
+      CHECK(std::string(e.what()).find("m.yaml:2:") != std::string::npos);
+    }
+  }
+}

@@ -18,6 +18,7 @@ struct ControlOutput {
   bool tilt_limited = false;           ///< desired force cut back to the tilt cone
   bool thrust_limited = false;         ///< thrust magnitude clamped to [min, max]
   bool vanes_limited = false;          ///< vane deflection limit reached (torque not fully produced)
+  bool touchdown_tilt_limited = false; ///< body tilt capped for touchdown (also sets tilt_limited)
   bool invalid_input = false;          ///< non-finite reference/state/limits: safe command (hover
                                        ///< thrust of the design mass, vanes centred) was output
   Vec3 drag_pred_I_N = Vec3::Zero();   ///< predicted aero + ram drag compensated in force_des_I_N

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/math/rotation.hpp"
 #include "flight_sw/control/drag_model.hpp"
@@ -29,18 +30,31 @@ bool Finite(const gnc::PositionReference& ref, const gnc::NavState& nav, const g
 }
 }  // namespace
 
+double TouchdownTiltCap(const TouchdownAttitudeParams& params,
+                        std::optional<double> height_above_pad_m, double horizontal_error_m) {
+  if (!params.enabled || !height_above_pad_m || !std::isfinite(*height_above_pad_m) ||
+      !std::isfinite(horizontal_error_m)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return params.tilt_max_rad +
+         params.ramp_rad_per_m * std::max(0.0, *height_above_pad_m - params.height_m) +
+         params.offset_ramp_rad_per_m * std::max(0.0, horizontal_error_m - params.offset_m);
+}
+
 void Controller::ResetDisturbanceEstimate(bool airborne) {
   estimate_ = DisturbanceObserverState{};
   estimate_.start_airborne = airborne;
 }
 
 ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
-                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) {
+                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
+                               std::optional<double> height_above_pad_m) {
   if (!params_.disturbance_observer.enabled || !Finite(ref, nav, limits, wind_est_I_mps)) {
-    return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero());
+    return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero(), height_above_pad_m);
   }
   estimate_ = observer_.Correct(estimate_, nav.t_ns, nav.r_I_m, nav.v_I_mps);
-  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2);
+  ControlOutput out =
+      Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2, height_above_pad_m);
   out.disturbance_est_active = estimate_.airborne;
   // A clipped command (tilt cone, thrust range, vanes) may not be followed: no update from it.
   estimate_ = observer_.Predict(estimate_, ModelAcceleration(nav, out), !out.saturated);
@@ -48,8 +62,10 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::Nav
 }
 
 ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
-                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps) const {
-  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2);
+                               const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
+                               std::optional<double> height_above_pad_m) const {
+  ControlOutput out =
+      Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2, height_above_pad_m);
   out.disturbance_est_active = estimate_.airborne;
   return out;
 }
@@ -70,7 +86,8 @@ Vec3 Controller::ModelAcceleration(const gnc::NavState& nav, const ControlOutput
 
 ControlOutput Controller::Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
-                                   const Vec3& disturbance_I_mps2) const {
+                                   const Vec3& disturbance_I_mps2,
+                                   std::optional<double> height_above_pad_m) const {
   ControlOutput out;
   if (!Finite(ref, nav, limits, wind_est_I_mps)) {
     // Cyclic path: no exception; a status flag and a command that cannot be NaN.
@@ -88,29 +105,60 @@ ControlOutput Controller::Evaluate(const gnc::PositionReference& ref, const gnc:
   lim.thrust_max_N *= std::max(0.0, 1.0 - vehicle_.engine.beta_per_m * std::max(nav.r_I_m.x(), 0.0));
   lim.thrust_max_N = std::max(lim.thrust_max_N, lim.thrust_min_N);
   const PositionOutput pos = position_.Step(ref, nav, lim, wind_est_I_mps, disturbance_I_mps2);
-  out.force_des_I_N = pos.force_des_I_N;
-  out.disturbance_est_I_mps2 = disturbance_I_mps2;
+  Vec3 force_I_N = pos.force_des_I_N;
   out.drag_pred_I_N = pos.drag_pred_I_N;
   out.tilt_limited = pos.tilt_limited;
   out.thrust_limited = pos.thrust_limited;
-  const double f_norm = pos.force_des_I_N.norm();
-  out.tilt_cmd_rad = std::acos(std::clamp(pos.force_des_I_N.x() / f_norm, -1.0, 1.0));
 
   Vec3 moment_ff = Vec3::Zero();
   if (params_.aero_moment_feedforward) {
-    const double thrust_N = nav.thrust_N > 0.0 ? nav.thrust_N : f_norm;
+    const double thrust_N = nav.thrust_N > 0.0 ? nav.thrust_N : force_I_N.norm();
     moment_ff = PredictDrag(vehicle_.aero, params_.air_density_kgpm3, DcmBodyToInertial(nav.q_BI),
                             nav.v_I_mps - wind_est_I_mps, thrust_N)
                     .moment_B_Nm;
   }
-  Quat q_target = ThrustAxisAttitude(pos.force_des_I_N);
-  if (moment_ff.squaredNorm() > 0.0) {
-    // Holding the moment feed-forward needs a steady vane deflection, which turns the jet away from
-    // x_B: aim the deflected jet, not x_B, along the desired force (else a side force remains).
-    const AllocationOutput trim = Allocate(vehicle_, f_norm, -moment_ff, nav.thrust_N, lim);
-    const Vec3 d_trim_B = ThrustDirection_B(trim.vane_pitch_rad, trim.vane_yaw_rad);
-    q_target = QuatMultiply(q_target, QuatConjugate(ThrustAxisAttitude(d_trim_B)));
+  auto target_attitude = [&](const Vec3& f_I_N) {
+    Quat q = ThrustAxisAttitude(f_I_N);
+    if (moment_ff.squaredNorm() > 0.0) {
+      // Holding the moment feed-forward needs a steady vane deflection, which turns the jet away
+      // from x_B: aim the deflected jet, not x_B, along the desired force (else a side force remains).
+      const AllocationOutput trim = Allocate(vehicle_, f_I_N.norm(), -moment_ff, nav.thrust_N, lim);
+      const Vec3 d_trim_B = ThrustDirection_B(trim.vane_pitch_rad, trim.vane_yaw_rad);
+      q = QuatMultiply(q, QuatConjugate(ThrustAxisAttitude(d_trim_B)));
+    }
+    return q;
+  };
+  Quat q_target = target_attitude(force_I_N);
+
+  // Touchdown attitude: near the pad the *body* tilt (what touches down; it differs from the force's
+  // by the trim deflection of the jet, ~1.5 deg in a 10 m/s wind) is capped. In tilt-vector terms
+  // (horizontal / vertical), body = force - delta with delta the jet's trim offset: the force's tilt
+  // vector is moved into the disc of radius tan(cap) about delta, the vertical component kept. The
+  // horizontal force lost is a drift the position loop accepts for the last metre.
+  const double e_h_m = std::hypot(ref.r_I_m.y() - nav.r_I_m.y(), ref.r_I_m.z() - nav.r_I_m.z());
+  const double cap_rad = TouchdownTiltCap(params_.touchdown_attitude, height_above_pad_m, e_h_m);
+  if (cap_rad < params_.tilt_max_rad) {  // above the cone's angle the cone already limits (and tan wraps)
+    const Vec3 x_B_I = DcmBodyToInertial(q_target) * Vec3::UnitX();
+    if (x_B_I.x() > 0.1 && force_I_N.x() > 0.0 &&
+        std::hypot(x_B_I.y(), x_B_I.z()) > std::tan(cap_rad) * x_B_I.x()) {
+      const Eigen::Vector2d t_force(force_I_N.y() / force_I_N.x(), force_I_N.z() / force_I_N.x());
+      const Eigen::Vector2d t_body(x_B_I.y() / x_B_I.x(), x_B_I.z() / x_B_I.x());
+      const Eigen::Vector2d t_new =
+          (t_force - t_body) + t_body * (std::tan(cap_rad) / t_body.norm());
+      Vec3 f_capped(force_I_N.x(), force_I_N.x() * t_new.x(), force_I_N.x() * t_new.y());
+      bool tilt_lim = false, thrust_lim = false;
+      force_I_N = LimitForce(f_capped, params_.tilt_max_rad, lim.thrust_min_N, lim.thrust_max_N,
+                             &tilt_lim, &thrust_lim);
+      out.thrust_limited = out.thrust_limited || thrust_lim;
+      out.tilt_limited = true;
+      out.touchdown_tilt_limited = true;
+      q_target = target_attitude(force_I_N);
+    }
   }
+  out.force_des_I_N = force_I_N;
+  out.disturbance_est_I_mps2 = disturbance_I_mps2;
+  const double f_norm = force_I_N.norm();
+  out.tilt_cmd_rad = std::acos(std::clamp(force_I_N.x() / f_norm, -1.0, 1.0));
   out.torque_des_B_Nm = attitude_.Step(q_target, nav, moment_ff);
 
   const AllocationOutput alloc =

@@ -1,4 +1,6 @@
 #pragma once
+#include <optional>
+
 // The control chain of one G&C period: position LQR -> desired force -> attitude LQR -> allocation.
 // Pure: no threads, clocks, I/O or heap allocation in Step (fixed-size Eigen only).
 #include "common/params/vehicle_params.hpp"
@@ -12,6 +14,14 @@
 
 namespace fsvf::control {
 
+/// Body-tilt cap for touchdown at a height above the landing pad and a horizontal position error:
+/// tilt_max_rad at and below height_m, + ramp_rad_per_m per metre above, + offset_ramp_rad_per_m
+/// per metre of error beyond offset_m; +infinity (no cap) when disabled or the height is not known
+/// (not landing). A negative height (below the pad's level) is at the floor.
+[[nodiscard]] double TouchdownTiltCap(const TouchdownAttitudeParams& params,
+                                      std::optional<double> height_above_pad_m,
+                                      double horizontal_error_m);
+
 class Controller {
  public:
   /// Computes the LQR gains (Riccati) from the design model; throws ConfigError/invalid_argument.
@@ -20,15 +30,19 @@ class Controller {
   /// One G&C period: updates the disturbance observer with this sample, computes the command with
   /// its estimate, then predicts the observer over the period with the force the command produces.
   /// Call once per period, with consecutive nav.t_ns (a gap restarts the estimate).
+  /// height_above_pad_m: the vehicle's height above the landing pad while landing guidance is
+  /// active (null otherwise); near the pad it caps the body tilt (TouchdownTiltCap).
   [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits,
-                                   const Vec3& wind_est_I_mps = Vec3::Zero());
+                                   const Vec3& wind_est_I_mps = Vec3::Zero(),
+                                   std::optional<double> height_above_pad_m = std::nullopt);
 
   /// The same law with the disturbance estimate held as it is (no observer update): for analysis
   /// and for tests of the LQR chain alone (a new controller's estimate is zero).
   [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits,
-                                   const Vec3& wind_est_I_mps = Vec3::Zero()) const;
+                                   const Vec3& wind_est_I_mps = Vec3::Zero(),
+                                   std::optional<double> height_above_pad_m = std::nullopt) const;
 
   /// Forgets the estimate. airborne: at the next sample estimate at once (control starts in flight)
   /// instead of waiting for liftoff_height_m of climb.
@@ -43,7 +57,8 @@ class Controller {
  private:
   [[nodiscard]] ControlOutput Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                        const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
-                                       const Vec3& disturbance_I_mps2) const;
+                                       const Vec3& disturbance_I_mps2,
+                                       std::optional<double> height_above_pad_m) const;
   /// Acceleration of the force the command produces over the period (observer input).
   [[nodiscard]] Vec3 ModelAcceleration(const gnc::NavState& nav, const ControlOutput& out) const;
 

@@ -30,7 +30,7 @@ const Vec3 kStart(10.0, 0.0, 0.0);
 
 TEST_CASE("hover at trim holds position within 1 mm for 20 s", "[control][closed_loop]") {
   const VehicleParams p = testsim::DtvParams();
-  const Controller ctrl(p, ControlParams{});
+  Controller ctrl(p, ControlParams{});
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 20.0,
                                  [](double, const gnc::NavState&) { return Hold(kStart); });
   double max_err = 0.0, max_tilt = 0.0;
@@ -48,7 +48,7 @@ TEST_CASE("hover holds position after a thrust and rate disturbance", "[control]
   // Tolerance: within 0.4 m throughout (a 20 % thrust deficit through the 0.35 s spool lag and the
   // 600 N/s rate limit), 1 cm and 0.1 deg after 12 s.
   const VehicleParams p = testsim::DtvParams();
-  const Controller ctrl(p, ControlParams{});
+  Controller ctrl(p, ControlParams{});
   testsim::SimState s0 = testsim::HoverState(p, kStart);
   s0.thrust_N *= 0.8;                      // engine 20 % below hover
   s0.w_B_radps = Vec3(0.1, 0.1, -0.1);     // body rates
@@ -67,7 +67,7 @@ TEST_CASE("hover holds position after a thrust and rate disturbance", "[control]
 TEST_CASE("10 m lateral step settles without exceeding the tilt limit", "[control][closed_loop]") {
   const VehicleParams p = testsim::DtvParams();
   const ControlParams cp;
-  const Controller ctrl(p, cp);
+  Controller ctrl(p, cp);
   const Vec3 target = kStart + Vec3(0.0, 10.0, 0.0);
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 15.0,
                                  [&](double, const gnc::NavState&) { return Hold(target); });
@@ -98,7 +98,7 @@ TEST_CASE("a 60 m lateral error is closed at the closing-speed limit without ove
           "[control][closed_loop]") {
   const VehicleParams p = testsim::DtvParams();
   const ControlParams cp;
-  const Controller ctrl(p, cp);
+  Controller ctrl(p, cp);
   const Vec3 target = kStart + Vec3(0.0, 60.0, 0.0);
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, testsim::HoverState(p, kStart), 25.0,
                                  [&](double, const gnc::NavState&) { return Hold(target); });
@@ -170,7 +170,8 @@ TEST_CASE("small lateral step follows the LQR closed-loop prediction of the line
     SimOptions o;
     o.actuator_lags = lags;
     const Vec3 target = kStart + Vec3(0.0, 0.0, step_m);
-    const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), n * 0.01,
+    Controller live(p, ControlParams{});  // a fresh observer per run (hover: it stays at zero)
+    const auto log = RunClosedLoop(p, live, o, testsim::HoverState(p, kStart), n * 0.01,
                                    [&](double, const gnc::NavState&) { return Hold(target); });
     REQUIRE(log.size() == cascade.size());
     Eigen::Vector2d x(-step_m, 0.0);  // error coordinates: position - target
@@ -201,7 +202,7 @@ TEST_CASE("small lateral step follows the LQR closed-loop prediction of the line
 
 TEST_CASE("attitude recovers from a 10 deg initial tilt", "[control][closed_loop]") {
   const VehicleParams p = testsim::DtvParams();
-  const Controller ctrl(p, ControlParams{});
+  Controller ctrl(p, ControlParams{});
   testsim::SimState s0 = testsim::HoverState(p, kStart);
   s0.q_BI = QuatFromAxisAngle(Vec3(0.0, 1.0, -1.0), 10.0 * kDegToRad);
   const auto log = RunClosedLoop(p, ctrl, SimOptions{}, s0, 8.0, [](double, const gnc::NavState&) { return Hold(kStart); });
@@ -229,7 +230,7 @@ TEST_CASE("drag feed-forward removes the steady-state error in a 5 m/s wind",
     ControlParams cp;
     cp.drag_feedforward = feedforward;
     cp.aero_moment_feedforward = feedforward;
-    const Controller ctrl(p, cp);
+    Controller ctrl(p, cp);
     const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), 20.0,
                                    [](double, const gnc::NavState&) { return Hold(kStart); }, o.wind_I_mps);
     return log.back().s.r_I_m - kStart;
@@ -335,50 +336,6 @@ TEST_CASE("sensor frame conversion keeps every field", "[control]") {
   CHECK(l.vane_max_rad == 0.17);
 }
 
-namespace {
-// Closed loop with a constant external force on the independent 6-DoF: the fixture's own
-// derivative plus F / m in dv, integrated by RK4 here (1 ms, controller at 100 Hz, lags on).
-// The non-const Step (disturbance observer updated every period) is the one flight software calls.
-testsim::SimState RunWithForce(const VehicleParams& p, Controller& ctrl, const Vec3& force_I_N,
-                               const Vec3& target_I_m, double duration_s) {
-  const testsim::Sim sim(p, SimOptions{});
-  testsim::SimState s = testsim::HoverState(p, target_I_m);
-  const gnc::EngineLimits lim{p.engine.thrust_min_N, p.engine.thrust_max_N,
-                              p.vanes.deflection_max_rad};
-  const double h = 1e-3;
-  auto f = [&](const testsim::SimState& x, double t_cmd, const Vec3& vanes) {
-    testsim::Sim::Deriv d = sim.F(x, t_cmd, vanes);
-    d.dv += force_I_N / x.mass_kg;
-    return d;
-  };
-  const int n = static_cast<int>(std::lround(duration_s / 0.01));
-  for (int k = 0; k < n; ++k) {
-    gnc::NavState nav;
-    nav.t_ns = SecondsToNs(k * 0.01);
-    nav.r_I_m = s.r_I_m;
-    nav.v_I_mps = s.v_I_mps;
-    nav.q_BI = s.q_BI;
-    nav.w_B_radps = s.w_B_radps;
-    nav.mass_kg = s.mass_kg;
-    nav.thrust_N = s.thrust_N;
-    const ControlOutput u = ctrl.Step(Hold(target_I_m), nav, lim);
-    const Vec3 vc(u.vane_pitch_rad, u.vane_yaw_rad, u.vane_roll_rad);
-    for (int i = 0; i < 10; ++i) {
-      const auto k1 = f(s, u.thrust_cmd_N, vc);
-      const auto k2 = f(testsim::Sim::Add(s, k1, 0.5 * h), u.thrust_cmd_N, vc);
-      const auto k3 = f(testsim::Sim::Add(s, k2, 0.5 * h), u.thrust_cmd_N, vc);
-      const auto k4 = f(testsim::Sim::Add(s, k3, h), u.thrust_cmd_N, vc);
-      s = testsim::Sim::Add(s, k1, h / 6.0);
-      s = testsim::Sim::Add(s, k2, h / 3.0);
-      s = testsim::Sim::Add(s, k3, h / 3.0);
-      s = testsim::Sim::Add(s, k4, h / 6.0);
-      s.q_BI.normalize();
-    }
-  }
-  return s;
-}
-}  // namespace
-
 TEST_CASE("a constant disturbance force leaves no steady-state error with the observer",
           "[control][closed_loop][disturbance]") {
   // 20 N towards East and 15 N down (a wind not passed in, a mass error): without the observer the
@@ -390,8 +347,11 @@ TEST_CASE("a constant disturbance force leaves no steady-state error with the ob
     cp.disturbance_observer.enabled = observer;
     Controller ctrl(p, cp);
     ctrl.ResetDisturbanceEstimate(/*airborne=*/true);
-    const testsim::SimState s = RunWithForce(p, ctrl, force_I_N, kStart, 25.0);
-    return std::pair<Vec3, Vec3>(s.r_I_m - kStart, ctrl.DisturbanceEstimate().d_I_mps2);
+    SimOptions o;
+    o.disturbance_force_I_N = force_I_N;  // the fixture's truth model adds F / m to dv
+    const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), 25.0,
+                                   [](double, const gnc::NavState&) { return Hold(kStart); });
+    return std::pair<Vec3, Vec3>(log.back().s.r_I_m - kStart, ctrl.DisturbanceEstimate().d_I_mps2);
   };
   const auto [e_on, d_on] = steady_error(true);
   const auto [e_off, d_off] = steady_error(false);
@@ -474,7 +434,7 @@ TEST_CASE("the gyroscopic term cancels w x Jw: rates on two axes", "[control][at
   // Roll and pitch rates, no attitude error, no yaw rate: the only yaw torque is the cancellation
   // of the plant's -w x (J w), i.e. +(J_y - J_x) w_x w_y (hand-computed: (8 - 1.2) * 0.6 * 0.4).
   const VehicleParams p = testsim::DtvParams();
-  const Controller ctrl(p, ControlParams{});
+  Controller ctrl(p, ControlParams{});
   gnc::NavState nav;
   nav.q_BI = QuatFromAxisAngle(Vec3(0.0, 1.0, 0.0), 0.05);
   nav.w_B_radps = Vec3(0.6, 0.4, 0.0);
@@ -496,4 +456,64 @@ TEST_CASE("the gyroscopic term cancels w x Jw: rates on two axes", "[control][at
   INFO("max |w_z| " << max_wz << " rad/s");
   CHECK(max_wz < 0.005);
   CHECK(log.back().s.w_B_radps.norm() < 0.01);
+}
+
+TEST_CASE("touchdown tilt cap: floor, height ramp, offset ramp, none when not landing",
+          "[control][touchdown]") {
+  const TouchdownAttitudeParams t;  // 3.5 deg at <= 0.1 m, +15 deg/m above, +10 deg/m beyond 0.6 m
+  CHECK(std::isinf(TouchdownTiltCap(t, std::nullopt, 0.0)));
+  CHECK(TouchdownTiltCap(t, 0.1, 0.0) == Approx(3.5 * kDegToRad).epsilon(1e-12));
+  CHECK(TouchdownTiltCap(t, -0.2, 0.0) == Approx(3.5 * kDegToRad).epsilon(1e-12));
+  CHECK(TouchdownTiltCap(t, 0.5, 0.3) == Approx((3.5 + 0.4 * 15.0) * kDegToRad).epsilon(1e-12));
+  CHECK(TouchdownTiltCap(t, 0.0, 1.1) == Approx((3.5 + 0.5 * 10.0) * kDegToRad).epsilon(1e-12));
+  TouchdownAttitudeParams off = t;
+  off.enabled = false;
+  CHECK(std::isinf(TouchdownTiltCap(off, 0.0, 0.0)));
+}
+
+TEST_CASE("landing in a 13 m/s cross wind touches down upright with the touchdown cap",
+          "[control][closed_loop][touchdown]") {
+  // Hover 3 m over the pad in a steady 13 m/s East wind the controller is not told of (the
+  // observer estimates it: 10 s), then descend at 0.5 m/s. Holding position in that wind needs a
+  // body tilt of ~6 deg (drag); with the touchdown attitude the body tilt at touchdown is the cap's
+  // floor (3.5 deg, + 0.3 deg for the attitude loop's lag) at the cost of a drift in the last
+  // ~0.5 m. Without the height (not landing) the vehicle leans into the wind to the ground.
+  const VehicleParams p = testsim::DtvParams();
+  SimOptions o;
+  o.wind_I_mps = Vec3(0.0, 13.0, 0.0);
+  const Vec3 pad_I_m(0.0, 0.0, 0.0);
+  auto ref_fn = [&](double t, const gnc::NavState& nav) {
+    gnc::PositionReference ref;
+    ref.r_I_m = pad_I_m + Vec3(3.0, 0.0, 0.0);
+    if (t >= 10.0) {
+      ref.r_I_m.x() = nav.r_I_m.x();
+      ref.v_I_mps = Vec3(-0.5, 0.0, 0.0);
+    }
+    return ref;
+  };
+  struct Touchdown {
+    double tilt_rad, error_m, vz_mps;
+  };
+  auto land = [&](bool told_height) {
+    Controller ctrl(p, ControlParams{});
+    ctrl.ResetDisturbanceEstimate(/*airborne=*/true);
+    const auto log = RunClosedLoop(
+        p, ctrl, o, testsim::HoverState(p, pad_I_m + Vec3(3.0, 0.0, 0.0)), 17.0, ref_fn,
+        Vec3::Zero(), told_height ? std::optional<double>(pad_I_m.x()) : std::nullopt);
+    const auto it = std::find_if(log.begin(), log.end(),
+                                 [](const testsim::Sample& s) { return s.s.r_I_m.x() <= 0.0; });
+    REQUIRE(it != log.end());
+    return Touchdown{testsim::Tilt(it->s.q_BI), std::hypot(it->s.r_I_m.y(), it->s.r_I_m.z()),
+                     it->s.v_I_mps.x()};
+  };
+  const Touchdown capped = land(true);
+  const Touchdown leaning = land(false);
+  INFO("touchdown with the cap: tilt " << capped.tilt_rad * kRadToDeg << " deg, error "
+                                       << capped.error_m << " m, vz " << capped.vz_mps
+                                       << "; without: tilt " << leaning.tilt_rad * kRadToDeg
+                                       << " deg, error " << leaning.error_m << " m");
+  CHECK(leaning.tilt_rad > 5.0 * kDegToRad);  // the case needs the cap (the test can fail)
+  CHECK(capped.tilt_rad < 3.8 * kDegToRad);
+  CHECK(capped.error_m < 0.3);
+  CHECK(capped.vz_mps == Approx(-0.5).margin(0.05));
 }

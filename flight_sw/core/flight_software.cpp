@@ -75,8 +75,15 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
   cmd.thrust_cmd_N = g.thrust_cmd_N;
   cmd.engine = g.engine;
   control::ControlOutput out;
+  if (g.controlled && !controlled_last_step_) {
+    // Control starts (takeoff from the pad) or restarts (after an open-loop mode): the disturbance
+    // estimate starts from zero; on the ground it waits for liftoff (the ground reaction is no
+    // disturbance), in flight it estimates at once.
+    controller_.ResetDisturbanceEstimate(/*airborne=*/f.on_ground == 0);
+  }
+  controlled_last_step_ = g.controlled;
   if (g.controlled) {
-    out = controller_.Step(g.ref, nav_, lim);
+    out = controller_.Step(g.ref, nav_, lim, Vec3::Zero(), g.height_above_pad_m);
     cmd.thrust_cmd_N = out.thrust_cmd_N;
     cmd.vane_pitch_rad = out.vane_pitch_rad;
     cmd.vane_yaw_rad = out.vane_yaw_rad;
@@ -223,6 +230,7 @@ FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::Se
       g.controlled = true;
       break;
     case Mode::kLanding:
+      g.height_above_pad_m = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
       if ((targets_.Emergency() || declared_ == mvm::Declared::kFuelShort) &&
           nav_.r_I_m.x() - targets_.LandingPad_I_m().x() > params_.landing.start_altitude_m) {
         guidance::LandingParams fast = landing_;

@@ -99,6 +99,9 @@ class FlightSoftware {
     double thrust_cmd_N = 0.0;  ///< open loop (modes -1, 0, 4)
     msg::EngineRequest engine = msg::EngineRequest::kNone;
     double plan_time_s = 0.0;   ///< time along the active plan (mode 2)
+    /// Height above the landing pad while landing guidance flies (mode 3), null otherwise: the
+    /// controller's touchdown attitude phase (tilt capped near the pad) needs it.
+    std::optional<double> height_above_pad_m;
   };
 
   // The steps of Step(), in order.
@@ -147,6 +150,7 @@ class FlightSoftware {
   gnc::NavState nav_;
   gnc::EngineLimits limits_;
   TimeNs last_t_ns_ = 0;
+  bool controlled_last_step_ = false;  // the last period's command came from the controller
 
   FlightLogRow log_;
   std::vector<MvmEvent> events_;

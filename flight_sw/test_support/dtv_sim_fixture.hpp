@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "common/params/vehicle_params.hpp"
@@ -33,6 +35,9 @@ struct SimOptions {
   double rho_kgpm3 = 1.225;
   double g_mps2 = 9.80665;
   bool drag = true;
+  /// A constant external force (a wind the controller is not told of, a mass error): the
+  /// disturbance the flight software's observer must estimate. Zero: none.
+  Vec3 disturbance_force_I_N = Vec3::Zero();
 };
 
 // Own Hamilton product and vector rotation (independent of common/math).
@@ -105,7 +110,7 @@ class Sim {
     }
     d.dr = s.v_I_mps;
     d.dv = BodyToInertial(s.q_BI, f_jet_B + f_aero_B + f_ram_B) / s.mass_kg +
-           Vec3(-o_.g_mps2, 0, 0);
+           Vec3(-o_.g_mps2, 0, 0) + o_.disturbance_force_I_N / s.mass_kg;
     d.dq = 0.5 * Mul(s.q_BI, Quat(0, s.w_B_radps.x(), s.w_B_radps.y(), s.w_B_radps.z()));
     const Vec3 J = p_.mass.inertia_diag_kgm2;
     const Vec3 tau = JetTorque_B(t_prod, s.vanes_rad.x(), s.vanes_rad.y(), s.vanes_rad.z()) +
@@ -168,11 +173,13 @@ struct Sample {
   ControlOutput u;
 };
 
-/// Closed loop: controller at period_s, RK4 at 1 ms. ref_fn(t_s, nav) gives the reference.
-inline std::vector<Sample> RunClosedLoop(const VehicleParams& p, const Controller& ctrl,
-                                         const SimOptions& o, SimState s, double duration_s,
-                                         const std::function<gnc::PositionReference(double, const gnc::NavState&)>& ref_fn,
-                                         const Vec3& wind_est_I_mps = Vec3::Zero()) {
+namespace detail {
+// One loop for both overloads below: Ctrl is Controller (stateful Step) or const Controller.
+template <class Ctrl>
+std::vector<Sample> RunClosedLoopImpl(
+    const VehicleParams& p, Ctrl& ctrl, const SimOptions& o, SimState s, double duration_s,
+    const std::function<gnc::PositionReference(double, const gnc::NavState&)>& ref_fn,
+    const Vec3& wind_est_I_mps, std::optional<double> landing_pad_up_m) {
   const Sim sim(p, o);
   const double period_s = ctrl.Params().period_s;
   const int substeps = static_cast<int>(std::lround(period_s / 1e-3));
@@ -191,13 +198,42 @@ inline std::vector<Sample> RunClosedLoop(const VehicleParams& p, const Controlle
     nav.w_B_radps = s.w_B_radps;
     nav.mass_kg = s.mass_kg;
     nav.thrust_N = s.thrust_N;
-    const ControlOutput u = ctrl.Step(ref_fn(t, nav), nav, lim, wind_est_I_mps);
+    std::optional<double> height_m;
+    if (landing_pad_up_m) height_m = nav.r_I_m.x() - *landing_pad_up_m;
+    const ControlOutput u = ctrl.Step(ref_fn(t, nav), nav, lim, wind_est_I_mps, height_m);
     out.push_back({t, s, u});
     if (k == n) break;
     const Vec3 vane_cmd(u.vane_pitch_rad, u.vane_yaw_rad, u.vane_roll_rad);
     for (int i = 0; i < substeps; ++i) sim.Rk4(s, u.thrust_cmd_N, vane_cmd, h);
   }
   return out;
+}
+}  // namespace detail
+
+/// Closed loop: controller at period_s, RK4 at 1 ms. ref_fn(t_s, nav) gives the reference.
+/// The controller's stateful Step is called once per period, as the flight software does: its
+/// disturbance observer runs (it waits for liftoff_height_m of climb unless
+/// ResetDisturbanceEstimate(true) was called). landing_pad_up_m: given, the controller is told the
+/// height above that pad level, as landing guidance does (touchdown attitude).
+inline std::vector<Sample> RunClosedLoop(
+    const VehicleParams& p, Controller& ctrl, const SimOptions& o, SimState s, double duration_s,
+    const std::function<gnc::PositionReference(double, const gnc::NavState&)>& ref_fn,
+    const Vec3& wind_est_I_mps = Vec3::Zero(),
+    std::optional<double> landing_pad_up_m = std::nullopt) {
+  return detail::RunClosedLoopImpl(p, ctrl, o, std::move(s), duration_s, ref_fn, wind_est_I_mps,
+                                   landing_pad_up_m);
+}
+
+/// The same with a const controller: the LQR chain with the disturbance estimate held as it is
+/// (zero for a new controller). Kept for the tests of the chain alone.
+inline std::vector<Sample> RunClosedLoop(
+    const VehicleParams& p, const Controller& ctrl, const SimOptions& o, SimState s,
+    double duration_s,
+    const std::function<gnc::PositionReference(double, const gnc::NavState&)>& ref_fn,
+    const Vec3& wind_est_I_mps = Vec3::Zero(),
+    std::optional<double> landing_pad_up_m = std::nullopt) {
+  return detail::RunClosedLoopImpl(p, ctrl, o, std::move(s), duration_s, ref_fn, wind_est_I_mps,
+                                   landing_pad_up_m);
 }
 
 inline SimState HoverState(const VehicleParams& p, const Vec3& r_I_m, double g_mps2 = 9.80665) {
