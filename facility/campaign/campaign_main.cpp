@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string campaign_file, out, ids, shard, facility = "fes", rerun_id;
   int jobs = 2, sample = 0, sample_folders = 0;
-  bool resume = false, no_failure_folders = false;
+  bool resume = false, no_failure_folders = false, failure_folders = false;
   std::vector<std::string> inject_crash, inject_hang;
   double timeout_s = 0;
 
@@ -91,7 +91,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fes", "svf-lockstep"}));
   run_cmd->add_option("--timeout-s", timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)");
   run_cmd->add_option("--sample-folders", sample_folders, "also write run folders for about N passed rows");
-  run_cmd->add_flag("--no-failure-folders", no_failure_folders, "no run folders for failed rows");
+  run_cmd->add_flag("--failure-folders", failure_folders,
+                    "fly failed rows a second time into DIR/runs/ID (logs, summary.json; same digest)");
+  run_cmd->add_flag("--no-failure-folders", no_failure_folders, "the default (kept for old scripts)");
   run_cmd->add_option("--inject-crash", inject_crash, "test hook: the worker crashes (SIGSEGV) on this row")
       ->group("");
   run_cmd->add_option("--inject-hang", inject_hang, "test hook: the worker hangs on this row")->group("");
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
       o.jobs = jobs;
       o.timeout_s = timeout_s > 0 ? timeout_s : spec.timeout_s;
       o.resume = resume;
-      o.failure_folders = !no_failure_folders;
+      o.failure_folders = failure_folders && !no_failure_folders;
       o.sample_folders = sample_folders;
       o.facility = facility;
       o.progress_tty = isatty(STDERR_FILENO) != 0;

@@ -78,7 +78,8 @@ std::vector<ParamSpec> ParseParams(ConfigNode& n, const std::vector<std::string>
 const std::vector<std::string>& KnownClassParams() {
   static const std::vector<std::string> k = {"climb_altitude_m",     "pad_bearing_deg",     "pad_distance_m",
                                              "retarget_phase",       "retarget_distance_m", "retarget_bearing_deg",
-                                             "abort_distance_m",     "abort_bearing_deg"};
+                                             "abort_distance_m",     "abort_bearing_deg",   "late_retarget_phase",
+                                             "late_retarget_distance_m"};
   return k;
 }
 
@@ -87,7 +88,7 @@ const std::vector<std::string>& KnownVariantParams() {
       "wind_speed_mps", "wind_bearing_deg",     "turbulence_w20_mps",  "gust_speed_mps",
       "gust_bearing_deg", "gust_phase",         "gust_duration_s",     "fault_kind",
       "fault_phase",    "thrust_max_fraction", "thrust_min_fraction", "thrust_efficiency",
-      "vane_max_deg"};
+      "vane_max_deg",   "thrust_max_weight_fraction", "thrust_min_weight_fraction"};
   return k;
 }
 
@@ -177,6 +178,12 @@ CampaignSpec LoadCampaign(const std::string& path) {
         vs.fault_kinds[kind] = f;
       }
       fk->Finish();
+    }
+    if (auto inf = v.OptionalChild("infeasible")) {
+      vs.infeasible.every = static_cast<int>(inf->Integer("every", Range::Between(2, 1e6)));
+      vs.infeasible.kinds = inf->Strings("kinds", {"thrust_below_weight", "min_thrust_above_weight"});
+      if (vs.infeasible.kinds.empty()) inf->Fail("kinds", "empty list");
+      inf->Finish();
     }
     v.Finish();
     s.variants.push_back(vs);

@@ -48,11 +48,19 @@ struct ClassSpec {
   std::vector<ParamSpec> params;
 };
 
+/// Fault rows that no flight can use: every `every`-th row of a fault group gets a thrust range
+/// with T_max below weight or T_min above weight (kinds alternate) and expects that declaration.
+struct InfeasibleSpec {
+  int every = 0;                   ///< 0: none
+  std::vector<std::string> kinds;  ///< thrust_below_weight, min_thrust_above_weight
+};
+
 struct VariantSpec {
   std::string name;  ///< nominal, robust, fault
   std::vector<ParamSpec> params;
   std::vector<DispersionSpec> dispersions;
   std::map<std::string, FaultKindSpec> fault_kinds;
+  InfeasibleSpec infeasible;
 };
 
 struct Requirement {

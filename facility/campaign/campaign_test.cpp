@@ -1,11 +1,14 @@
 // Campaign engine: statistics against published values, the plan's counts, ids and seeds.
+#include <cmath>
 #include <set>
+#include <sstream>
 
 #include <catch2/catch.hpp>
 
 #include "facility/campaign/campaign_spec.hpp"
 #include "facility/campaign/csv.hpp"
 #include "facility/campaign/plan.hpp"
+#include "facility/campaign/result.hpp"
 #include "facility/campaign/stats.hpp"
 
 using namespace fsvf::campaign;
@@ -112,4 +115,80 @@ TEST_CASE("manifest round-trips every row", "[campaign]") {
     CHECK(back[i].dispersed == plan[i].dispersed);
     CHECK(RerunCommand(back[i]) == RerunCommand(plan[i]));
   }
+}
+
+TEST_CASE("infeasibility column: the run record's declared infeasibility (null when none)", "[campaign]") {
+  Scenario s;
+  s.id = "3D-fault-single-0015";
+  fsvf::facility::FesResult r;
+  r.record.valid = true;
+  r.record.fsw.emplace();
+  CHECK(FlownResult(s, r, 0.1, "fes")["metrics"]["infeasibility"].is_null());
+  r.record.fsw->declared_infeasibility = "thrust_below_weight";
+  CHECK(FlownResult(s, r, 0.1, "fes")["metrics"]["infeasibility"] == "thrust_below_weight");
+}
+
+TEST_CASE("test_plan: declared-infeasibility rows and late retargets the policy accepts", "[campaign]") {
+  const std::vector<Scenario> plan = Plan(LoadCampaign("config/campaigns/test_plan.yaml"));
+  auto value = [](const Scenario& s, const std::string& key) {
+    for (const std::string& o : s.overrides) {
+      if (o.rfind(key + "=", 0) == 0) return o.substr(key.size() + 1);
+    }
+    return std::string();
+  };
+  auto vec = [](const std::string& text) {  // "[u, e, n]"
+    std::vector<double> v;
+    std::stringstream ss(text.substr(1));
+    std::string item;
+    while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
+    return v;
+  };
+  int infeasible = 0, below = 0, above = 0, late = 0, engine_out = 0;
+  for (const Scenario& s : plan) {
+    if (value(s, "faults").find("engine_out") != std::string::npos) {
+      ++engine_out;
+      CHECK(s.vehicle == "triple");
+    }
+    if (s.expected.rfind("declared_infeasible:", 0) == 0) {
+      ++infeasible;
+      CHECK(s.variant == "fault");
+      CHECK(value(s, "pass_criteria.expect") == "declared_infeasible");
+      const std::string kind = value(s, "pass_criteria.infeasibility");
+      CHECK(s.expected == "declared_infeasible:" + kind);
+      // The thrust range really is infeasible at take-off weight (61.6 kg / 126.62 kg, g0).
+      const double w_N = (s.vehicle == "single" ? 61.6 : 126.62) * 9.80665;
+      const std::string f = value(s, "faults");
+      const double tmax = std::stod(f.substr(f.find("thrust_max_N: ") + 14));
+      const double tmin = std::stod(f.substr(f.find("thrust_min_N: ") + 14));
+      if (kind == "thrust_below_weight") {
+        ++below;
+        CHECK(tmax < 0.95 * w_N);
+      } else {
+        ++above;
+        CHECK(kind == "min_thrust_above_weight");
+        CHECK(tmin > 1.05 * w_N);
+      }
+    }
+    if (s.cls != "RTG") continue;
+    CHECK(value(s, "pass_criteria.required_plan_reasons").find("retarget") == std::string::npos);
+    const double t_s = std::stod(value(s, "flight_sw.targets.retargets.0.t_s"));
+    const std::vector<double> landing = vec(value(s, "pads.1.r_I_m"));
+    const std::vector<double> target = vec(value(s, "pads.2.r_I_m"));
+    const double d_m = std::hypot(target[1] - landing[1], target[2] - landing[2]);
+    const double h_m = vec(value(s, "flight_sw.targets.ascent.r_I_m"))[0];
+    // 0.85 x the touchdown's lower bound and later: within the divert policy's 30 m of the pad.
+    const double bound_s = std::max(26.0, 19.8 + 0.161 * h_m) + 0.04 * std::hypot(landing[1], landing[2]);
+    CHECK(t_s <= bound_s - 3.5 + 1e-3);  // 6 significant digits
+    if (t_s >= 7.0 + 0.85 * (bound_s - 7.0) - 1e-3 || t_s >= bound_s - 3.5 - 1e-3) {
+      ++late;
+      CHECK(d_m <= 25.0 + 1e-3);
+      CHECK(d_m >= 3.0 - 1e-3);
+    }
+  }
+  // Rows 16, 33, ... of each fault group (every: 17): 8 + 10 + 6 per vehicle, kinds alternating.
+  CHECK(infeasible == 48);
+  CHECK(below == 24);
+  CHECK(above == 24);
+  CHECK(late == 208);  // phases 0.85, 0.92, 0.97 of the 8-point grid (climb x phase, 110/109 rows)
+  CHECK(engine_out > 95);  // a quarter of the triple's 428 fault rows, less the infeasible ones
 }

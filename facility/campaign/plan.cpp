@@ -124,6 +124,22 @@ double EstimatedFlightS(double climb_m, double pad_m) {
   return kLiftoffS + (2.0 + climb_m / 10.0) + (4.0 + std::hypot(climb_m, pad_m) / 7.0) + 8.0;
 }
 
+// A lower bound of the touchdown time (s), under every nominal flight of a 60-point grid (climb
+// 20-150 m x pad 0.5-200 m x both vehicles, revision bd036bb): the optimiser's free final time
+// makes the flight 27-88 s and not smooth in (h, d), so retarget and fault times are placed on
+// this bound to fall before the touchdown (the triple is the faster vehicle and sets it).
+double FlightLowerBoundS(double climb_m, double pad_m) {
+  return std::max(26.0, 19.8 + 0.161 * climb_m) + 0.04 * pad_m;
+}
+
+// Retargets from this phase on are "late" (the descent's last seconds or landing guidance): their
+// pad is near the landing pad, inside what the divert policy accepts (docs/flight_sw.md: <= 30 m,
+// > 1 m above the pad), and they come at least kLateMarginS before the bound on the touchdown
+// (landing guidance descends at 0.5 m/s from 4 m: 1.75 m height at the latest).
+constexpr double kLatePhase = 0.85;
+constexpr double kLateMarginS = 3.5;
+constexpr double kG0_mps2 = 9.80665;
+
 }  // namespace
 
 std::uint64_t SplitMix64(std::uint64_t x) {
@@ -157,6 +173,8 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
         if (cit == vit->second.end()) continue;
         const std::string& vfile = spec.vehicles.at(vehicle);
         const double thrust_max_N = YamlNumber(vfile, "engine.thrust_max_N");
+        const double thrust_min_N = YamlNumber(vfile, "engine.thrust_min_N");
+        const double weight_N = YamlNumber(vfile, "mass.mass_wet_kg") * kG0_mps2;
         const int repeats = spec.factor ? static_cast<int>(spec.factor->values.size()) : 1;
         const int count = cit->second * repeats;
         // Fault kinds this vehicle flies (enabled, listed for it), in the grid's order.
@@ -191,7 +209,10 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
           long grid_rest = spec.factor ? g % cit->second : g;
           std::map<std::string, Drawn> v;
           for (const ParamSpec& p : cs.params) v[p.name] = Draw(p.dist, rng, grid_rest);
-          for (const ParamSpec& p : vparams) v[p.name] = Draw(p.dist, rng, grid_rest);
+          // Variant grids are their own factorial on the same index (fault kinds cycle row by row):
+          // after the class grids they would change only every 40-56 rows and miss kinds.
+          long variant_rest = spec.factor ? g % cit->second : g;
+          for (const ParamSpec& p : vparams) v[p.name] = Draw(p.dist, rng, variant_rest);
           auto num = [&](const std::string& k, double dflt) { return v.count(k) ? v[k].number : dflt; };
           auto set = [&](const std::string& key, const std::string& value) { s.overrides.push_back(key + "=" + value); };
           auto pad = [&](const std::string& name) {
@@ -221,13 +242,26 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             set(pad("abort"), Vec(0, e, n));
           }
           const double flight_s = EstimatedFlightS(climb_m, pad_d);
+          const double bound_s = FlightLowerBoundS(climb_m, pad_d);
           if (cs.name == "RTG") {
             double e = 0, n = 0;
-            bearing(num("retarget_distance_m", 50.0), num("retarget_bearing_deg", 0.0), e, n);
+            const double phase = num("retarget_phase", 0.5);
+            if (phase >= kLatePhase && v.count("late_retarget_distance_m")) {
+              // Late: a pad near the landing pad (a divert the policy accepts, or a last-seconds replan).
+              bearing(num("late_retarget_distance_m", 10.0), num("retarget_bearing_deg", 0.0), e, n);
+              e = Round6(pad_e + e);
+              n = Round6(pad_n + n);
+            } else {
+              bearing(num("retarget_distance_m", 50.0), num("retarget_bearing_deg", 0.0), e, n);
+            }
             set(pad("retarget"), Vec(0, e, n));
-            // Phases of the flight: 0 = liftoff, 1 = estimated touchdown.
+            // Phases of the flight: 0 = liftoff, 1 = the touchdown's lower bound (capped before it).
             set("flight_sw.targets.retargets.0.t_s",
-                Num(kLiftoffS + num("retarget_phase", 0.5) * (flight_s - kLiftoffS)));
+                Num(std::min(kLiftoffS + phase * (bound_s - kLiftoffS), bound_s - kLateMarginS)));
+            // A retarget in ascent changes the descent plan's pad and one in landing guidance is a
+            // divert (docs/flight_sw.md): no `retarget` plan then; landing on the new pad is the proof.
+            set("pass_criteria.min_plans_applied", "2");
+            set("pass_criteria.required_plan_reasons", "[first_plan, phase_change]");
             land_pad = "retarget";
             pad_e = e;
             pad_n = n;
@@ -249,9 +283,29 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
                     Num(num("gust_duration_s", 2.0)) + ", speed_mps: " + Num(num("gust_speed_mps", 10.0)) +
                     ", towards_I: " + Vec(0, e, n) + ", shape: one_minus_cos, ramp_s: 0.3}]");
           }
-          if (v.count("fault_kind")) {
+          std::string infeasible;  // the declaration this row expects, "" for a landing
+          if (vs.infeasible.every > 0 && g % vs.infeasible.every == vs.infeasible.every - 1) {
+            infeasible = vs.infeasible.kinds[static_cast<std::size_t>(g / vs.infeasible.every) %
+                                             vs.infeasible.kinds.size()];
+          }
+          if (!infeasible.empty()) {
+            // A thrust range no flight can use, at any time before the touchdown's bound.
+            const double t_s = Round6(num("fault_phase", 0.5) * (bound_s - kLateMarginS));
+            const bool low = infeasible == "thrust_below_weight";
+            const double tmax = low ? num("thrust_max_weight_fraction", 0.85) * weight_N : thrust_max_N;
+            const double tmin = low ? thrust_min_N : num("thrust_min_weight_fraction", 1.2) * weight_N;
+            set("faults", "[{type: thrust_range, t_s: " + Num(t_s) + ", thrust_min_N: " + Num(tmin) +
+                              ", thrust_max_N: " + Num(tmax) + "}]");
+            set("pass_criteria.expect", "declared_infeasible");
+            set("pass_criteria.infeasibility", infeasible);
+            // The engine runs from ~6 s (start 1 s + 5 s); the monitor confirms over 0.2 s.
+            set("pass_criteria.declare_by_s", Num(std::max(t_s, kLiftoffS) + 1.0));
+            set("pass_criteria.min_plans_applied", "0");
+            set("pass_criteria.required_plan_reasons", "[]");
+          } else if (v.count("fault_kind")) {
             const std::string kind = v["fault_kind"].text;
-            const std::string t = Num(num("fault_phase", 0.5) * flight_s);
+            // Fault times on the touchdown's bound: every fault comes before the touchdown.
+            const std::string t = Num(num("fault_phase", 0.5) * bound_s);
             std::string f = "[{type: " + kind + ", t_s: " + t;
             if (kind == "thrust_range") {
               f += ", thrust_min_N: " + Num(num("thrust_min_fraction", 0.3) * thrust_max_N) +
@@ -263,8 +317,8 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             }
             set("faults", f + "}]");
             // A fault may come before the phase change or replace it: only the plans that must be there.
-            set("pass_criteria.min_plans_applied", cs.name == "RTG" ? "2" : "1");
-            set("pass_criteria.required_plan_reasons", cs.name == "RTG" ? "[first_plan, retarget]" : "[first_plan]");
+            set("pass_criteria.min_plans_applied", "1");
+            set("pass_criteria.required_plan_reasons", "[first_plan]");
           }
           // Truth-model dispersions (the flight software's design model stays nominal).
           for (const DispersionSpec& d : vs.dispersions) {
@@ -292,7 +346,7 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             s.factor = f.name + "=" + Num(x);
             s.dispersed.emplace_back(f.key, x);
           }
-          s.expected = "landing:" + land_pad;
+          s.expected = infeasible.empty() ? "landing:" + land_pad : "declared_infeasible:" + infeasible;
           const auto en = base.pad_en.find(land_pad);
           if (cs.name == "1D" && en != base.pad_en.end()) {
             pad_e = en->second.first;

@@ -53,10 +53,8 @@ nlohmann::json FlownResult(const Scenario& s, const facility::FesResult& r, doub
   m["plans_applied"] = f ? nlohmann::json(f->plans_applied) : nlohmann::json(nullptr);
   m["emergency"] = f ? nlohmann::json(f->emergency ? 1 : 0) : nlohmann::json(nullptr);
   m["min_error"] = f ? nlohmann::json(f->min_error_used ? 1 : 0) : nlohmann::json(nullptr);
-  // A declared infeasibility, when the flight software reports one in the record (issue 10).
-  m["infeasibility"] = rec.details.contains("infeasibility") && rec.details["infeasibility"].is_string()
-                           ? rec.details["infeasibility"]
-                           : nlohmann::json(nullptr);
+  // The flight software's declared infeasibility (summary.json `declared_infeasibility`), null if none.
+  m["infeasibility"] = rec.fsw ? Opt(rec.fsw->declared_infeasibility) : nlohmann::json(nullptr);
   m["command_digest"] = Opt(rec.command_digest);
   std::vector<double> it, ms;
   nlohmann::json solves = nlohmann::json::array();
@@ -88,6 +86,9 @@ nlohmann::json FlownResult(const Scenario& s, const facility::FesResult& r, doub
   }
   m["modes"] = Join(modes, ";");
   j["metrics"] = m;
+  // Where a row's time goes (RunFes's split, wall clock; cpu = the flight's thread CPU time).
+  j["cost_s"] = {{"cpu", r.cpu_time_s},      {"flight", r.wall_time_s},  {"simulator", r.sim_wall_s},
+                 {"flight_software", r.fsw_wall_s}, {"solver", r.solver_wall_s}};
   j["solves"] = solves;
   j["transitions"] = transitions;
   return j;

@@ -119,12 +119,14 @@ nlohmann::json FlyRow(const Scenario& s, const RunOptions& o) {
   } catch (const std::exception& e) {
     return ErroredResult(s, std::string("bad scenario input: ") + e.what(), Since(t0), o.facility);
   }
+  const double load_s = Since(t0);
   try {
     facility::FesOptions fo;
     fo.out_dir.clear();
     fo.plot = false;
     facility::FesResult r = facility::RunFes(m, fo);
     nlohmann::json j = FlownResult(s, r, Since(t0), o.facility);
+    j["cost_s"]["load"] = load_s;
     const bool failed = j["status"] != "passed";
     const bool sample = !failed && o.sample_folders > 0 && s.index % std::max(1, 2576 / o.sample_folders) == 0;
     if ((failed && o.failure_folders) || sample) {

@@ -16,7 +16,7 @@ struct RunOptions {
   int jobs = 2;
   double timeout_s = 60.0;            ///< per scenario, wall clock
   bool resume = false;                ///< skip rows with a valid passed/failed result
-  bool failure_folders = true;        ///< failed rows: fly again into DIR/runs/ID (no plot), same digest
+  bool failure_folders = false;       ///< failed rows: fly again into DIR/runs/ID (no plot), same digest
   int sample_folders = 0;             ///< this many passed rows also get a run folder (no plot)
   std::string facility = "fes";
   bool progress_tty = false;          ///< one \r progress line instead of log lines
