@@ -43,6 +43,8 @@ DisturbanceObserverParams ParseObserver(ConfigNode& parent, const DisturbanceObs
     o.max_vertical_mps2 =
         n->Number("max_vertical_mps2", d.max_vertical_mps2, Range::Between(0.0, 20.0));
     o.liftoff_height_m = n->Number("liftoff_height_m", d.liftoff_height_m, Range::Between(0.0, 10.0));
+    o.thrust_gain_time_constant_s = n->Number(
+        "thrust_gain_time_constant_s", d.thrust_gain_time_constant_s, Range::Between(0.0, 100.0));
     n->Finish();
   }
   return o;
@@ -122,7 +124,8 @@ void ValidateControlParams(const ControlParams& p) {
   if (!(o.bandwidth_radps * p.period_s <= 0.5)) {
     fail("disturbance_observer.bandwidth_radps * period_s must be <= 0.5");
   }
-  for (const double b : {o.max_horizontal_mps2, o.max_vertical_mps2, o.liftoff_height_m}) {
+  for (const double b : {o.max_horizontal_mps2, o.max_vertical_mps2, o.liftoff_height_m,
+                         o.thrust_gain_time_constant_s}) {
     if (!(std::isfinite(b) && b >= 0.0)) fail("disturbance_observer bounds must be >= 0");
   }
   const TouchdownAttitudeParams& t = p.touchdown_attitude;

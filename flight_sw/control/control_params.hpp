@@ -37,6 +37,11 @@ struct DisturbanceObserverParams {
   /// The estimate runs once the vehicle is this far above where control started (on the pad, the
   /// ground reaction would be taken for a disturbance); held at zero until then.
   double liftoff_height_m = 0.5;
+  /// Thrust gain (produced / commanded, e.g. a hidden efficiency loss): the measured thrust is
+  /// compared with the design engine's response to the commands (lag, rate limit) and the ratio
+  /// filtered with this time constant; commands are divided by it. The observer above cannot see
+  /// such a loss (its input is the measured thrust). 0: off.
+  double thrust_gain_time_constant_s = 2.0;
 };
 
 /// Touchdown attitude (docs/control.md): below a height above the landing pad the body tilt the

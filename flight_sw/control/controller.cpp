@@ -44,18 +44,26 @@ double TouchdownTiltCap(const TouchdownAttitudeParams& params,
 void Controller::ResetDisturbanceEstimate(bool airborne) {
   estimate_ = DisturbanceObserverState{};
   estimate_.start_airborne = airborne;
+  thrust_gain_ = ThrustGainState{};
 }
 
 ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                std::optional<double> height_above_pad_m) {
   if (!params_.disturbance_observer.enabled || !Finite(ref, nav, limits, wind_est_I_mps)) {
-    return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero(), height_above_pad_m);
+    return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero(), height_above_pad_m, 1.0);
   }
   estimate_ = observer_.Correct(estimate_, nav.t_ns, nav.r_I_m, nav.v_I_mps);
-  ControlOutput out =
-      Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2, height_above_pad_m);
+  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2,
+                               height_above_pad_m, thrust_gain_.gain);
   out.disturbance_est_active = estimate_.airborne;
+  // The thrust gain is learnt in flight only, from commands the engine could follow.
+  thrust_gain_ = UpdateThrustGain(thrust_gain_, out.thrust_cmd_N, nav.thrust_N,
+                                  estimate_.airborne && !out.thrust_limited,
+                                  vehicle_.engine.time_constant_s,
+                                  vehicle_.engine.thrust_rate_max_Nps,
+                                  params_.disturbance_observer.thrust_gain_time_constant_s,
+                                  params_.period_s);
   // A clipped command (tilt cone, thrust range, vanes) may not be followed: no update from it.
   estimate_ = observer_.Predict(estimate_, ModelAcceleration(nav, out), !out.saturated);
   return out;
@@ -64,8 +72,8 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::Nav
 ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                std::optional<double> height_above_pad_m) const {
-  ControlOutput out =
-      Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2, height_above_pad_m);
+  ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2,
+                               height_above_pad_m, thrust_gain_.gain);
   out.disturbance_est_active = estimate_.airborne;
   return out;
 }
@@ -87,7 +95,8 @@ Vec3 Controller::ModelAcceleration(const gnc::NavState& nav, const ControlOutput
 ControlOutput Controller::Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                    const Vec3& disturbance_I_mps2,
-                                   std::optional<double> height_above_pad_m) const {
+                                   std::optional<double> height_above_pad_m,
+                                   double thrust_gain) const {
   ControlOutput out;
   if (!Finite(ref, nav, limits, wind_est_I_mps)) {
     // Cyclic path: no exception; a status flag and a command that cannot be NaN.
@@ -163,7 +172,11 @@ ControlOutput Controller::Evaluate(const gnc::PositionReference& ref, const gnc:
 
   const AllocationOutput alloc =
       Allocate(vehicle_, f_norm, out.torque_des_B_Nm, nav.thrust_N, lim);
-  out.thrust_cmd_N = alloc.thrust_cmd_N;
+  // A thrust gain below 1 (produced < commanded, learnt in flight) is made up by the command.
+  out.thrust_cmd_N = thrust_gain == 1.0
+                         ? alloc.thrust_cmd_N
+                         : std::clamp(alloc.thrust_cmd_N / thrust_gain, lim.thrust_min_N,
+                                      lim.thrust_max_N);
   out.vane_pitch_rad = alloc.vane_pitch_rad;
   out.vane_yaw_rad = alloc.vane_yaw_rad;
   out.vane_roll_rad = alloc.vane_roll_rad;

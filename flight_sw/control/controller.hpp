@@ -44,11 +44,12 @@ class Controller {
                                    const Vec3& wind_est_I_mps = Vec3::Zero(),
                                    std::optional<double> height_above_pad_m = std::nullopt) const;
 
-  /// Forgets the estimate. airborne: at the next sample estimate at once (control starts in flight)
+  /// Forgets the estimates (disturbance, thrust gain). airborne: at the next sample estimate at once (control starts in flight)
   /// instead of waiting for liftoff_height_m of climb.
   void ResetDisturbanceEstimate(bool airborne);
 
   [[nodiscard]] const DisturbanceObserverState& DisturbanceEstimate() const { return estimate_; }
+  [[nodiscard]] const ThrustGainState& ThrustGainEstimate() const { return thrust_gain_; }
   [[nodiscard]] const DisturbanceObserver& Observer() const { return observer_; }
   [[nodiscard]] const PositionController& Position() const { return position_; }
   [[nodiscard]] const AttitudeController& Attitude() const { return attitude_; }
@@ -58,7 +59,8 @@ class Controller {
   [[nodiscard]] ControlOutput Evaluate(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                        const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                        const Vec3& disturbance_I_mps2,
-                                       std::optional<double> height_above_pad_m) const;
+                                       std::optional<double> height_above_pad_m,
+                                       double thrust_gain) const;
   /// Acceleration of the force the command produces over the period (observer input).
   [[nodiscard]] Vec3 ModelAcceleration(const gnc::NavState& nav, const ControlOutput& out) const;
 
@@ -68,6 +70,7 @@ class Controller {
   AttitudeController attitude_;
   DisturbanceObserver observer_;
   DisturbanceObserverState estimate_;
+  ThrustGainState thrust_gain_;
 };
 
 }  // namespace fsvf::control

@@ -517,3 +517,42 @@ TEST_CASE("landing in a 13 m/s cross wind touches down upright with the touchdow
   CHECK(capped.error_m < 0.3);
   CHECK(capped.vz_mps == Approx(-0.5).margin(0.05));
 }
+
+TEST_CASE("a hidden 5 % thrust loss: the thrust gain estimate keeps the descent rate",
+          "[control][closed_loop][disturbance]") {
+  // Produced = 0.95 x commanded, the measurement shows the produced thrust: the observer's model
+  // (driven by the measured thrust) explains the acceleration and sees no disturbance, so without
+  // the gain estimate the velocity-only vertical loop settles at k_v dv = 0.05 g, dv ~ 0.2 m/s (the
+  // FES figure: 0.72 m/s at touchdown). Hover 10 s, then descend at 0.5 m/s for 6 s.
+  const VehicleParams p = testsim::DtvParams();
+  SimOptions o;
+  o.thrust_efficiency = 0.95;
+  auto ref_fn = [](double t, const gnc::NavState& nav) {
+    gnc::PositionReference ref;
+    ref.r_I_m = kStart;
+    if (t >= 10.0) {
+      ref.r_I_m.x() = nav.r_I_m.x();
+      ref.v_I_mps = Vec3(-0.5, 0.0, 0.0);
+    }
+    return ref;
+  };
+  auto descent = [&](double gain_time_constant_s) {
+    ControlParams cp;
+    cp.disturbance_observer.thrust_gain_time_constant_s = gain_time_constant_s;
+    Controller ctrl(p, cp);
+    ctrl.ResetDisturbanceEstimate(/*airborne=*/true);
+    const auto log = RunClosedLoop(p, ctrl, o, testsim::HoverState(p, kStart), 16.0, ref_fn);
+    return std::pair<double, double>(log.back().s.v_I_mps.x(), ctrl.ThrustGainEstimate().gain);
+  };
+  const auto [vz_gain, gain] = descent(2.0);
+  const auto [vz_none, gain_none] = descent(0.0);
+  const Controller ref(p, ControlParams{});
+  const double dv_pred = 0.05 * 9.80665 / ref.Position().GainVertical()(1);  // k_v dv = 0.05 g
+  INFO("descent rate with the gain estimate " << vz_gain << " m/s (gain " << gain
+                                              << "), without " << vz_none << " m/s, predicted "
+                                              << -0.5 - dv_pred);
+  CHECK(vz_none == Approx(-0.5 - dv_pred).epsilon(0.1));  // the loss is there (test can fail)
+  CHECK(gain_none == 1.0);
+  CHECK(gain == Approx(0.95).epsilon(0.005));
+  CHECK(vz_gain == Approx(-0.5).margin(0.01));
+}

@@ -79,6 +79,31 @@ DisturbanceObserverState DisturbanceObserver::Correct(const DisturbanceObserverS
   return o;
 }
 
+ThrustGainState UpdateThrustGain(const ThrustGainState& s, double thrust_sent_N,
+                                double thrust_meas_N, bool update, double engine_time_constant_s,
+                                double engine_rate_max_Nps, double filter_time_constant_s,
+                                double period_s) {
+  ThrustGainState o = s;
+  if (!o.started) {
+    o.started = true;
+    o.thrust_model_N = thrust_meas_N;  // the engine as it is when control starts
+  }
+  // Ratio at the start of the period (the measurement and the model of the same instant).
+  if (update && filter_time_constant_s > 0.0 && o.thrust_model_N > 0.0 && thrust_meas_N > 0.0 &&
+      std::abs(thrust_sent_N - o.thrust_model_N) <= 0.02 * o.thrust_model_N) {
+    const double k = 1.0 - std::exp(-period_s / filter_time_constant_s);
+    o.gain = std::clamp(o.gain + k * (thrust_meas_N / o.thrust_model_N - o.gain), 0.5, 1.2);
+  }
+  const double a = engine_time_constant_s > 0.0 ? 1.0 - std::exp(-period_s / engine_time_constant_s) : 1.0;
+  double step_N = a * (thrust_sent_N - o.thrust_model_N);
+  if (engine_rate_max_Nps > 0.0) {
+    const double max_step_N = engine_rate_max_Nps * period_s;
+    step_N = std::clamp(step_N, -max_step_N, max_step_N);
+  }
+  o.thrust_model_N += step_N;
+  return o;
+}
+
 DisturbanceObserverState DisturbanceObserver::Predict(const DisturbanceObserverState& s,
                                                       const Vec3& a_model_I_mps2,
                                                       bool model_valid) const {

@@ -36,6 +36,24 @@ struct DisturbanceObserverState {
   bool model_valid = true;       ///< the last prediction's input was a command within the limits
 };
 
+/// Thrust gain estimate: produced / commanded thrust in steady state (1 nominal).
+struct ThrustGainState {
+  bool started = false;
+  double thrust_model_N = 0.0;  ///< the design engine's response to the commands sent
+  double gain = 1.0;            ///< filtered measured / modelled thrust, bounded [0.5, 1.2]
+};
+
+/// One period of the thrust gain estimate (pure). thrust_sent_N: the command sent this period;
+/// thrust_meas_N: the measured (produced) thrust at its start; update: estimate this period
+/// (airborne, command not clipped). The model follows the commands through the design engine's
+/// first-order lag (time_constant_s, exact discretisation) and rate limit; the ratio is taken only
+/// near steady state (model within 2 % of the command), filtered with filter_time_constant_s.
+[[nodiscard]] ThrustGainState UpdateThrustGain(const ThrustGainState& s, double thrust_sent_N,
+                                               double thrust_meas_N, bool update,
+                                               double engine_time_constant_s,
+                                               double engine_rate_max_Nps,
+                                               double filter_time_constant_s, double period_s);
+
 class DisturbanceObserver {
  public:
   /// Solves the dual Riccati equation; throws ConfigError / std::invalid_argument on bad parameters.

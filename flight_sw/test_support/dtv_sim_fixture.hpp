@@ -38,6 +38,9 @@ struct SimOptions {
   /// A constant external force (a wind the controller is not told of, a mass error): the
   /// disturbance the flight software's observer must estimate. Zero: none.
   Vec3 disturbance_force_I_N = Vec3::Zero();
+  /// Hidden thrust efficiency (produced / gross; the measured thrust is the produced one, as in
+  /// vehicle_sim's dispersion). 1: nominal.
+  double thrust_efficiency = 1.0;
 };
 
 // Own Hamilton product and vector rotation (independent of common/math).
@@ -78,7 +81,7 @@ class Sim {
     const double dmax = p_.vanes.deflection_max_rad;
     const double loss = std::min(
         p_.engine.nu_D * (vanes.x() * vanes.x() + vanes.y() * vanes.y()) / (dmax * dmax), p_.engine.nu_D);
-    return gross_N * (1.0 - loss);
+    return o_.thrust_efficiency * gross_N * (1.0 - loss);
   }
   /// Torque about the CoM of the gross thrust through the vanes (vane loss included).
   [[nodiscard]] Vec3 GrossJetTorque_B(double gross_N, double dp, double dy, double dr) const {
@@ -197,7 +200,7 @@ std::vector<Sample> RunClosedLoopImpl(
     nav.q_BI = s.q_BI;
     nav.w_B_radps = s.w_B_radps;
     nav.mass_kg = s.mass_kg;
-    nav.thrust_N = s.thrust_N;
+    nav.thrust_N = o.thrust_efficiency * s.thrust_N;  // measured = produced (before vane loss)
     std::optional<double> height_m;
     if (landing_pad_up_m) height_m = nav.r_I_m.x() - *landing_pad_up_m;
     const ControlOutput u = ctrl.Step(ref_fn(t, nav), nav, lim, wind_est_I_mps, height_m);
