@@ -17,3 +17,8 @@ fsvf_add_test(campaign_test
 add_test(NAME campaign:cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli_test.sh ${CMAKE_BINARY_DIR}/bin
          ${CMAKE_BINARY_DIR}/test_work WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(campaign:cli PROPERTIES LABELS campaign)
+
+# Six rows as the two-process SVF in lockstep beside the FES (~15 s): same verdicts and digests.
+add_test(NAME campaign:svf_lockstep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_svf_test.sh ${CMAKE_BINARY_DIR}/bin
+         ${CMAKE_BINARY_DIR}/test_work WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(campaign:svf_lockstep PROPERTIES LABELS campaign TIMEOUT 300)

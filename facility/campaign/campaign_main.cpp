@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--sample", sample, "a stratified sample of about N rows (every class x variant x vehicle)")
       ->check(CLI::Range(1, 1000000));
   run_cmd->add_option("--ids", ids, "only these rows (comma separated ids)");
-  run_cmd->add_option("--facility", facility, "fes (svf-lockstep: not implemented yet)")
+  run_cmd->add_option("--facility", facility, "fes, or svf-lockstep: the two SVF processes in lockstep (with --sample; FES rows flown beside)")
       ->check(CLI::IsMember({"fes", "svf-lockstep"}));
   run_cmd->add_option("--timeout-s", timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)");
   run_cmd->add_option("--sample-folders", sample_folders, "also write run folders for about N passed rows");
@@ -119,10 +119,6 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run_cmd) {
-      if (facility != "fes") {
-        std::cerr << "campaign: --facility svf-lockstep is not implemented yet (docs/campaign.md)\n";
-        return 2;
-      }
       int shard_i = 0, shard_n = 1;
       if (!shard.empty()) {
         if (std::sscanf(shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 ||
@@ -147,7 +143,10 @@ int main(int argc, char** argv) {
         }
       }
       if (sample > 0) rows = StratifiedSample(rows, sample);
-      WriteSelection(out, rows);
+      const bool svf = facility == "svf-lockstep";
+      // The SVF sample is judged beside the FES rows (the merge adds its rows to runs.csv, facility
+      // svf-lockstep); it becomes the FES selection only when there is none yet.
+      if (!svf || !fs::exists(out + "/selection.txt")) WriteSelection(out, rows);
       const std::vector<Scenario> mine = Shard(rows, shard_i, shard_n);
       RunOptions o;
       o.out_dir = out;
@@ -168,7 +167,11 @@ int main(int argc, char** argv) {
       nlohmann::json info = {{"facility", facility},   {"jobs", jobs},
                              {"wall_time_s", c.wall_s}, {"scenarios_run", c.total - c.skipped},
                              {"shard", shard.empty() ? "0/1" : shard}};
-      std::ofstream(out + "/run.json") << info.dump(1) << "\n";
+      std::ofstream(out + (svf ? "/run.svf-lockstep.json" : "/run.json")) << info.dump(1) << "\n";
+      if (svf && !fs::exists(out + "/run.json")) {
+        std::ofstream(out + "/run.json") << nlohmann::json{{"facility", "fes"}, {"jobs", jobs}, {"wall_time_s", 0.0},
+                                                           {"scenarios_run", 0}, {"shard", "0/1"}}.dump(1) << "\n";
+      }
       if (shard_n > 1) {  // the merge waits for every shard (a dependent job)
         return c.errored > 0 ? 3 : (c.failed > 0 ? 1 : 0);
       }

@@ -74,6 +74,35 @@ std::vector<std::string> SplitSemi(const std::string& s) {
   return out;
 }
 
+// One runs.csv line: the fixed columns (RunsColumns) then the d.NAME values.
+std::string RunsLine(const Scenario& s, const nlohmann::json& r, const std::string& fac,
+                     const std::vector<std::string>& dnames) {
+  const nlohmann::json& m = r["metrics"];
+  auto metric = [&](const char* k) { return m.contains(k) ? m[k] : nlohmann::json(nullptr); };
+  std::vector<std::string> f = {s.id, s.cls, s.variant, s.vehicle, std::to_string(s.index), std::to_string(s.seed),
+                                r["status"].get<std::string>(), Cell(r["verdict"]), Cell(r["reason"]), s.expected};
+  for (const char* k : {"landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg",
+                        "flight_time_s", "plans_applied", "solves", "iterations_median", "iterations_max",
+                        "solve_ms_median", "solve_ms_mean", "solve_ms_max", "solve_ms_min", "replan_reasons",
+                        "modes", "emergency", "min_error", "infeasibility", "command_digest"}) {
+    f.push_back(Cell(metric(k)));
+  }
+  f.push_back(Cell(r["wall_s"]));
+  f.push_back(fac);
+  f.push_back(Join(s.requirements, ";"));
+  f.push_back(s.factor);
+  f.push_back(RerunCommand(s));
+  f.push_back(Cell(metric("touchdown_r_east_m")));
+  f.push_back(Cell(metric("touchdown_r_north_m")));
+  f.push_back(FormatShortest(s.pad_east_m));
+  f.push_back(FormatShortest(s.pad_north_m));
+  for (const std::string& d : dnames) {
+    const auto it = std::find_if(s.dispersed.begin(), s.dispersed.end(), [&](const auto& p) { return p.first == d; });
+    f.push_back(it == s.dispersed.end() ? "" : FormatShortest(it->second));
+  }
+  return CsvLine(f);
+}
+
 }  // namespace
 
 const std::vector<std::string>& RunsColumns() {
@@ -223,31 +252,10 @@ nlohmann::json Merge(const std::string& dir) {
     }
     const std::string rerun = RerunCommand(s);
     if (status != "passed") failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun}});
-
-    std::vector<std::string> f = {s.id, s.cls, s.variant, s.vehicle, std::to_string(s.index), std::to_string(s.seed),
-                                  status, Cell(r["verdict"]), Cell(r["reason"]), s.expected};
-    for (const char* k : {"landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg",
-                          "flight_time_s", "plans_applied", "solves", "iterations_median", "iterations_max",
-                          "solve_ms_median", "solve_ms_mean", "solve_ms_max", "solve_ms_min", "replan_reasons",
-                          "modes", "emergency", "min_error", "infeasibility", "command_digest"}) {
-      f.push_back(Cell(metric(k)));
-    }
-    f.push_back(Cell(r["wall_s"]));
-    f.push_back(fac);
-    f.push_back(Join(s.requirements, ";"));
-    f.push_back(s.factor);
-    f.push_back(rerun);
-    f.push_back(Cell(metric("touchdown_r_east_m")));
-    f.push_back(Cell(metric("touchdown_r_north_m")));
-    f.push_back(FormatShortest(s.pad_east_m));
-    f.push_back(FormatShortest(s.pad_north_m));
-    for (const std::string& d : dnames) {
-      const auto it = std::find_if(s.dispersed.begin(), s.dispersed.end(), [&](const auto& p) { return p.first == d; });
-      f.push_back(it == s.dispersed.end() ? "" : FormatShortest(it->second));
-    }
-    runs_csv += CsvLine(f);
+    runs_csv += RunsLine(s, r, fac, dnames);
 
     const std::string suite = s.cls + "." + s.variant;
+
     std::string tc = "    <testcase name=\"" + Xml(s.id) + "\" classname=\"" + Xml(suite) + "\" time=\"" +
                      Cell(r["wall_s"]) + "\">";
     auto& jc = junit_counts[suite];
@@ -261,13 +269,46 @@ nlohmann::json Merge(const std::string& dir) {
     }
     junit[suite].push_back(tc + "</testcase>\n");
   }
+  // SVF lockstep rows (results/ID.svf-lockstep.json): extra runs.csv rows beside the FES's, compared
+  // with them (verdict and command digest); they do not count in planned/passed (the FES is judged).
+  nlohmann::json svf = {{"rows", 0}, {"same", 0}, {"mismatches", nlohmann::json::array()}};
+  for (const Scenario& s : manifest) {
+    std::string err;
+    const auto sv = ReadResult(dir, ResultKey(s.id, "svf-lockstep"), err);
+    if (!sv) {
+      if (!err.empty()) svf["mismatches"].push_back({{"id", s.id}, {"why", err}});
+      continue;
+    }
+    svf["rows"] = svf["rows"].get<int>() + 1;
+    for (const auto& x : (*sv)["solves"]) {
+      solves_csv += CsvLine({s.id, "svf-lockstep", Cell(x["index"]), Cell(x["reason"]), Cell(x["kind"]),
+                             Cell(x["status"]), Cell(x["iterations"]), Cell(x["solve_ms"])});
+      solve_ms["svf-lockstep"].push_back(x["solve_ms"].get<double>());
+      iterations["svf-lockstep"].push_back(x["iterations"].get<double>());
+    }
+    runs_csv += RunsLine(s, *sv, "svf-lockstep", dnames);
+    const auto fes = ReadResult(dir, s.id, err);
+    auto digest = [](const nlohmann::json& r) { return r["metrics"].value("command_digest", std::string()); };
+    const bool same = fes && (*fes)["verdict"] == (*sv)["verdict"] && !digest(*fes).empty() &&
+                      digest(*fes) == digest(*sv) && (*sv)["status"] != "errored";
+    if (same) {
+      svf["same"] = svf["same"].get<int>() + 1;
+    } else {
+      svf["mismatches"].push_back(
+          {{"id", s.id},
+           {"why", !fes ? std::string("no FES result")
+                        : "FES " + Cell((*fes)["verdict"]) + " " + digest(*fes) + ", SVF " + Cell((*sv)["verdict"]) +
+                              " " + digest(*sv) + ((*sv)["status"] == "errored" ? " (" + Cell((*sv)["reason"]) + ")" : "")}});
+    }
+  }
   // Result files that belong to no row of the plan: the merge would not account for them.
   if (fs::exists(dir + "/results")) {
     std::set<std::string> all_ids;
     for (const Scenario& s : manifest) all_ids.insert(s.id);
     for (const auto& e : fs::directory_iterator(dir + "/results")) {
       const std::string name = e.path().filename().string();
-      if (e.path().extension() == ".json" && !all_ids.count(e.path().stem().string())) reconciled = false;
+      const std::string stem = e.path().stem().string();  // ID or ID.svf-lockstep
+      if (e.path().extension() == ".json" && !all_ids.count(stem.substr(0, stem.find('.')))) reconciled = false;
       (void)name;
     }
   }
@@ -350,6 +391,7 @@ nlohmann::json Merge(const std::string& dir) {
   cov["never_exercised"] = never;
   summary["coverage"] = cov;
   summary["failures"] = failures;
+  if (svf["rows"].get<int>() > 0 || !svf["mismatches"].empty()) summary["svf_lockstep"] = svf;
 
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" + Xml(meta["campaign"].get<std::string>()) +
                     "\" tests=\"" + std::to_string(planned) + "\" failures=\"" + std::to_string(failed) +
@@ -372,6 +414,8 @@ nlohmann::json Merge(const std::string& dir) {
 
 int MergeExitCode(const nlohmann::json& summary) {
   if (summary["errored"].get<int>() > 0 || !summary["reconciled"].get<bool>()) return 3;
+  // The SVF in lockstep must fly every sampled row as the FES did (a facility fault otherwise).
+  if (summary.contains("svf_lockstep") && !summary["svf_lockstep"]["mismatches"].empty()) return 3;
   return summary["failed"].get<int>() > 0 ? 1 : 0;
 }
 

@@ -107,6 +107,10 @@ nlohmann::json ErroredResult(const Scenario& s, const std::string& reason, doubl
   return j;
 }
 
+std::string ResultKey(const std::string& id, const std::string& facility) {
+  return facility == "fes" ? id : id + "." + facility;
+}
+
 std::string ResultPath(const std::string& out_dir, const std::string& id) {
   return out_dir + "/results/" + id + ".json";
 }
@@ -137,7 +141,8 @@ std::optional<nlohmann::json> ReadResult(const std::string& out_dir, const std::
     error = "corrupt result file " + path + ": " + e.what();
     return std::nullopt;
   }
-  const bool ok = j.is_object() && j.contains("id") && j["id"] == id && j.contains("status") &&
+  const std::string row = id.substr(0, id.find('.'));  // ids have no '.'; "ID.svf-lockstep" is the SVF's
+  const bool ok = j.is_object() && j.contains("id") && j["id"] == row && j.contains("status") &&
                   j["status"].is_string() && j.contains("metrics") && j["metrics"].is_object() &&
                   (j["status"] == "passed" || j["status"] == "failed" || j["status"] == "errored");
   if (!ok) {

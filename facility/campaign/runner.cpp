@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "common/config/config_node.hpp"
+#include "common/run/run_record.hpp"
 #include "facility/campaign/result.hpp"
 
 namespace fsvf::campaign {
@@ -49,12 +51,30 @@ void WorkerLoop(const std::vector<Scenario>& rows, const RunOptions& o, int in_f
     const Scenario& s = rows[static_cast<std::size_t>(i)];
     if (Contains(o.inject_crash, s.id)) raise(SIGSEGV);
     if (Contains(o.inject_hang, s.id)) std::this_thread::sleep_for(std::chrono::hours(1));
-    nlohmann::json r = FlyRow(s, o);
-    std::string status = r["status"].get<std::string>();
+    std::string status;
+    nlohmann::json r;
     try {
-      WriteResult(o.out_dir, s.id, r);
+      if (o.facility == "svf-lockstep") {
+        // The FES row beside it (the reference the report compares with), unless already flown.
+        std::string err;
+        if (!ReadResult(o.out_dir, s.id, err)) {
+          RunOptions fes = o;
+          fes.facility = "fes";
+          WriteResult(o.out_dir, s.id, FlyRow(s, fes));
+        }
+        r = FlySvfRow(s, o);
+      } else {
+        r = FlyRow(s, o);
+      }
+      status = r["status"].get<std::string>();
+      WriteResult(o.out_dir, ResultKey(s.id, o.facility), r);
     } catch (const std::exception& e) {
       status = "errored";
+      try {
+        WriteResult(o.out_dir, ResultKey(s.id, o.facility),
+                    ErroredResult(s, std::string("facility fault: ") + e.what(), 0.0, o.facility));
+      } catch (const std::exception&) {  // the merge then reports "no result"
+      }
     }
     const std::string line = std::to_string(i) + " " + status + "\n";
     if (write(out_fd, line.data(), line.size()) < 0) _exit(3);
@@ -108,6 +128,113 @@ std::string DeathReason(int status) {
 
 }  // namespace
 
+namespace {
+
+// Starts argv[0] with its output in `log`; the child dies with its parent (a worker killed on a
+// timeout takes its SVF processes along).
+pid_t Start(const std::vector<std::string>& argv, const std::string& log) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  std::FILE* f = std::fopen(log.c_str(), "w");
+  if (f != nullptr) {
+    dup2(fileno(f), STDOUT_FILENO);
+    dup2(fileno(f), STDERR_FILENO);
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  execv(args[0], args.data());
+  _exit(127);
+}
+
+int Wait(pid_t pid) {
+  int st = 0;
+  if (waitpid(pid, &st, 0) < 0) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+std::string Tail(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return "";
+  std::string text;
+  char buf[512];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  const std::size_t nl = text.rfind('\n');
+  return nl == std::string::npos ? text : text.substr(nl + 1);
+}
+
+}  // namespace
+
+nlohmann::json FlySvfRow(const Scenario& s, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  const auto t0 = Clock::now();
+  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  const fs::path dir = fs::path(o.out_dir) / "svf" / s.id;
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir);
+  // The same mission for all three processes: overrides, the row's vehicle (as a mission key: the
+  // SVF executables take the vehicle from the file) and the seed.
+  std::vector<std::string> mission = {"--mission", s.base};
+  for (const std::string& ov : s.overrides) mission.insert(mission.end(), {"--set", ov});
+  mission.insert(mission.end(), {"--set", "vehicle=" + fs::absolute(s.vehicle_file).lexically_normal().string(),
+                                 "--seed", std::to_string(s.seed)});
+  const std::string link = "udp://127.0.0.1:" + std::to_string(48000 + 2 * (s.index % 4000));
+  auto side = [&](const char* exe, const char* name) {
+    std::vector<std::string> a = {(bin / exe).string()};
+    a.insert(a.end(), mission.begin(), mission.end());
+    a.insert(a.end(), {"--link", link, "--mode", "lockstep", "--out", (dir / name).string(), "--peer-timeout-s", "30"});
+    return a;
+  };
+  const pid_t sim = Start(side("vehicle_sim", "vehicle_sim"), (dir / "vehicle_sim.out").string());
+  const pid_t fsw = Start(side("flight_sw", "flight_sw"), (dir / "flight_sw.out").string());
+  const int rc_sim = Wait(sim), rc_fsw = Wait(fsw);
+  if (rc_sim == 2 || rc_fsw == 2 || rc_sim > 3 || rc_fsw > 3) {
+    const std::string why = rc_sim != 0 && rc_sim != 1 ? Tail((dir / "vehicle_sim.out").string())
+                                                         : Tail((dir / "flight_sw.out").string());
+    return ErroredResult(s, "svf: vehicle_sim exit " + std::to_string(rc_sim) + ", flight_sw exit " +
+                                std::to_string(rc_fsw) + ": " + why, Since(t0), o.facility);
+  }
+  std::vector<std::string> verdict = {(bin / "svf_verdict").string()};
+  verdict.insert(verdict.end(), mission.begin(), mission.end());
+  verdict.insert(verdict.end(), {"--vehicle-run", (dir / "vehicle_sim").string(), "--fsw-run",
+                                 (dir / "flight_sw").string(), "--out", dir.string()});
+  const int rc_verdict = Wait(Start(verdict, (dir / "svf_verdict.out").string()));
+  if (!fs::exists(dir / "summary.json") || rc_verdict == 2 || rc_verdict > 3) {
+    return ErroredResult(s, "svf: svf_verdict exit " + std::to_string(rc_verdict) + ": " +
+                                Tail((dir / "svf_verdict.out").string()), Since(t0), o.facility);
+  }
+  facility::FesResult r;
+  try {
+    r.record = run::ReadSummary(dir / "summary.json");
+  } catch (const std::exception& e) {
+    return ErroredResult(s, std::string("svf: ") + e.what(), Since(t0), o.facility);
+  }
+  if (r.record.fsw) {  // the solves as flight_sw saw them (Table 1 per facility)
+    for (const run::PlanOutcome& p : r.record.fsw->plans) {
+      fsw::PlanRecord pr;
+      pr.id = p.id;
+      pr.reason = p.reason;
+      pr.status = p.applied ? "success" : p.what;
+      pr.kind = p.applied ? p.what : "";
+      pr.solve_ms = p.solve_ms;
+      pr.iterations = p.iterations;
+      pr.applied = p.applied;
+      r.solves.push_back(pr);
+    }
+  }
+  nlohmann::json j = FlownResult(s, r, Since(t0), o.facility);
+  j.erase("cost_s");
+  j["run_folder"] = dir.string();
+  return j;
+}
+
 nlohmann::json FlyRow(const Scenario& s, const RunOptions& o) {
   const auto t0 = Clock::now();
   std::vector<ConfigOverride> overrides;
@@ -156,7 +283,7 @@ RunCounts RunRows(const std::vector<Scenario>& rows, const RunOptions& o) {
   std::vector<int> todo;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::string err;
-    const auto prev = o.resume ? ReadResult(o.out_dir, rows[i].id, err) : std::nullopt;
+    const auto prev = o.resume ? ReadResult(o.out_dir, ResultKey(rows[i].id, o.facility), err) : std::nullopt;
     if (prev && (*prev)["status"] != "errored") {  // errored rows are infrastructure: run again
       ++c.skipped;
       continue;
@@ -195,7 +322,7 @@ RunCounts RunRows(const std::vector<Scenario>& rows, const RunOptions& o) {
   };
   auto fail_row = [&](Worker& w, const std::string& reason) {
     const Scenario& s = rows[static_cast<std::size_t>(w.row)];
-    WriteResult(o.out_dir, s.id, ErroredResult(s, reason, Since(w.started), o.facility));
+    WriteResult(o.out_dir, ResultKey(s.id, o.facility), ErroredResult(s, reason, Since(w.started), o.facility));
     record("errored");
     progress(false, s.id, "errored: " + reason);
   };

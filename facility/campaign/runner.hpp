@@ -32,6 +32,11 @@ struct RunCounts {
 /// Flies one row in this process (the FES, in memory) and returns its result JSON.
 [[nodiscard]] nlohmann::json FlyRow(const Scenario& s, const RunOptions& o);
 
+/// Flies one row as the two-process SVF in lockstep over UDP on loopback (vehicle_sim and flight_sw
+/// beside this executable, the same mission, --set and --seed; then svf_verdict), run folder
+/// DIR/svf/ID; returns its result JSON (facility svf-lockstep). Port 48000 + 2 (index % 4000).
+[[nodiscard]] nlohmann::json FlySvfRow(const Scenario& s, const RunOptions& o);
+
 [[nodiscard]] RunCounts RunRows(const std::vector<Scenario>& rows, const RunOptions& o);
 
 }  // namespace fsvf::campaign

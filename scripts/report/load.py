@@ -160,6 +160,14 @@ _SUMMARY_SCHEMA = [
     (("failures",), list), (("failures", "#", "id"), str), (("failures", "#", "status"), str),
     (("failures", "#", "reason"), (str, type(None))), (("failures", "#", "rerun"), (str, type(None))),
 ]
+# Keys campaign merge writes that older summaries (and the fixture before them) lack: checked when
+# present. A '?' step may be absent.
+_SUMMARY_SCHEMA += [
+    (("requirements", "#", "?criterion"), str), (("requirements", "#", "?errored"), int),
+    (("?svf_lockstep",), dict), (("?svf_lockstep", "rows"), int), (("?svf_lockstep", "same"), int),
+    (("?svf_lockstep", "mismatches"), list), (("?svf_lockstep", "mismatches", "#", "id"), str),
+    (("?svf_lockstep", "mismatches", "#", "why"), str),
+]
 
 
 def _type_name(t):
@@ -192,6 +200,10 @@ def _check(path, pos, doc, pattern, typ):
             return
         if not isinstance(node, dict):
             return  # the parent's type is checked by its own entry
+        if step.startswith("?"):
+            step = step[1:]
+            if step not in node:
+                return
         if step not in node:
             line, col = pos.of(here)
             raise InputError(path, line, col, ".".join(map(str, here + (step,))), "missing key")

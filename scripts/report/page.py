@@ -124,13 +124,18 @@ def _requirements(s, rows):
         p = f"requirements.{k}"
         ids = failing.get(q["id"], [])
         shown = ", ".join(esc(i) for i in ids[:20]) + (f" and {len(ids) - 20} more" if len(ids) > 20 else "")
-        out.append(td(q["id"], p + ".id", "t") + td(q["text"], p + ".text", "t") + td(q["scenarios"], p + ".scenarios")
+        # criterion and errored: written by campaign merge, optional in the schema (older summaries)
+        crit = td(q["criterion"], p + ".criterion", "t") if "criterion" in q else td(None)
+        err = td(q["errored"], p + ".errored", "bad" if q["errored"] else None) if "errored" in q else td(None)
+        out.append(td(q["id"], p + ".id", "t") + td(q["text"], p + ".text", "t") + crit
+                   + td(q["scenarios"], p + ".scenarios")
                    + td(q["passed"], p + ".passed") + td(q["failed"], p + ".failed", "bad" if q["failed"] else None)
-                   + f'<td class="t">{shown or fmt.NULL}</td>')
+                   + err + f'<td class="t">{shown or fmt.NULL}</td>')
     return ("<h2>Requirements verification matrix</h2><p>Requirement &rarr; scenarios that verify it "
-            "&rarr; passed / failed (summary.json); the last column lists the scenarios of runs.csv "
+            "&rarr; passed / failed / errored (summary.json); the last column lists the scenarios of runs.csv "
             "that did not pass.</p>"
-            + _table(["requirement", "text", "scenarios", "passed", "failed", "not passed (runs.csv)"], out))
+            + _table(["requirement", "text", "criterion", "scenarios", "passed", "failed", "errored",
+                      "not passed (runs.csv)"], out))
 
 
 def _factors(rows, solve_failures, folder):
@@ -164,13 +169,27 @@ def _sensitivity(rows, dispersed):
             + _table(["dispersed value", "metric", "n", "rho"], body))
 
 
-def _equivalence(all_rows, primary):
+def _svf_summary(s):
+    """summary.json svf_lockstep (campaign merge): rows, same, and each mismatch with why."""
+    v = s.get("svf_lockstep")
+    if v is None:
+        return ""
+    head = (td(v["rows"], "svf_lockstep.rows") + td(v["same"], "svf_lockstep.same")
+            + td(len(v["mismatches"]), None, "bad" if v["mismatches"] else "ok"))
+    body = [td(m["id"], f"svf_lockstep.mismatches.{k}.id", "t") + td(m["why"], f"svf_lockstep.mismatches.{k}.why", "t")
+            for k, m in enumerate(v["mismatches"])]
+    return ("<p>campaign merge's comparison (summary.json svf_lockstep):</p>"
+            + _table(["SVF rows", "same verdict and digest", "mismatches"], [head])
+            + (_table(["id", "why"], body) if body else ""))
+
+
+def _equivalence(all_rows, primary, summary=None):
     by = collections.defaultdict(dict)
     for r in all_rows:
         by[r["id"]][r["facility"]] = r
     pairs = [(i, f) for i, f in by.items() if primary in f and "svf-lockstep" in f and primary != "svf-lockstep"]
     if not pairs:
-        return ""
+        return "<h2>FES vs SVF lockstep</h2>" + _svf_summary(summary) if summary and "svf_lockstep" in summary else ""
     body, same = [], 0
     for i, f in sorted(pairs):
         a, b = f[primary], f["svf-lockstep"]
@@ -181,7 +200,7 @@ def _equivalence(all_rows, primary):
                     + td(a["command_digest"], None, "t") + td(b["command_digest"], None, "t")
                     + td("yes" if d_ok else "NO", None, "ok" if d_ok else "bad"))
     return (f"<h2>FES vs SVF lockstep</h2><p>{same} of {len(pairs)} rows run by both facilities have the same "
-            "verdict and command digest.</p>"
+            "verdict and command digest.</p>" + (_svf_summary(summary) if summary else "")
             + _table(["id", f"verdict {primary}", "verdict svf-lockstep", "same", f"digest {primary}",
                       "digest svf-lockstep", "same"], body))
 
@@ -220,7 +239,7 @@ def build(folder, summary, runs, dispersed, solves):
         "<h2>Touchdown speed, tilt and fuel</h2>",
         "".join(f'<img src="{h}" alt="{h}" width="640">' for h in hists),
         _solver(summary), _failures(summary), _coverage(summary), _requirements(summary, rows),
-        _factors(rows, solve_failures, out), _sensitivity(rows, dispersed), _equivalence(runs, primary),
+        _factors(rows, solve_failures, out), _sensitivity(rows, dispersed), _equivalence(runs, primary, summary),
         "</body></html>\n"]
     path = os.path.join(out, "index.html")
     with open(path, "w", encoding="utf-8") as f:

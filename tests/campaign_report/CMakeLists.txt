@@ -21,3 +21,9 @@ foreach(b IN ITEMS slurm parallel)
   set_tests_properties(campaign_report:sample_${b} PROPERTIES LABELS campaign TIMEOUT 900
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endforeach()
+
+# The report on real output: a 12-row sample flown by bin/campaign, then check_report.sh (~20-40 s).
+add_test(NAME campaign_report:real_sample
+         COMMAND bash ${_here}/real_report.sh ${CMAKE_BINARY_DIR}/bin/campaign ${_work}/real_sample
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(campaign_report:real_sample PROPERTIES LABELS campaign TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -118,7 +118,7 @@ def cmd_dom(folder, dom_file, probe_html):
     # Every number, string and null the report shows from summary.json, in a data-key cell.
     sections = ("campaign", "campaign_seed", "facility", "planned", "passed", "failed", "errored",
                 "reconciled", "wall_time_s", "scenarios_per_s", "jobs", "git_revision", "groups",
-                "statistics", "solver", "requirements", "coverage", "failures")
+                "statistics", "solver", "requirements", "coverage", "failures", "svf_lockstep")
     n = 0
     for key, v in leaves({k: summary[k] for k in sections if k in summary}):
         cells = dom.keys.get(key)

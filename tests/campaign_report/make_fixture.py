@@ -163,8 +163,9 @@ def make(folder):
     reqs = []
     for rid, text in REQS:
         g = [r for r in fes if rid in r["requirements"].split(";")]
-        reqs.append({"id": rid, "text": text, "scenarios": len(g), "passed": count(g, "passed"),
-                     "failed": len(g) - count(g, "passed")})
+        reqs.append({"id": rid, "text": text, "criterion": "outcome", "scenarios": len(g),
+                     "passed": count(g, "passed"), "failed": len(g) - count(g, "passed") - count(g, "errored"),
+                     "errored": count(g, "errored")})
     summary = {
         "campaign": "fixture", "campaign_seed": 1, "facility": "fes", "planned": len(fes),
         "passed": count(fes, "passed"), "failed": count(fes, "failed"), "errored": count(fes, "errored"),
@@ -181,6 +182,12 @@ def make(folder):
                                          "replan propulsion_fault"]},
         "failures": [{"id": r["id"], "status": r["status"], "reason": r["reason"], "rerun": r["rerun"]}
                      for r in fes if r["status"] != "passed"]}
+    # campaign merge's comparison of the SVF rows with the FES rows (the 0003 digest differs)
+    svf = [r for r in rows if r["facility"] == "svf-lockstep"]
+    bad = [r["id"] for r in svf if r["command_digest"] == "0" * 16]
+    summary["svf_lockstep"] = {"rows": len(svf), "same": len(svf) - len(bad),
+                               "mismatches": [{"id": i, "why": "FES pass, SVF pass: another command digest"}
+                                              for i in bad]}
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
         f.write("\n")
