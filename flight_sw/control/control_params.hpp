@@ -31,7 +31,7 @@ struct AttitudeLqrScales {
 /// with the noise ratio that puts the filter's poles at bandwidth_radps (Butterworth, zeta 0.71).
 struct DisturbanceObserverParams {
   bool enabled = true;
-  double bandwidth_radps = 1.0;       ///< continuous-equivalent natural frequency of the filter
+  double bandwidth_radps = 1.5;       ///< continuous-equivalent natural frequency of the filter
   double max_horizontal_mps2 = 4.0;   ///< bound on |d| East-North (tan 25 deg g = 4.6 m/s^2)
   double max_vertical_mps2 = 3.0;     ///< bound on |d| Up
   /// The estimate runs once the vehicle is this far above where control started (on the pad, the

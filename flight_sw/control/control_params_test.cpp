@@ -94,7 +94,7 @@ TEST_CASE("control section: the disturbance observer's keys", "[control][params]
   CHECK(p.disturbance_observer.liftoff_height_m == 0.3);
   const ControlParams d;
   CHECK(d.disturbance_observer.enabled);
-  CHECK(d.disturbance_observer.bandwidth_radps == 1.0);
+  CHECK(d.disturbance_observer.bandwidth_radps == 1.5);
   for (const char* bad : {"disturbance_observer:\n  bandwidth_radps: 0\n",
                           "disturbance_observer:\n  bandwidth_radps: 6\n",
                           "disturbance_observer:\n  max_vertical_mps2: -1\n",

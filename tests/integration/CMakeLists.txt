@@ -11,7 +11,16 @@ set(FSVF_MISSIONS
   fig9d_wind_gust
   fuel_short
   solver_failure
-  no_trajectory)
+  no_trajectory
+  # defect 5 of issue 10: 10 m/s wind + Dryden turbulence from six directions, gusts at 2-3 m height
+  wind_n_single
+  wind_s_single
+  wind_ne_single
+  wind_e_triple
+  wind_w_triple
+  wind_sw_triple
+  wind_gust_landing_single
+  wind_gust_landing_triple)
 
 foreach(mission IN LISTS FSVF_MISSIONS)
   set(file ${CMAKE_SOURCE_DIR}/config/missions/${mission}.yaml)

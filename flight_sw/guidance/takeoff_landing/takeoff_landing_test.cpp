@@ -57,7 +57,7 @@ TEST_CASE("landing reference: hold the pad and descend; only null lateral veloci
 TEST_CASE("closed loop from idle: takeoff climbs at the reference rate over the pad",
           "[takeoff_landing][closed_loop]") {
   const VehicleParams p = control::testsim::DtvParams();
-  const control::Controller ctrl(p, control::ControlParams{});
+  control::Controller ctrl(p, control::ControlParams{});  // stateful: observer and thrust gain as in flight
   const Vec3 pad = Vec3::Zero();
   control::testsim::SimState s = control::testsim::HoverState(p, pad);
   s.thrust_N = s.mass_kg * 9.80665;  // engine at lift-off thrust
@@ -83,7 +83,7 @@ TEST_CASE("closed loop from idle: takeoff climbs at the reference rate over the 
 TEST_CASE("closed loop: landing from 4 m with a 1 m offset touches down on the pad at 0.5 m/s",
           "[takeoff_landing][closed_loop]") {
   const VehicleParams p = control::testsim::DtvParams();
-  const control::Controller ctrl(p, control::ControlParams{});
+  control::Controller ctrl(p, control::ControlParams{});  // stateful: observer and thrust gain as in flight
   const LandingParams lp;
   for (const bool reachable : {true, false}) {
     control::testsim::SimState s = control::testsim::HoverState(p, kPad + Vec3(4.0, 0.6, -0.8));
