@@ -55,9 +55,10 @@ classes:
       fault: {single: 109, triple: 109}
     params:
       climb_altitude_m: {grid: [20, 50, 80, 110, 150]}
-      # Phases of [liftoff, a lower bound of the touchdown time]; from 0.85 on ("late": the descent's
-      # last seconds and landing guidance) at least 3.5 s before the bound, to a pad 3-25 m from the
-      # landing pad (the divert policy accepts <= 30 m, > 1 m above the pad; docs/flight_sw.md).
+      # Phases of [liftoff, a lower bound of the touchdown time]; from 0.75 on ("late": the descent's
+      # last seconds and landing guidance) at most 3.5 s before the bound, to a pad 3-25 m from the
+      # landing pad (the divert policy accepts <= 30 m, > 1 m above the pad; docs/flight_sw.md);
+      # earlier phases to far pads, at least 9 s before the bound (before landing guidance).
       retarget_phase: {grid: [0.15, 0.3, 0.45, 0.6, 0.75, 0.85, 0.92, 0.97]}
       pad_distance_m: {uniform: [10, 200]}
       pad_bearing_deg: {uniform: [0, 360]}

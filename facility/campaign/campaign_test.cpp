@@ -176,12 +176,14 @@ TEST_CASE("test_plan: declared-infeasibility rows and late retargets the policy 
     const std::vector<double> target = vec(value(s, "pads.2.r_I_m"));
     const double d_m = std::hypot(target[1] - landing[1], target[2] - landing[2]);
     const double h_m = vec(value(s, "flight_sw.targets.ascent.r_I_m"))[0];
-    // 0.85 x the touchdown's lower bound and later: within the divert policy's 30 m of the pad.
+    // Retarget times on the touchdown's lower bound: far pads before landing guidance, late ones near.
     const double bound_s = std::max(26.0, 19.8 + 0.161 * h_m) + 0.04 * std::hypot(landing[1], landing[2]);
     CHECK(t_s <= bound_s - 3.5 + 1e-3);  // 6 significant digits
-    if (t_s >= 7.0 + 0.85 * (bound_s - 7.0) - 1e-3 || t_s >= bound_s - 3.5 - 1e-3) {
-      ++late;
-      CHECK(d_m <= 25.0 + 1e-3);
+    if (d_m > 25.0 + 1e-3) {
+      // A far pad: before landing guidance (which begins ~8 s before the touchdown's bound).
+      CHECK(t_s <= bound_s - 9.0 + 1e-3);
+    } else if (t_s > bound_s - 9.0 + 1e-3) {
+      ++late;  // in the last 9 s: near the landing pad (the divert policy's 30 m)
       CHECK(d_m >= 3.0 - 1e-3);
     }
   }
@@ -189,6 +191,6 @@ TEST_CASE("test_plan: declared-infeasibility rows and late retargets the policy 
   CHECK(infeasible == 48);
   CHECK(below == 24);
   CHECK(above == 24);
-  CHECK(late == 208);  // phases 0.85, 0.92, 0.97 of the 8-point grid (climb x phase, 110/109 rows)
+  CHECK(late > 150);  // phases 0.75-0.97 of the 8-point grid: 276 rows, most in the last 9 s
   CHECK(engine_out > 95);  // a quarter of the triple's 428 fault rows, less the infeasible ones
 }

@@ -136,8 +136,13 @@ double FlightLowerBoundS(double climb_m, double pad_m) {
 // pad is near the landing pad, inside what the divert policy accepts (docs/flight_sw.md: <= 30 m,
 // > 1 m above the pad), and they come at least kLateMarginS before the bound on the touchdown
 // (landing guidance descends at 0.5 m/s from 4 m: 1.75 m height at the latest).
-constexpr double kLatePhase = 0.85;
+// A far retarget (earlier phases) must come before landing guidance, which begins ~8 s before the
+// touchdown (4 m at 0.5 m/s) and rejects pads > 30 m away: at most kFarMarginS before the bound.
+// (Measured: with 0.85 as the threshold, 22 of 90 rows at phase 0.75 retargeted far pads inside
+// landing guidance, were rightly rejected and failed the plan's expectation.)
+constexpr double kLatePhase = 0.75;
 constexpr double kLateMarginS = 3.5;
+constexpr double kFarMarginS = 9.0;
 constexpr double kG0_mps2 = 9.80665;
 
 }  // namespace
@@ -246,7 +251,8 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
           if (cs.name == "RTG") {
             double e = 0, n = 0;
             const double phase = num("retarget_phase", 0.5);
-            if (phase >= kLatePhase && v.count("late_retarget_distance_m")) {
+            const bool late = phase >= kLatePhase && v.count("late_retarget_distance_m") > 0;
+            if (late) {
               // Late: a pad near the landing pad (a divert the policy accepts, or a last-seconds replan).
               bearing(num("late_retarget_distance_m", 10.0), num("retarget_bearing_deg", 0.0), e, n);
               e = Round6(pad_e + e);
@@ -257,7 +263,7 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             set(pad("retarget"), Vec(0, e, n));
             // Phases of the flight: 0 = liftoff, 1 = the touchdown's lower bound (capped before it).
             set("flight_sw.targets.retargets.0.t_s",
-                Num(std::min(kLiftoffS + phase * (bound_s - kLiftoffS), bound_s - kLateMarginS)));
+                Num(std::min(kLiftoffS + phase * (bound_s - kLiftoffS), bound_s - (late ? kLateMarginS : kFarMarginS))));
             // A retarget in ascent changes the descent plan's pad and one in landing guidance is a
             // divert (docs/flight_sw.md): no `retarget` plan then; landing on the new pad is the proof.
             set("pass_criteria.min_plans_applied", "2");
