@@ -103,6 +103,7 @@ gnc::EngineLimits FlightSoftware::ReadFrame(const msg::SensorFrame& f) {
   log_.solver_event = SolverEvent::kNone;
   log_.solver_event_plan_id = 0;
   solver_failure_ = false;
+  if (modes_.Current() != mvm::Mode::kOptimal) abort_to_pad_ = false;  // the emergency has begun
 
   nav_ = gnc::FromSensorFrame(f);
   limits_ = gnc::LimitsFromSensorFrame(f);
@@ -125,7 +126,7 @@ mvm::GuardInputs FlightSoftware::GuardInputsOf(const msg::SensorFrame& f) const 
   in.takeoff_pad_up_m = targets_.TakeoffPad_I_m().x();
   in.landing_pad_up_m = targets_.LandingPad_I_m().x();
   in.first_plan_ready = first_plan_ready_;
-  in.solver_failure = solver_failure_;
+  in.solver_failure = solver_failure_ || abort_to_pad_;
   in.descent_plan_active = active_.valid && active_.spec.phase == mvm::Phase::kDescent;
   if (in.descent_plan_active) {
     in.plan_end_ns = active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
@@ -283,7 +284,7 @@ const char* SafeAction(mvm::Declared why, mvm::Mode m) {
 }
 }  // namespace
 
-void FlightSoftware::Declare(mvm::Declared why, TimeNs t_ns) {
+void FlightSoftware::Declare(mvm::Declared why, TimeNs t_ns, const char* safe_action) {
   if (declared_ != mvm::Declared::kNone && declared_ != mvm::Declared::kUnreachable) return;
   if (why == mvm::Declared::kUnreachable && declared_ == mvm::Declared::kUnreachable) return;
   declared_ = why;
@@ -295,7 +296,8 @@ void FlightSoftware::Declare(mvm::Declared why, TimeNs t_ns) {
     have_result_ = false;
   }
   Event(MakeMvmEvent(t_ns, MvmEventKind::kInfeasible, ModeCode(), ModeCode(), mvm::DeclaredName(why),
-                     SafeAction(why, modes_.Current()), LandingPad()));
+                     safe_action != nullptr ? safe_action : SafeAction(why, modes_.Current()),
+                     LandingPad()));
 }
 
 void FlightSoftware::MonitorFeasibility(const msg::SensorFrame& f) {
@@ -339,7 +341,16 @@ void FlightSoftware::Replan(TimeNs t_ns) {
   in.request_outstanding = outstanding_.active;
   in.plan = &active_.result.trajectory;
   in.plan_t0_ns = active_.t0_ns;
-  if (auto spec = targets_.Update(in)) Issue(*spec, t_ns);
+  auto spec = targets_.Update(in);
+  if (!spec) return;
+  if (spec->phase == mvm::Phase::kDescent && mvm::BeyondRange(spec->problem)) {
+    // No plan to this pad can be flown (docs/flight_sw.md, "Declared infeasibility"): say so, and land
+    // on the closest abort pad through the emergency landing (the solver-failure path of mode 2).
+    Declare(mvm::Declared::kUnreachable, t_ns, "abort_pad_landing");
+    abort_to_pad_ = true;  // raised as a solver failure at the next period's guards
+    return;
+  }
+  Issue(*spec, t_ns);
 }
 
 void FlightSoftware::WriteLog(const msg::SensorFrame& f, const msg::ActuatorCommand& cmd,

@@ -112,7 +112,8 @@ class FlightSoftware {
                                    const gnc::EngineLimits& lim) const;
   void Replan(TimeNs t_ns);
   void MonitorFeasibility(const msg::SensorFrame& f);
-  void Declare(mvm::Declared why, TimeNs t_ns);
+  /// safe_action: the event's words when they differ from the declaration's default (SafeAction).
+  void Declare(mvm::Declared why, TimeNs t_ns, const char* safe_action = nullptr);
   void UpdateLanding(TimeNs t_ns);
   void LogPadStatus(mvm::PadStatus status, TimeNs t_ns);
   void WriteLog(const msg::SensorFrame& f, const msg::ActuatorCommand& cmd, const ModeGuidance& g,
@@ -146,6 +147,7 @@ class FlightSoftware {
   int first_plan_retries_left_ = 0;
   bool first_plan_ready_ = false;
   bool solver_failure_ = false;   // raised this period (failed result or injection)
+  bool abort_to_pad_ = false;     // the descent target is beyond range: emergency landing (Replan)
 
   gnc::NavState nav_;
   gnc::EngineLimits limits_;

@@ -281,6 +281,12 @@ void TargetManager::DeclareInfeasible() {
   pad_reachable_ = false;  // land where the vehicle is
 }
 
+bool BeyondRange(const guidance::OptimalProblem& p) {
+  if (!p.enable_max_speed || !(p.v_max_mps > 0.0)) return false;
+  const Vec3 d = p.rf_I_m - p.r0_I_m;
+  return std::hypot(d.y(), d.z()) > kRangeSpeedFactor * p.v_max_mps * p.tf_max_s;
+}
+
 void TargetManager::OnPlanRejected(const PlanSpec& spec) {
   // Phase change, tracking error and propulsion fault re-trigger by themselves; a retarget does not.
   if (spec.reason == ReplanReason::kRetarget && !emergency_) retarget_replan_pending_ = true;

@@ -74,6 +74,14 @@ struct TargetManagerInput {
   TimeNs plan_t0_ns = 0;                   ///< its start time (t_s = 0)
 };
 
+/// Horizontal range of a descent plan at the speed limit: v_max x tf_max x kRangeSpeedFactor. The
+/// speed limit is soft in the NLP (eq. 26-27, |v| <= v_max + eta): beyond this range a plan still
+/// "reaches" the pad, at several times v_max and climbing hundreds of metres for the glide cone, and no
+/// controller tuned for v_max can fly it (seen: a pad 1500 m away, plans at 30 m/s, a climb to 500 m).
+inline constexpr double kRangeSpeedFactor = 1.5;
+/// True when the problem's target lies beyond that range (horizontal distance start -> target).
+[[nodiscard]] bool BeyondRange(const guidance::OptimalProblem& p);
+
 class TargetManager {
  public:
   TargetManager(const VehicleParams& design_model, const fsw::FlightSwParams& params);

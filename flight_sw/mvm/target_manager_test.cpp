@@ -507,3 +507,22 @@ TEST_CASE("Feasibility monitor: fuel_short declared once, confirm_s after the re
   CHECK(t_declared == (1001 + 20) * 10 * kNsPerMs);
   CHECK(std::string(DeclaredName(got)) == "fuel_short");
 }
+
+TEST_CASE("A descent target beyond 1.5 v_max tf_max is out of range (soft speed limit)", "[target_manager]") {
+  // Seen: a pad 1500 m away with v_max 6 m/s, tf_max 90 s: the NLP met the soft speed limit with
+  // eta ~ 25 m/s (plans at 30 m/s climbing to 500 m); the flight software chased them for 20 s.
+  guidance::OptimalProblem p;
+  p.v_max_mps = 6.0;
+  p.tf_max_s = 90.0;  // range 1.5 * 6 * 90 = 810 m (binary-exact)
+  p.r0_I_m = Vec3(50.0, 0.0, 0.0);
+  p.rf_I_m = Vec3(4.0, 0.0, 810.0);
+  CHECK_FALSE(mvm::BeyondRange(p));  // on the edge: in range
+  p.rf_I_m = Vec3(4.0, 0.0, std::nextafter(810.0, 1e9));
+  CHECK(mvm::BeyondRange(p));
+  p.rf_I_m = Vec3(4.0, 486.0, 648.0);  // 810 m horizontal (3-4-5), altitude ignored
+  CHECK_FALSE(mvm::BeyondRange(p));
+  p.rf_I_m = Vec3(4.0, 486.0, 648.001);
+  CHECK(mvm::BeyondRange(p));
+  p.enable_max_speed = false;  // no speed limit: no range
+  CHECK_FALSE(mvm::BeyondRange(p));
+}

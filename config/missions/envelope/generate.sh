@@ -234,3 +234,19 @@ inf inf_01_single single 111 50 0 -50 min_thrust_above_weight 26.0 "{type: thrus
 inf inf_02_single single 112 50 0 -50 thrust_below_weight 7.0 "{type: thrust_range, t_s: 0.0, thrust_min_N: 130.0, thrust_max_N: 450.0}"
 inf inf_03_triple triple 113 90 -200 0 thrust_below_weight 16.0 "{type: thrust_range, t_s: 15.0, thrust_min_N: 390.0, thrust_max_N: 1100.0}"
 inf inf_04_triple triple 114 60 -35.36 -35.36 min_thrust_above_weight 13.0 "{type: thrust_range, t_s: 12.0, thrust_min_N: 1400.0, thrust_max_N: 2700.0}"
+# A pad outside every reachable set: 1500 m away, v_max 6 m/s and tf_max 90 s (range 1.5 x 6 x 90 = 810 m,
+# docs/flight_sw.md): declared unreachable at the phase change, emergency landing on the abort pad
+# (take-off), judged soft (safe_touchdown).
+clear
+EXPECT="  expect: declared_infeasible
+  infeasibility: unreachable
+  declare_by_s: 20.0
+  safe_touchdown: true
+  landing_pad: landing
+  touchdown_vz_mps: 0.5
+  touchdown_vz_tol_mps: 0.1
+  tilt_max_deg: 5.0
+  rate_norm_max_dps: 10.0"
+OUTCOME="declares the pad unreachable at the phase change and lands softly on the abort pad"
+DESC="climb to 50 m, pad 1500 m North (beyond 1.5 v_max tf_max): declare unreachable (dtv_single)"
+mission inf_05_single single 115 50 0 0 0 1500
