@@ -194,3 +194,32 @@ TEST_CASE("test_plan: declared-infeasibility rows and late retargets the policy 
   CHECK(late > 150);  // phases 0.75-0.97 of the 8-point grid: 276 rows, most in the last 9 s
   CHECK(engine_out > 95);  // a quarter of the triple's 428 fault rows, less the infeasible ones
 }
+
+TEST_CASE("dispersion campaigns: every factor value flies the same scenarios", "[campaign]") {
+  // One factor at a time: row j of block k and row j of block 0 differ only in the factor's key.
+  // (Before: each block drew its own pads and noise, so fuel followed the block, not the factor:
+  // 1.27, 0.93, 1.02, 1.03, 0.84 kg alike for drag, cop and mass.)
+  for (const char* f : {"config/campaigns/dispersion_drag.yaml", "config/campaigns/dispersion_mass.yaml"}) {
+    const CampaignSpec spec = LoadCampaign(f);
+    const std::vector<Scenario> plan = Plan(spec);
+    REQUIRE(spec.factor);
+    const std::size_t per = plan.size() / spec.factor->values.size();
+    REQUIRE(per * spec.factor->values.size() == plan.size());
+    std::set<std::string> factors;
+    for (std::size_t i = per; i < plan.size(); ++i) {
+      const Scenario& a = plan[i % per];
+      const Scenario& b = plan[i];
+      CHECK(a.seed == b.seed);
+      REQUIRE(a.overrides.size() == b.overrides.size());
+      for (std::size_t k = 0; k < a.overrides.size(); ++k) {
+        if (a.overrides[k].rfind(spec.factor->key + "=", 0) == 0) {
+          CHECK(a.overrides[k] != b.overrides[k]);
+        } else {
+          CHECK(a.overrides[k] == b.overrides[k]);
+        }
+      }
+      factors.insert(b.factor);
+    }
+    CHECK(factors.size() == spec.factor->values.size() - 1);
+  }
+}

@@ -197,13 +197,16 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
           if (kept.empty()) throw ConfigError(spec.path + ": variants.fault: no fault kind enabled for " + vehicle);
           p.dist.texts = kept;
         }
+        const int group_start = index;
         for (int g = 0; g < count; ++g, ++index) {
           Scenario s;
           s.cls = cs.name;
           s.variant = variant;
           s.vehicle = vehicle;
           s.index = index;
-          s.seed = ScenarioSeed(spec.seed, index);
+          // One factor at a time: every value flies the same scenarios (draws and noise seed of the
+          // row's position in its block), so only the factor differs between blocks.
+          s.seed = ScenarioSeed(spec.seed, spec.factor ? group_start + g % cit->second : index);
           char idbuf[64];
           std::snprintf(idbuf, sizeof idbuf, "%s-%s-%s-%04d", cs.name.c_str(), variant.c_str(), vehicle.c_str(), g);
           s.id = idbuf;
