@@ -161,8 +161,13 @@ Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
   if (c.expect == ExpectedOutcome::kMinErrorLanding && !f.min_error_used) {
     fail("expected the min-landing-error guidance, it was not used");
   }
-  if (c.expect == ExpectedOutcome::kLanding && (f.emergency || f.min_error_used)) {
-    fail(f.emergency ? "unexpected emergency landing" : "unexpected min-landing-error guidance");
+  // A min-error plan that reached the pad (< 0.1 m, the pad_status event) is a plan to the pad: the
+  // glide-cone fallback of the guidance (docs/guidance.md). One that missed it declared the pad
+  // unreachable: that is what `landing` forbids.
+  const bool unreachable = f.declared_infeasibility && *f.declared_infeasibility == "unreachable";
+  if (c.expect == ExpectedOutcome::kLanding && (f.emergency || unreachable)) {
+    fail(f.emergency ? "unexpected emergency landing"
+                     : "pad declared unreachable (the min-landing-error plan missed it)");
   }
   v.pass = v.failures.empty();
   return v;

@@ -52,7 +52,15 @@ TEST_CASE("A nominal landing passes and each violated limit fails on its own", "
   CHECK(fails([](FlightFacts& f) { f.rate_norm_dps = 10.5; }));
   CHECK(fails([](FlightFacts& f) { f.plan_reasons = {"first_plan", "tracking_error"}; }));
   CHECK(fails([](FlightFacts& f) { f.emergency = true; }));
-  CHECK(fails([](FlightFacts& f) { f.min_error_used = true; }));
+  CHECK(fails([](FlightFacts& f) {
+    f.min_error_used = true;  // a min-error plan that missed the pad declared it unreachable
+    f.declared_infeasibility = "unreachable";
+  }));
+  // A min-error plan that reached the pad (the glide-cone fallback) is a landing on it: 33 of 2576
+  // campaign rows failed on "unexpected min-landing-error guidance" 0.1-13 cm from the pad.
+  FlightFacts reached = GoodLanding();
+  reached.min_error_used = true;
+  CHECK(Evaluate(c, reached).pass);
   // Limits are inclusive: exactly at the bound passes.
   FlightFacts edge = GoodLanding();
   edge.landing_error_m = 1.0;
