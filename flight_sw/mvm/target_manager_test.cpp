@@ -357,7 +357,7 @@ TEST_CASE("Feasibility monitor: thrust below weight and minimum thrust above wei
   in.mass_kg = 60.0;
   in.limits = {130.0, 900.0, 0.5};
   for (int k = 0; k < 100; ++k) {
-    in.t_ns = k * 10 * kNsPerMs;
+    in.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     CHECK(mon.Update(in) == Declared::kNone);
   }
   // T_max drops to 600 N at 1.0 s: declared once, 0.2 s later.
@@ -365,7 +365,7 @@ TEST_CASE("Feasibility monitor: thrust below weight and minimum thrust above wei
   Declared got = Declared::kNone;
   TimeNs t_declared = 0;
   for (int k = 100; k < 200; ++k) {
-    in.t_ns = k * 10 * kNsPerMs;
+    in.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     const Declared d = mon.Update(in);
     if (d != Declared::kNone) {
       CHECK(got == Declared::kNone);  // once
@@ -386,7 +386,7 @@ TEST_CASE("Feasibility monitor: no judgement without a running engine; a blip is
   in.limits = {700.0, 900.0, 0.5};  // min thrust above weight ...
   in.engine_running = false;        // ... but the engine is still starting
   for (int k = 0; k < 100; ++k) {
-    in.t_ns = k * 10 * kNsPerMs;
+    in.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     CHECK(mon.Update(in) == Declared::kNone);
   }
   in.engine_running = true;
@@ -490,7 +490,7 @@ TEST_CASE("Feasibility monitor: fuel_short declared once, confirm_s after the re
   TimeNs t_declared = 0;
   int declarations = 0;
   for (int k = 0; k <= 1500; ++k) {
-    in.t_ns = k * 10 * kNsPerMs;
+    in.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     in.height_m = 10.0 + 0.01 * k;
     // A one-period mass blip 1 s before the crossing is not declared (confirm_s).
     in.mass_kg = k == 900 ? 63.5 : 64.0;
@@ -504,7 +504,7 @@ TEST_CASE("Feasibility monitor: fuel_short declared once, confirm_s after the re
   CHECK(declarations == 1);
   CHECK(got == Declared::kFuelShort);
   // First short at k = 1001 (h = 20.01 m; 20.00 is the edge, not short), confirmed 0.2 s later.
-  CHECK(t_declared == (1001 + 20) * 10 * kNsPerMs);
+  CHECK(t_declared == TimeNs{1001 + 20} * 10 * kNsPerMs);
   CHECK(std::string(DeclaredName(got)) == "fuel_short");
 }
 

@@ -226,12 +226,13 @@ void GuidanceNlp::Setup(const OptimalProblem& p, ProblemKind kind, int nodes, do
   g_u_.assign(static_cast<std::size_t>(m_), 0.0);
   g_scale_.assign(static_cast<std::size_t>(m_), 1.0);
   for (int k = 0; k < nk; ++k) {
-    for (int j = 0; j < 3; ++j) {
-      g_scale_[static_cast<std::size_t>(10 * k + j)] = 1.0 / Lr;
-      g_scale_[static_cast<std::size_t>(10 * k + 3 + j)] = 1.0 / Vr;
-      g_scale_[static_cast<std::size_t>(10 * k + 7 + j)] = 1.0 / F;
+    const std::size_t row = 10 * static_cast<std::size_t>(k);  // the 10 dynamics rows of stage k
+    for (std::size_t j = 0; j < 3; ++j) {
+      g_scale_[row + j] = 1.0 / Lr;
+      g_scale_[row + 3 + j] = 1.0 / Vr;
+      g_scale_[row + 7 + j] = 1.0 / F;
     }
-    g_scale_[static_cast<std::size_t>(10 * k + 6)] = 1.0 / Mf;
+    g_scale_[row + 6] = 1.0 / Mf;
   }
   for (std::size_t r = 0; r < path_rows_.size(); ++r) {
     const std::size_t row = static_cast<std::size_t>(n_dyn_rows_) + r;
@@ -296,7 +297,9 @@ std::vector<KktLayout> GuidanceNlp::KktLayouts() const {
   using Kind = KktLayout::Kind;
   std::vector<int> var_stage(static_cast<std::size_t>(n_), KktLayout::kArrow);
   for (int k = 0; k < nodes_; ++k) {
-    for (int j = 0; j < kNodeVars; ++j) var_stage[static_cast<std::size_t>(kNodeVars * k + j)] = k;
+    for (int j = 0; j < kNodeVars; ++j) {
+      var_stage[static_cast<std::size_t>(kNodeVars) * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] = k;
+    }
   }
   for (int k = 0; k + 1 < nodes_; ++k) {
     for (int j = 0; j < 3; ++j) var_stage[static_cast<std::size_t>(U(k, j))] = k;
@@ -437,7 +440,7 @@ void GuidanceNlp::WalkHessian(const double* x, double sigma, const double* lambd
     ad::Jet2<kZ> Q[10];
     IntervalJets(x, *this, k, d, Q);
     const int zi[kZ] = {Mass(k), T(k, 0), T(k, 1), T(k, 2), U(k, 0), U(k, 1), U(k, 2), Tf()};
-    const double* lk = lambda + 10 * k;
+    const double* lk = lambda + static_cast<std::ptrdiff_t>(10) * k;
     std::size_t t = 0;
     for (std::size_t a = 0; a < kZ; ++a) {
       for (std::size_t b = 0; b <= a; ++b, ++t) {
@@ -515,7 +518,7 @@ void GuidanceNlp::EvalConstraints(const double* x, double* g) const {
       u[j] = x[U(k, j)];
     }
     IntervalQ(x[Mass(k)], T, u, x[Tf()], d, Q);
-    double* gk = g + 10 * k;
+    double* gk = g + static_cast<std::ptrdiff_t>(10) * k;
     for (int j = 0; j < 3; ++j) {
       gk[j] = x[R(k + 1, j)] - x[R(k, j)] - h * x[V(k, j)] - Q[j];
       gk[3 + j] = x[V(k + 1, j)] - x[V(k, j)] - Q[3 + j];
