@@ -190,7 +190,8 @@ CampaignSpec LoadCampaign(const std::string& path) {
   }
   variants.Finish();
   for (const ClassSpec& c : s.classes) {
-    for (const auto& [variant, per] : c.counts) {
+    for (const auto& count : c.counts) {
+      const std::string& variant = count.first;  // a named reference: lambdas cannot capture bindings (C++17)
       const bool defined = std::any_of(s.variants.begin(), s.variants.end(),
                                        [&](const VariantSpec& v) { return v.name == variant; });
       if (!defined) root.Fail("variants", "class " + c.name + " counts variant " + variant + ", not defined here");

@@ -144,6 +144,7 @@ pid_t Start(const std::vector<std::string>& argv, const std::string& log) {
     dup2(fileno(f), STDERR_FILENO);
   }
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   execv(args[0], args.data());
@@ -340,6 +341,7 @@ RunCounts RunRows(const std::vector<Scenario>& rows, const RunOptions& o) {
       }
     }
     std::vector<pollfd> fds;
+    fds.reserve(workers.size());
     for (const Worker& w : workers) fds.push_back({w.from_fd, POLLIN, 0});
     (void)poll(fds.data(), fds.size(), 100);
     for (std::size_t k = 0; k < workers.size(); ++k) {
