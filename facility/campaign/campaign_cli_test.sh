@@ -6,6 +6,7 @@
 #   campaign_cli_test.sh BIN_DIR WORK_DIR
 set -euo pipefail
 bin=$1; out=$2/campaign_cli
+mkdir -p "$2"  # a fresh build tree has no test_work/ yet
 rm -rf "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 py() { /usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); $1"; }

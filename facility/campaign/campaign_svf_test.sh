@@ -7,6 +7,7 @@
 #   campaign_svf_test.sh BIN_DIR WORK_DIR
 set -euo pipefail
 bin=$1; out=$2/campaign_svf
+mkdir -p "$2"  # a fresh build tree has no test_work/ yet
 rm -rf "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 ids=1D-nominal-single-0000,3D-robust-triple-0001,RTG-nominal-single-0035,RTG-fault-triple-0003
