@@ -151,6 +151,7 @@ PlanSpec TargetManager::Make(ReplanReason reason, Phase phase, TimeNs t_apply_ns
   s.t_apply_ns = t_apply_ns;
   s.limits = Effective(in.limits);
   s.problem = BuildProblem(phase, pr.r_I_m, pr.v_I_mps, pr.thrust_I_N, pr.mass_kg, in.limits);
+  if (phase == Phase::kDescent) descent_request_out_ = true;
   return s;
 }
 
@@ -163,8 +164,9 @@ std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
       landing_pad_ = rts[static_cast<std::size_t>(next_retarget_)].pad_index;
       pad_reachable_ = true;
       committed_min_error_ = false;
-      // In ascent the descent plan will simply use the new pad.
-      retarget_replan_pending_ = phase_ == Phase::kDescent;
+      // In ascent the descent plan will simply use the new pad, unless that plan is already being
+      // solved for the old one (the phase-change request is out): then it is replanned once applied.
+      retarget_replan_pending_ = phase_ == Phase::kDescent || descent_request_out_;
     }
     ++next_retarget_;
   }
@@ -203,6 +205,7 @@ std::optional<PlanSpec> TargetManager::Update(const TargetManagerInput& in) {
 
 PadStatus TargetManager::OnPlanApplied(const PlanSpec& spec, const guidance::SolveResult& result,
                                        TimeNs t0_ns) {
+  descent_request_out_ = false;
   phase_ = spec.phase;
   plan_limits_ = spec.limits;
   have_plan_ = true;
@@ -288,6 +291,7 @@ bool BeyondRange(const guidance::OptimalProblem& p) {
 }
 
 void TargetManager::OnPlanRejected(const PlanSpec& spec) {
+  descent_request_out_ = false;
   // Phase change, tracking error and propulsion fault re-trigger by themselves; a retarget does not.
   if (spec.reason == ReplanReason::kRetarget && !emergency_) retarget_replan_pending_ = true;
 }

@@ -156,6 +156,7 @@ class TargetManager {
   bool pad_reachable_ = true;
   bool emergency_ = false;
   bool retarget_replan_pending_ = false;
+  bool descent_request_out_ = false;  // a descent plan was asked for (Make) and is not applied/rejected yet
   bool diverting_ = false;
   bool declared_ = false;
   bool committed_min_error_ = false;

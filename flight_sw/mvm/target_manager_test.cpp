@@ -193,6 +193,26 @@ TEST_CASE("Retarget: in descent a new plan to the new pad; in ascent the descent
     REQUIRE(s.has_value());
     CHECK(s->reason == ReplanReason::kRetarget);
   }
+  SECTION("ascent, while the phase-change plan (to the old pad) is being solved: replanned once applied") {
+    // Campaign RTG-robust-single-0046: retarget 0.26 s after the phase-change request; the descent
+    // plan flew to the old pad and landing guidance began 172 m from the new one (no touchdown in 180 s).
+    fsw::FlightSwParams q = ThreePadParams();
+    q.targets.retargets = {{SecondsToNs(29.6), 2}};
+    Flying f(q, Phase::kAscent);
+    const auto pc = f.tm.Update(f.At(19.5));
+    REQUIRE(pc.has_value());
+    REQUIRE(pc->reason == ReplanReason::kPhaseChange);
+    CHECK(pc->problem.rf_I_m.isApprox(Vec3(4.0, -100, 50)));  // the old pad
+    auto in = f.At(19.6);
+    in.request_outstanding = true;
+    CHECK_FALSE(f.tm.Update(in).has_value());
+    CHECK(f.tm.LandingPadIndex() == 2);
+    (void)f.tm.OnPlanApplied(*pc, ResultOf(f.plan), pc->t_apply_ns);
+    const auto s = f.tm.Update(f.At(20.1));
+    REQUIRE(s.has_value());
+    CHECK(s->reason == ReplanReason::kRetarget);
+    CHECK(s->problem.rf_I_m.isApprox(Vec3(4.0, -40, -40)));
+  }
   SECTION("ascent") {
     Flying f(p, Phase::kAscent);
     CHECK_FALSE(f.tm.Update(f.At(5.0)).has_value());
