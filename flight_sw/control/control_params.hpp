@@ -55,7 +55,7 @@ struct DisturbanceObserverParams {
 struct TouchdownAttitudeParams {
   bool enabled = true;
   double tilt_max_rad = 3.5 * kDegToRad;            ///< body-tilt cap at and below height_m
-  double height_m = 0.1;                            ///< height above the pad of the cap's floor
+  double height_m = 0.3;                            ///< height above the pad of the cap's floor
   double ramp_rad_per_m = 15.0 * kDegToRad;         ///< growth of the cap per metre above height_m
   double offset_m = 0.6;                            ///< horizontal error the cap is kept up to
   double offset_ramp_rad_per_m = 10.0 * kDegToRad;  ///< growth per metre of error beyond offset_m

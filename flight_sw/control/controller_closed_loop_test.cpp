@@ -460,11 +460,11 @@ TEST_CASE("the gyroscopic term cancels w x Jw: rates on two axes", "[control][at
 
 TEST_CASE("touchdown tilt cap: floor, height ramp, offset ramp, none when not landing",
           "[control][touchdown]") {
-  const TouchdownAttitudeParams t;  // 3.5 deg at <= 0.1 m, +15 deg/m above, +10 deg/m beyond 0.6 m
+  const TouchdownAttitudeParams t;  // 3.5 deg at <= 0.3 m, +15 deg/m above, +10 deg/m beyond 0.6 m
   CHECK(std::isinf(TouchdownTiltCap(t, std::nullopt, 0.0)));
-  CHECK(TouchdownTiltCap(t, 0.1, 0.0) == Approx(3.5 * kDegToRad).epsilon(1e-12));
+  CHECK(TouchdownTiltCap(t, 0.3, 0.0) == Approx(3.5 * kDegToRad).epsilon(1e-12));
   CHECK(TouchdownTiltCap(t, -0.2, 0.0) == Approx(3.5 * kDegToRad).epsilon(1e-12));
-  CHECK(TouchdownTiltCap(t, 0.5, 0.3) == Approx((3.5 + 0.4 * 15.0) * kDegToRad).epsilon(1e-12));
+  CHECK(TouchdownTiltCap(t, 0.7, 0.3) == Approx((3.5 + 0.4 * 15.0) * kDegToRad).epsilon(1e-12));
   CHECK(TouchdownTiltCap(t, 0.0, 1.1) == Approx((3.5 + 0.5 * 10.0) * kDegToRad).epsilon(1e-12));
   TouchdownAttitudeParams off = t;
   off.enabled = false;
