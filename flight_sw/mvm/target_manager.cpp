@@ -69,7 +69,13 @@ guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0
   p.mass_dry_kg = vehicle_.mass.mass_dry_kg + reserve_kg;
   p.r0_I_m = r0_I_m;
   p.v0_I_mps = v0_I_mps;
+  // The plan's node-0 thrust is fixed (the spool state): after a fault that narrowed the range it may
+  // lie outside the new range the engine now clamps to; a node 0 outside the bounds made the replan
+  // infeasible from its first row (numerical_failure after 300 iterations, then an emergency landing).
   p.thrust0_I_N = thrust0_I_N;
+  const double t0_N = thrust0_I_N.norm();
+  if (t0_N > lim.thrust_max_N && t0_N > 0.0) p.thrust0_I_N = thrust0_I_N * (lim.thrust_max_N / t0_N);
+  if (t0_N < lim.thrust_min_N && t0_N > 0.0) p.thrust0_I_N = thrust0_I_N * (lim.thrust_min_N / t0_N);
   if (phase == Phase::kAscent) {
     p.rf_I_m = params_.targets.ascent_r_I_m;
     p.vf_I_mps = params_.targets.ascent_v_I_mps;

@@ -546,3 +546,18 @@ TEST_CASE("A descent target beyond 1.5 v_max tf_max is out of range (soft speed 
   p.enable_max_speed = false;  // no speed limit: no range
   CHECK_FALSE(mvm::BeyondRange(p));
 }
+
+TEST_CASE("A replan after a fault starts from the thrust clamped into the new range", "[mvm][target_manager]") {
+  // Node 0's thrust is fixed to the predicted spool state; after a fault narrowed the range it may
+  // lie outside it (the engine clamps), and the problem was infeasible from its first row.
+  const TargetManager tm(DtvVehicle(), ThreePadParams());
+  const gnc::EngineLimits faulted{300.0, 700.0, 10.0 * kDegToRad};
+  const Vec3 r0(40.0, 0.0, 0.0), v0(-2.0, 0.0, 0.0);
+  const auto high = tm.BuildProblem(Phase::kDescent, r0, v0, Vec3(720.0, 0.0, 96.0), 60.0, faulted);
+  CHECK(high.thrust0_I_N.norm() == Approx(700.0).epsilon(1e-12));
+  CHECK(high.thrust0_I_N.normalized().isApprox(Vec3(720.0, 0.0, 96.0).normalized()));  // direction kept
+  const auto low = tm.BuildProblem(Phase::kDescent, r0, v0, Vec3(200.0, 0.0, 0.0), 60.0, faulted);
+  CHECK(low.thrust0_I_N.isApprox(Vec3(300.0, 0.0, 0.0)));
+  const auto inside = tm.BuildProblem(Phase::kDescent, r0, v0, Vec3(500.0, 0.0, 0.0), 60.0, faulted);
+  CHECK(inside.thrust0_I_N == Vec3(500.0, 0.0, 0.0));
+}
