@@ -19,31 +19,35 @@ def _save(fig, folder, name):
     return name
 
 
-def landing_scatter(rows, folder, name="landing_scatter.png"):
-    """Touchdown minus pad, East/North, with the 1 m circle (the reference's Figure 10)."""
+def landing_scatter(rows, folder, name="landing_scatter.png", frame_m=3.0):
+    """Touchdown minus pad, East/North, with the 1 m circle (the reference's Figure 10). Only rows that
+    expect a landing on their pad: a declared infeasibility's safe landing is not aimed at the pad.
+    The frame is +-frame_m (the 1 m circle stays readable); touchdowns outside it are counted."""
     fig, ax = plt.subplots(figsize=(6.4, 6.4))
     t = np.linspace(0.0, 2.0 * np.pi, 361)
     ax.plot(np.cos(t), np.sin(t), "k--", lw=1, label="1 m")
-    lim, shown = 1.5, 0
+    shown, outside = 0, 0
     for status, colour in STATUS_COLOURS.items():
         for cls, marker in CLASS_MARKERS.items():
             pts = [(r["touchdown_r_east_m"] - r["pad_east_m"], r["touchdown_r_north_m"] - r["pad_north_m"])
                    for r in rows if r["status"] == status and r["class"] == cls
+                   and str(r.get("expected") or "landing").startswith("landing")
                    and None not in (r["touchdown_r_east_m"], r["touchdown_r_north_m"], r["pad_east_m"],
                                     r["pad_north_m"])]
             if not pts:
                 continue
             e, n = np.array(pts).T
             shown += len(pts)
-            lim = max(lim, float(np.max(np.abs(np.concatenate([e, n])))) * 1.1)
-            ax.scatter(e, n, s=12, c=colour, marker=marker, alpha=0.7, label=f"{cls} {status} ({len(pts)})")
-    ax.set_xlim(-lim, lim)
-    ax.set_ylim(-lim, lim)
+            outside += int(np.sum(np.maximum(np.abs(e), np.abs(n)) > frame_m))
+            ax.scatter(np.clip(e, -frame_m, frame_m), np.clip(n, -frame_m, frame_m), s=12, c=colour,
+                       marker=marker, alpha=0.7, label=f"{cls} {status} ({len(pts)})")
+    ax.set_xlim(-frame_m * 1.05, frame_m * 1.05)
+    ax.set_ylim(-frame_m * 1.05, frame_m * 1.05)
     ax.set_aspect("equal")
     ax.grid(True, alpha=0.3)
     ax.set_xlabel("touchdown East - pad East [m]")
     ax.set_ylabel("touchdown North - pad North [m]")
-    ax.set_title(f"Landing error, {shown} touchdowns")
+    ax.set_title(f"Landing error: {shown} landings ({outside} beyond {frame_m:g} m, on the edge)")
     ax.legend(fontsize=7, loc="upper right")
     return _save(fig, folder, name), shown
 
