@@ -42,4 +42,12 @@ id=$(/usr/bin/python3 -c "import csv; print(next(r['id'] for r in csv.DictReader
 rc=0; "$bin/campaign" rerun "$id" --out "$out" > "$out.rerun.log" || rc=$?
 grep -q "bit-identical" "$out.rerun.log" || fail "rerun $id: $(cat "$out.rerun.log")"
 [ $rc -ne 3 ] || fail "rerun exit 3"
+# Shards sharing a folder re-plan it at the same time (campaign-parallel, Slurm arrays): eight
+# concurrent plans into one folder all succeed (a shared manifest.csv.tmp lost the rename in CI).
+pids=()
+for i in 1 2 3 4 5 6 7 8; do
+  "$bin/campaign" plan --campaign config/campaigns/test_plan.yaml --out "$out/concurrent" > "$out.plan_$i.log" 2>&1 &
+  pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p" || fail "concurrent campaign plan: $(cat "$out".plan_*.log | grep -m1 -i 'cannot')"; done
 echo "campaign cli: ok"

@@ -1,5 +1,6 @@
 #include "facility/campaign/merge.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,9 @@ namespace fsvf::campaign {
 namespace {
 
 void WriteAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
+  // Per-process temporary name: shards sharing a folder re-plan it at the same time (campaign-parallel
+  // shards lost the manifest to "cannot rename manifest.csv.tmp"); the last rename wins, same content.
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;

@@ -1,5 +1,6 @@
 #include "facility/campaign/plan.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -481,7 +482,9 @@ void WriteManifest(const std::string& path, const std::vector<Scenario>& plan) {
     }
     text += CsvLine(f);
   }
-  const std::string tmp = path + ".tmp";
+  // Per-process temporary name: shards sharing a folder re-plan it at the same time (campaign-parallel
+  // shards lost the manifest to "cannot rename manifest.csv.tmp"); the last rename wins, same content.
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;

@@ -1,5 +1,6 @@
 #include "facility/campaign/result.hpp"
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -117,7 +118,9 @@ std::string ResultPath(const std::string& out_dir, const std::string& id) {
 
 void WriteResult(const std::string& out_dir, const std::string& id, const nlohmann::json& result) {
   const std::string path = ResultPath(out_dir, id);
-  const std::string tmp = path + ".tmp";
+  // Per-process temporary name: shards sharing a folder re-plan it at the same time (campaign-parallel
+  // shards lost the manifest to "cannot rename manifest.csv.tmp"); the last rename wins, same content.
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     out << result.dump() << '\n';
