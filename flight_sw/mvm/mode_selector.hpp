@@ -71,8 +71,8 @@ using ModeTable = std::array<std::array<TableEntry, kSignalCount>, kModeCount>;
 
 /// One row of the declarative table: (mode, signal) -> entry.
 struct ModeRow {
-  Mode mode;
-  Signal signal;
+  Mode mode = Mode::kEngineOff;
+  Signal signal = Signal::kStartCommand;
   TableEntry entry;
 };
 inline constexpr int kModeRowCount = kModeCount * kSignalCount;
