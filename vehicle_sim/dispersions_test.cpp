@@ -21,17 +21,6 @@ namespace {
 
 const std::string kDir = std::string(FSVF_SOURCE_DIR) + "/vehicle_sim/test_data/";
 
-SimMissionParams Airborne(double thrust_N) {
-  SimMissionParams m;
-  m.header.pads = {{"takeoff", Vec3::Zero()}};
-  m.touchdown_pad = "takeoff";
-  m.integrator.rel_tol = m.integrator.abs_tol = 1e-10;
-  m.initial.r_I_m = Vec3(1000, 0, 0);
-  m.initial.engine_running = true;
-  m.initial.thrust_N = thrust_N;
-  return m;
-}
-
 ModelParams Params(const DispersionParams& d) {
   return MakeModelParams(TestVehicle(), EnvironmentParams{}, d);
 }

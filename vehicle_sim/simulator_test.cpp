@@ -17,17 +17,6 @@ using namespace fsvf::vsim::test;
 
 namespace {
 
-SimMissionParams Airborne(double thrust_N) {
-  SimMissionParams m;
-  m.header.pads = {{"takeoff", Vec3::Zero()}};
-  m.touchdown_pad = "takeoff";
-  m.integrator.rel_tol = m.integrator.abs_tol = 1e-10;
-  m.initial.r_I_m = Vec3(1000, 0, 0);
-  m.initial.engine_running = true;
-  m.initial.thrust_N = thrust_N;
-  return m;
-}
-
 FaultParams Fault(FaultType type, double t_s) {
   FaultParams f;
   f.type = type;

@@ -29,6 +29,18 @@ void Period(ModeManager& m, const GuardInputs& in) {
   }
 }
 
+// On the pad: start command, then the first plan with the engine running: takeoff guidance.
+void ToTakeoff(ModeManager& m, GuardInputs& in) {
+  in.on_ground = true;
+  in.t_ns = kNsPerSecond;
+  Period(m, in);
+  in.engine_state = msg::EngineState::kRunning;
+  in.first_plan_ready = true;
+  in.t_ns += 10 * kNsPerMs;
+  Period(m, in);
+  REQUIRE(m.Current() == Mode::kTakeoff);
+}
+
 }  // namespace
 
 TEST_CASE("Every signal has exactly one guard in the evaluation order", "[mode_manager]") {
@@ -72,14 +84,7 @@ TEST_CASE("Touchdown is believed only after the vehicle has been airborne in gui
           "[mode_manager]") {
   ModeManager m(Params());
   GuardInputs in;
-  in.on_ground = true;
-  in.t_ns = kNsPerSecond;
-  Period(m, in);
-  in.engine_state = msg::EngineState::kRunning;
-  in.first_plan_ready = true;
-  in.t_ns += 10 * kNsPerMs;
-  Period(m, in);
-  REQUIRE(m.Current() == Mode::kTakeoff);
+  ToTakeoff(m, in);
   CHECK_FALSE(m.Holds(Signal::kTouchdown, in));  // weight on the legs before lift-off
   in.on_ground = false;
   in.r_up_m = kAirborneHeight_m + 0.01;
@@ -94,14 +99,7 @@ TEST_CASE("A touchdown event latched at lift-off (a bounce in wind) is not a lan
   // guard then fired as soon as the vehicle was 0.5 m up and the engine went to idle at 4.5 m.
   ModeManager m(Params());
   GuardInputs in;
-  in.on_ground = true;
-  in.t_ns = kNsPerSecond;
-  Period(m, in);
-  in.engine_state = msg::EngineState::kRunning;
-  in.first_plan_ready = true;
-  in.t_ns += 10 * kNsPerMs;
-  Period(m, in);
-  REQUIRE(m.Current() == Mode::kTakeoff);
+  ToTakeoff(m, in);
   in.touchdown = true;  // the bounce: latched in every later frame
   in.on_ground = false;
   for (double h = 0.1; h < 4.4; h += 0.1) {

@@ -5,6 +5,7 @@
 
 #include "common/msg/messages.hpp"
 #include "common/params/vehicle_params.hpp"
+#include "vehicle_sim/sim_mission.hpp"
 #include "vehicle_sim/vehicle_simulator.hpp"
 
 namespace fsvf::vsim::test {
@@ -30,6 +31,18 @@ inline msg::ActuatorCommand Cmd(double thrust_N, double dp = 0, double dy = 0, d
   c.vane_yaw_rad = dy;
   c.vane_roll_rad = dr;
   return c;
+}
+
+/// A mission that starts 1000 m up with the engine running at thrust_N (tight tolerances: closed forms).
+inline SimMissionParams Airborne(double thrust_N) {
+  SimMissionParams m;
+  m.header.pads = {{"takeoff", Vec3::Zero()}};
+  m.touchdown_pad = "takeoff";
+  m.integrator.rel_tol = m.integrator.abs_tol = 1e-10;
+  m.initial.r_I_m = Vec3(1000, 0, 0);
+  m.initial.engine_running = true;
+  m.initial.thrust_N = thrust_N;
+  return m;
 }
 
 /// Advances at the G&C rate with a constant command; every step must be kOk.
