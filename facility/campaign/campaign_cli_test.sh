@@ -37,6 +37,15 @@ rc=0; "$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out
 grep -q "ran 3 of 18 rows (15 skipped by --resume)" "$out.resume.log" || fail "--resume: $(tail -3 "$out.resume.log")"
 py "assert s['errored'] == 0 and s['planned'] == s['passed'] + s['failed'], s"
 
+# Results merged without the run's own record (run.json: copied from elsewhere, or lost): the run's
+# time, rate and job count are not known, so null (they were 0).
+cp "$out/run.json" "$out/run.json.keep" && rm "$out/run.json"
+"$bin/campaign" merge --out "$out" > /dev/null || true
+py "assert s['wall_time_s'] is None and s['scenarios_per_s'] is None and s['jobs'] is None, (s['wall_time_s'], s['jobs'])"
+mv "$out/run.json.keep" "$out/run.json"
+"$bin/campaign" merge --out "$out" > /dev/null || true
+py "assert s['wall_time_s'] > 0 and s['scenarios_per_s'] > 0 and s['jobs'] == 2, (s['wall_time_s'], s['jobs'])"
+
 # rerun: the same digest, bit for bit.
 id=$(/usr/bin/python3 -c "import csv; print(next(r['id'] for r in csv.DictReader(open('$out/runs.csv')) if r['status'] != 'errored'))")
 rc=0; "$bin/campaign" rerun "$id" --out "$out" > "$out.rerun.log" || rc=$?

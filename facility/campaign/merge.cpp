@@ -326,10 +326,19 @@ nlohmann::json Merge(const std::string& dir) {
   summary["failed"] = failed;
   summary["errored"] = errored;
   summary["reconciled"] = reconciled;
-  const double wall = run_info.value("wall_time_s", 0.0);
-  summary["wall_time_s"] = wall;
-  summary["scenarios_per_s"] = wall > 0 ? run_info.value("scenarios_run", 0) / wall : 0.0;
-  summary["jobs"] = run_info.value("jobs", 0);
+  // Without run.json (results merged from elsewhere) or with no time measured these facts do not
+  // exist: null, not 0.
+  const auto number_or_null = [&](const char* key) -> nlohmann::json {
+    const auto it = run_info.find(key);
+    return it != run_info.end() && it->is_number() ? *it : nlohmann::json(nullptr);
+  };
+  summary["wall_time_s"] = number_or_null("wall_time_s");
+  const nlohmann::json run_count = number_or_null("scenarios_run");
+  summary["scenarios_per_s"] = summary["wall_time_s"].is_number() && summary["wall_time_s"].get<double>() > 0.0 &&
+                                       run_count.is_number()
+                                   ? nlohmann::json(run_count.get<double>() / summary["wall_time_s"].get<double>())
+                                   : nlohmann::json(nullptr);
+  summary["jobs"] = number_or_null("jobs");
   summary["git_revision"] = FSVF_GIT_REVISION;
   summary["groups"] = nlohmann::json::array();
   for (const std::string& g : group_order) {

@@ -131,7 +131,8 @@ NUM = (int, float)
 _SUMMARY_SCHEMA = [
     (("campaign",), str), (("campaign_seed",), int), (("facility",), str), (("planned",), int),
     (("passed",), int), (("failed",), int), (("errored",), int), (("reconciled",), bool),
-    (("wall_time_s",), NUM), (("scenarios_per_s",), NUM), (("jobs",), int), (("git_revision",), str),
+    (("wall_time_s",), NUM + (type(None),)), (("scenarios_per_s",), NUM + (type(None),)),
+    (("jobs",), (int, type(None))), (("git_revision",), str),
     (("groups",), list), (("groups", "#", "class"), str), (("groups", "#", "variant"), str),
     (("groups", "#", "vehicle"), str), (("groups", "#", "planned"), int), (("groups", "#", "passed"), int),
     (("groups", "#", "failed"), int), (("groups", "#", "errored"), int),
