@@ -1,11 +1,17 @@
 #include "common/config/config_node.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
+
+#include <sys/stat.h>
+#include <yaml-cpp/eventhandler.h>
 
 namespace fsvf {
 namespace {
@@ -14,6 +20,92 @@ std::string MarkText(const std::string& file, const YAML::Mark& m) {
   // yaml-cpp marks are 0-based; editors count from 1.
   if (m.line < 0) return file;
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+// Counts depth, aliases and the expanded node count on yaml-cpp's event stream (no tree is built):
+// every collection's expanded size is kept per anchor so an alias adds what it stands for.
+class LimitCounter : public YAML::EventHandler {
+ public:
+  // `marks`: false for an override value, whose positions count within the value only (not shown).
+  LimitCounter(std::string name, bool marks) : name_(std::move(name)), marks_(marks) {}
+
+  void OnDocumentStart(const YAML::Mark& /*mark*/) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor, 1); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (++aliases_ > YamlLimits::kMaxAliases) {
+      Fail(mark, "more than " + std::to_string(YamlLimits::kMaxAliases) + " aliases (the loader's limit)");
+    }
+    const auto it = anchored_size_.find(anchor);
+    Leaf(mark, 0, it == anchored_size_.end() ? 1 : it->second);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t anchor,
+                const std::string& /*value*/) override {
+    Leaf(mark, anchor, 1);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value /*style*/) override {
+    Open(mark, anchor);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value /*style*/) override {
+    Open(mark, anchor);
+  }
+  void OnMapEnd() override { Close(); }
+
+ private:
+  struct Open_ {
+    YAML::anchor_t anchor;
+    long long size;
+    YAML::Mark mark;
+  };
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& why) const {
+    throw ConfigError((marks_ ? MarkText(name_, mark) : name_) + ": " + why);
+  }
+  void Add(const YAML::Mark& mark, long long n) {
+    // Saturating: the expanded size of a bomb overflows 64 bits long before it is walked.
+    total_ = std::min(total_ + n, YamlLimits::kMaxNodes + 1);
+    if (!stack_.empty()) stack_.back().size = std::min(stack_.back().size + n, YamlLimits::kMaxNodes + 1);
+    if (total_ > YamlLimits::kMaxNodes) {
+      Fail(mark, "more than " + std::to_string(YamlLimits::kMaxNodes) +
+                     " nodes with aliases expanded (the loader's limit; an alias bomb?)");
+    }
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor, long long n) {
+    if (anchor != 0) anchored_size_[anchor] = n;
+    Add(mark, n);
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (static_cast<int>(stack_.size()) >= YamlLimits::kMaxDepth) {
+      Fail(mark, "nesting deeper than " + std::to_string(YamlLimits::kMaxDepth) + " levels (the loader's limit)");
+    }
+    Add(mark, 1);
+    stack_.push_back({anchor, 1, mark});
+  }
+  void Close() {
+    const Open_ done = stack_.back();
+    stack_.pop_back();
+    if (done.anchor != 0) anchored_size_[done.anchor] = done.size;
+    // The collection's own node was counted at Open; its children were counted as they came.
+    if (!stack_.empty()) stack_.back().size = std::min(stack_.back().size + done.size - 1, YamlLimits::kMaxNodes + 1);
+  }
+
+  std::string name_;
+  bool marks_;
+  std::vector<Open_> stack_;
+  std::map<YAML::anchor_t, long long> anchored_size_;
+  long aliases_ = 0;
+  long long total_ = 0;
+};
+
+// YamlLimits on the event stream; yaml-cpp's syntax errors pass through (the callers word them).
+void CountEvents(const std::string& text, const std::string& name, bool marks) {
+  std::istringstream in(text);
+  LimitCounter counter(name, marks);
+  YAML::Parser parser(in);
+  while (parser.HandleNextDocument(counter)) {
+  }
 }
 
 // yaml-cpp keeps duplicate keys silently; walk the tree once and reject them. `origin` names an
@@ -107,6 +199,7 @@ void ApplyOverride(YAML::Node root, const ConfigOverride& o, OverrideNodes& regi
   const auto fail = [&o](const std::string& why) { throw ConfigError(o.origin + ": " + why); };
   YAML::Node value;
   try {
+    CountEvents(o.value, o.origin, false);
     value = YAML::Load(o.value);
   } catch (const YAML::Exception& e) {
     fail("YAML syntax error in the value: " + e.msg);
@@ -235,16 +328,34 @@ ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
   return *this;
 }
 
+void CheckYamlLimits(const std::string& text, const std::string& name) {
+  try {
+    CountEvents(text, name, true);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(MarkText(name, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+}
+
 ConfigNode ConfigNode::LoadFile(const std::string& path, const std::vector<ConfigOverride>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadString(text.str(), path, overrides);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw ConfigError(path + ": cannot open file: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw ConfigError(path + ": cannot open file: is a directory");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw ConfigError(path + ": cannot open file: " + std::strerror(errno));
+  std::string text;
+  char buf[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (failed) throw ConfigError(path + ": cannot read file: " + std::strerror(err));
+  return LoadString(text, path, overrides);
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& name,
                                   const std::vector<ConfigOverride>& overrides) {
+  CheckYamlLimits(text, name);
   YAML::Node root;
   try {
     root = YAML::Load(text);

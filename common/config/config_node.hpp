@@ -30,6 +30,19 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Limits of the loader, checked on the event stream before any tree is built or walked, so that a
+/// hostile or broken file fails fast with its position instead of hanging the tool (an alias bomb of a
+/// few hundred bytes expands to 10^12 nodes when walked). Mission files use < 10 levels, a few
+/// hundred nodes and a handful of aliases.
+struct YamlLimits {
+  static constexpr int kMaxDepth = 64;                  ///< nested mappings/sequences
+  static constexpr long kMaxAliases = 1000;             ///< `*name` references in one document
+  static constexpr long long kMaxNodes = 1'000'000;     ///< nodes with every alias expanded
+};
+
+/// Checks `text` against YamlLimits (and YAML syntax); throws ConfigError "name:line:col: reason".
+void CheckYamlLimits(const std::string& text, const std::string& name);
+
 /// Closed or open interval a number must lie in.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -74,8 +87,8 @@ class ConfigNode {
   ConfigNode& operator=(const ConfigNode& other);
   ConfigNode& operator=(ConfigNode&& other) noexcept { return *this = static_cast<const ConfigNode&>(other); }
   ~ConfigNode() = default;
-  /// Parses a file, then applies `overrides` in order; throws ConfigError on a missing file, YAML
-  /// syntax error, duplicate key or an override whose path does not exist (a new key may be added
+  /// Parses a file, then applies `overrides` in order; throws ConfigError on a file that cannot be
+  /// read ("is a directory", errno's reason), YAML syntax error, YamlLimits exceeded, duplicate key or an override whose path does not exist (a new key may be added
   /// only to an existing mapping: the parsers validate it, Finish() rejects it if unknown).
   static ConfigNode LoadFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
   /// Parses text (tests); `name` stands in for the file name in messages.
