@@ -92,7 +92,7 @@ def main(work):
              f"summary.json:{p_line}:13: planned: must be integer, found str")
     expect_2(work, "summary_bool_for_int",
              lambda d: rewrite(os.path.join(d, s), lambda t: t.replace(' "jobs": 2', ' "jobs": true', 1)),
-             "jobs: must be integer, found bool")
+             "jobs: must be integer or null, found bool")
     expect_2(work, "summary_duplicate_key",
              lambda d: rewrite(os.path.join(d, s), lambda t: t.replace(' "jobs": 2', ' "jobs": 2, "jobs": 3', 1)),
              "jobs: duplicate key")
