@@ -15,11 +15,18 @@ add_subdirectory(tests)   # catch main first; cross-module tests are added at th
 add_subdirectory(common)
 add_subdirectory(common/mat)   # MAT v5 export of run logs (libmatio)
 add_subdirectory(link)
-add_subdirectory(vehicle_sim)
+if(NOT FSVF_FLIGHT_SIDE_ONLY)  # the target build (cmake/toolchains, docs/target.md): flight side only
+  add_subdirectory(vehicle_sim)
+endif()
 add_subdirectory(flight_sw)
-add_subdirectory(facility)   # the top floor: composes vehicle_sim and flight_sw
+if(NOT FSVF_FLIGHT_SIDE_ONLY)
+  add_subdirectory(facility)   # the top floor: composes vehicle_sim and flight_sw
+endif()
 add_subdirectory(flight_sw/app)    # the flight_sw process (SVF)
-add_subdirectory(tests/integration)
-add_subdirectory(tests/equivalence)  # FES vs SVF
-add_subdirectory(tests/campaign_report)  # campaign report, browser check, Slurm / GNU parallel samples
+if(NOT FSVF_FLIGHT_SIDE_ONLY)
+  add_subdirectory(tests/integration)
+  add_subdirectory(tests/equivalence)  # FES vs SVF
+  add_subdirectory(tests/campaign_report)  # campaign report, browser check, Slurm / GNU parallel samples
+endif()
+add_subdirectory(tests/target)  # the arm64 target: pty termios test; cross-ISA equivalence (host build)
 fsvf_check_module_includes()   # LAST line: module include check and dependency table (cmake/fsvf.cmake)

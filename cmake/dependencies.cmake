@@ -11,7 +11,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)  # dense stage blocks of the KKT solver
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)    # MAT v5 export of the logs (common/mat)
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial)
+if(NOT FSVF_FLIGHT_SIDE_ONLY)  # vehicle_sim only (not in the target's sysroot)
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial)
+endif()
 
 # yaml-cpp 0.7 in Debian exports 'yaml-cpp' without a namespace.
 if(TARGET yaml-cpp AND NOT TARGET yaml-cpp::yaml-cpp)

@@ -153,13 +153,15 @@ function(fsvf_check_module_includes)
                      -DFSVF_CMAKE_DIR=${FSVF_CMAKE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
                      -DEXPECTED=${fixture}/expected_violations.txt
                      -P ${CMAKE_SOURCE_DIR}/tests/architecture/expect_violations.cmake)
-    add_test(NAME architecture:docs_dependency_table
-             COMMAND ${CMAKE_COMMAND} -DDOC=${CMAKE_SOURCE_DIR}/docs/architecture.md
-                     -DTABLE=${CMAKE_BINARY_DIR}/module_deps.md -P ${FSVF_CMAKE_DIR}/module_table_check.cmake)
     set_tests_properties(architecture:includes_follow_deps architecture:include_check_fails_on_violation
-                         architecture:docs_dependency_table PROPERTIES LABELS architecture TIMEOUT 120)
-    # Skipped (not failed) until docs/architecture.md carries the generated block; enforced after.
-    set_tests_properties(architecture:docs_dependency_table PROPERTIES
-                         SKIP_REGULAR_EXPRESSION "has no generated dependency table")
+                         PROPERTIES LABELS architecture TIMEOUT 120)
+    if(NOT FSVF_FLIGHT_SIDE_ONLY)  # the docs' table is the whole build's; a target build has a part of it
+      add_test(NAME architecture:docs_dependency_table
+               COMMAND ${CMAKE_COMMAND} -DDOC=${CMAKE_SOURCE_DIR}/docs/architecture.md
+                       -DTABLE=${CMAKE_BINARY_DIR}/module_deps.md -P ${FSVF_CMAKE_DIR}/module_table_check.cmake)
+      # Skipped (not failed) until docs/architecture.md carries the generated block; enforced after.
+      set_tests_properties(architecture:docs_dependency_table PROPERTIES LABELS architecture TIMEOUT 120
+                           SKIP_REGULAR_EXPRESSION "has no generated dependency table")
+    endif()
   endif()
 endfunction()

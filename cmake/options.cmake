@@ -23,7 +23,18 @@ endif()
 set(FSVF_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wdouble-promotion -Wformat=2 -Werror)
+# -ffp-contract=off matters most across ISAs: GCC fuses a*b+c into FMA by default on arm64 (baseline
+# there) and cannot on baseline x86-64, so the same source would round differently (docs/target.md).
 set(FSVF_FP_FLAGS -ffp-contract=off -fno-fast-math)
+
+# The target build (arm64 cross build): the flight software side only (common, link, flight_sw and
+# their tests); vehicle_sim, the facility and the two-process tests stay on the host.
+if(CMAKE_CROSSCOMPILING)
+  set(_fsvf_flight_side_default ON)
+else()
+  set(_fsvf_flight_side_default OFF)
+endif()
+option(FSVF_FLIGHT_SIDE_ONLY "Build only the flight-software side (the target build)" ${_fsvf_flight_side_default})
 
 option(FSVF_SANITIZE "Sanitizers: '', 'address,undefined' or 'thread'" "")
 set(FSVF_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
