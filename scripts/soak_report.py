@@ -60,6 +60,7 @@ def main():
     ap.add_argument("soak_dir")
     ap.add_argument("--mission", default="")
     ap.add_argument("--seconds", type=float, default=0)
+    ap.add_argument("--load", type=int, default=0, help="1: a CPU-bound process ran on the other core")
     a = ap.parse_args()
     runs = sorted(glob.glob(os.path.join(a.soak_dir, "run_*/")), key=lambda p: int(p.rstrip("/").split("_")[-1]))
     lat, exe = {}, {}
@@ -102,6 +103,7 @@ def main():
     out = {
         "mission": a.mission,
         "seconds": a.seconds,
+        "load": bool(a.load),
         "runs": len(runs),
         "runs_valid": valid,
         "runs_pass": passes,
