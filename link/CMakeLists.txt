@@ -9,6 +9,7 @@ fsvf_add_library(fsvf_link
     link_monitor.cpp
     transport.cpp
     link_spec.cpp
+    link_recording.cpp
     link_endpoint.cpp
     icd.cpp
     link_stats_json.cpp
@@ -19,6 +20,7 @@ fsvf_add_test(link_channel_test SOURCES channel_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_schema_test SOURCES schema_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_transport_test SOURCES transport_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_icd_test SOURCES icd_test.cpp DEPS fsvf_link)
+fsvf_add_test(link_health_test SOURCES realtime_health_test.cpp DEPS fsvf_link)
 fsvf_add_executable(link_icd SOURCES tools/link_icd.cpp DEPS fsvf_link)
 fsvf_add_executable(link_ping SOURCES tools/link_ping.cpp DEPS fsvf_link nlohmann_json::nlohmann_json)
 

@@ -50,7 +50,8 @@ WriteStatus LinkEndpoint::Send(const msg::Handshake& m) { return SendAny(m); }
 PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
   PollResult r;
   const TimeNs deadline = MonotonicNowNs() + std::max<TimeNs>(timeout_ns, 0);
-  bool looked = false;
+  bool looked = false;            // at least one read since the deadline passed came back empty
+  std::size_t read_bytes = 0;     // read in this call (bounded once the deadline has passed)
   for (;;) {
     // 1. Everything already buffered.
     Frame f;
@@ -92,13 +93,18 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
       return r;
     }
     const TimeNs left = deadline - now;
+    if (left <= 0 && read_bytes >= params_.drain_budget_bytes) {
+      ++drain_budget_hits_;  // a flood: leave the rest in the OS, the caller's period goes on
+      looked = true;
+    }
     if (left <= 0 && looked) {
       r.status = ps == PeerState::kLost ? PollStatus::kPeerLost : PollStatus::kTimeout;
       return r;
     }
-    // 3. Read (with the remaining time; at least one non-blocking look). While the peer is alive,
-    //    wake up when its valid-frame deadline passes so that the loss is reported on time.
-    looked = true;
+    // 3. Read (with the remaining time). Once the time is up, keep reading without waiting until the
+    //    transport is empty: returning after one chunk of garbage would leave valid frames queued
+    //    behind it and every later period would act on older ones (issue 11: commands 1.5 s old).
+    //    While the peer is alive, wake up when its valid-frame deadline passes (loss on time).
     TimeNs wait = std::max<TimeNs>(left, 0);
     if (ps == PeerState::kAlive) {
       wait = std::min(wait, std::max<TimeNs>(monitor_.LastValidNs() + monitor_.TimeoutNs() - now + 1, 0));
@@ -108,8 +114,11 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
       case IoStatus::kOk:
         rx_pos_ = 0;
         rx_len_ = rr.bytes;
+        read_bytes += rr.bytes;
+        if (recorder_ != nullptr) recorder_->Append(MonotonicNowNs(), {rx_.data(), rr.bytes});
         break;
       case IoStatus::kTimeout:
+        if (MonotonicNowNs() >= deadline) looked = true;
         break;
       case IoStatus::kPeerClosed:
         ++peer_closed_events_;
@@ -118,6 +127,30 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
       case IoStatus::kError:
         r.status = PollStatus::kError;
         return r;
+    }
+  }
+}
+
+DrainResult LinkEndpoint::DrainLatest() {
+  DrainResult d;
+  for (;;) {
+    const PollResult r = Poll(0);
+    if (r.status != PollStatus::kMessage) {
+      const bool any = d.frame.has_value() || d.command.has_value();
+      d.status = (r.status == PollStatus::kTimeout && any) ? PollStatus::kMessage : r.status;
+      return d;
+    }
+    bool replaced = false;
+    if (const auto* f = std::get_if<msg::SensorFrame>(&r.message)) {
+      replaced = d.frame.has_value();
+      d.frame = *f;
+    } else if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
+      replaced = d.command.has_value();
+      d.command = *c;
+    }
+    if (replaced) {
+      ++d.superseded;
+      ++superseded_;
     }
   }
 }
@@ -178,6 +211,8 @@ LinkStats LinkEndpoint::Stats() const {
   s.write_errors = t.write_errors;
   s.read_errors = t.read_errors;
   s.foreign_datagrams = t.foreign_datagrams;
+  s.frames_superseded = superseded_;
+  s.drain_budget_hits = drain_budget_hits_;
   s.peer_loss_events = monitor_.LossEvents();
   s.peer_closed_events = peer_closed_events_;
   s.max_interarrival_ns = monitor_.MaxInterarrivalNs();

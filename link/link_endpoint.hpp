@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/msg/messages.hpp"
@@ -20,6 +21,7 @@
 #include "link/handshake.hpp"
 #include "link/link_monitor.hpp"
 #include "link/message_codec.hpp"
+#include "link/link_recording.hpp"
 #include "link/transport.hpp"
 
 namespace fsvf::link {
@@ -28,6 +30,9 @@ struct EndpointParams {
   Role role = Role::kVehicleSim;
   TimeNs peer_timeout_ns = 500 * kNsPerMs;  ///< no valid frame for this long: peer lost
   std::size_t queue_capacity = 4096;         ///< outbound queue of stream transports [bytes]
+  /// Most bytes one Poll reads once its timeout has passed (a flood of garbage must not keep the
+  /// caller in Poll forever; what is left stays in the OS for the next period).
+  std::size_t drain_budget_bytes = 64 * 1024;
 };
 
 enum class PollStatus : std::uint8_t {
@@ -43,6 +48,17 @@ enum class PollStatus : std::uint8_t {
 struct PollResult {
   PollStatus status = PollStatus::kTimeout;
   AnyMessage message;  ///< valid iff status == kMessage
+};
+
+/// Latest wins: what one DrainLatest found.
+struct DrainResult {
+  /// kMessage: at least one valid message was taken; otherwise what ended the drain (kTimeout: the
+  /// transport is empty; kPeerLost, kPeerClosed, kError as in Poll). Messages found before a
+  /// kPeerClosed/kError are still returned (status is then the fault).
+  PollStatus status = PollStatus::kTimeout;
+  std::optional<msg::SensorFrame> frame;        ///< the newest SensorFrame of this drain
+  std::optional<msg::ActuatorCommand> command;  ///< the newest ActuatorCommand of this drain
+  std::uint32_t superseded = 0;                 ///< valid messages replaced by a newer one here
 };
 
 struct HandshakeOutcome {
@@ -72,6 +88,8 @@ struct LinkStats {
   std::uint64_t write_errors = 0;
   std::uint64_t read_errors = 0;
   std::uint64_t foreign_datagrams = 0;
+  std::uint64_t frames_superseded = 0;  ///< valid messages skipped by DrainLatest (a newer one won)
+  std::uint64_t drain_budget_hits = 0;  ///< Polls that stopped at drain_budget_bytes with input left
   std::uint64_t peer_loss_events = 0;
   std::uint64_t peer_closed_events = 0;
   TimeNs max_interarrival_ns = 0;       ///< between valid frames
@@ -91,6 +109,15 @@ class LinkEndpoint {
 
   /// Next valid message, waiting at most `timeout_ns` (0: only what is already there).
   PollResult Poll(TimeNs timeout_ns);
+
+  /// Latest wins, once per period: reads everything the transport holds now (never waits; at most
+  /// drain_budget_bytes), keeps the newest SensorFrame and the newest ActuatorCommand and counts the
+  /// ones they superseded. Handshakes are answered as in Poll.
+  DrainResult DrainLatest();
+
+  /// Records every chunk of received bytes with its time (see link_recording.hpp); nullptr: off.
+  /// The recorder must outlive the endpoint's use.
+  void SetRecorder(LinkRecordWriter* recorder) { recorder_ = recorder; }
 
   /// Start-up handshake (blocking up to params.timeout_ns). Bytes that arrive right after the
   /// agreement stay buffered for the next Poll; other messages before it are dropped.
@@ -121,6 +148,9 @@ class LinkEndpoint {
   std::uint64_t frames_out_ = 0;
   std::uint64_t bad_value_ = 0;
   std::uint64_t peer_closed_events_ = 0;
+  std::uint64_t superseded_ = 0;
+  std::uint64_t drain_budget_hits_ = 0;
+  LinkRecordWriter* recorder_ = nullptr;
   bool agreed_ = false;
   msg::Handshake local_hs_{};
   std::string pty_slave_path_;

@@ -21,6 +21,8 @@ nlohmann::json ToJson(const LinkStats& s) {
           {"write_errors", s.write_errors},
           {"read_errors", s.read_errors},
           {"foreign_datagrams", s.foreign_datagrams},
+          {"frames_superseded", s.frames_superseded},
+          {"drain_budget_hits", s.drain_budget_hits},
           {"peer_loss_events", s.peer_loss_events},
           {"peer_closed_events", s.peer_closed_events},
           {"max_interarrival_ms", NsToSeconds(s.max_interarrival_ns) * 1e3},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -383,4 +384,102 @@ TEST_CASE("link monitor: lost only after the timeout on valid frames; max inter-
   m.OnValidFrame(6000);
   CHECK(m.State() == PeerState::kAlive);
   CHECK(m.MaxInterarrivalNs() == 4900);
+}
+
+// Issue 11: garbage datagrams from the peer's own address queued in front of valid frames. The
+// per-period drain (Poll(0) until it returns no message, as both SVF loops do) must reach the newest
+// valid frame behind them; before the fix Poll(0) gave up after one datagram of garbage, so the
+// valid frames waited in the socket and every later period acted on older ones.
+TEST_CASE("UDP: a period's drain reaches the newest frame behind garbage from the peer's address",
+          "[link][transport][udp][latest]") {
+  UdpPair p = MakeUdpPair();
+  UdpTransport& peer = *p.a;  // the peer's own socket: its datagrams carry the peer's source address
+  LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
+  std::mt19937_64 rng(11);
+  std::uint8_t frame[kMaxFrameSize];
+  std::uint32_t step = 0;
+  for (int period = 0; period < 50; ++period) {
+    // 10 garbage datagrams (1x-10x the frame rate would be 1..10), some with a fake sync header,
+    // then three valid frames: the newest must win, the two older ones are superseded.
+    for (int g = 0; g < 10; ++g) {
+      std::vector<std::uint8_t> junk(1 + rng() % 200);
+      for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+      if (g % 3 == 0 && junk.size() > 8) {
+        junk[0] = kSync0;
+        junk[1] = kSync1;
+        junk[2] = kFrameVersion;
+        junk[3] = 1;
+      }
+      REQUIRE(peer.Write(junk) == WriteStatus::kSent);
+    }
+    for (int i = 0; i < 3; ++i) {
+      msg::SensorFrame s;
+      s.step = ++step;
+      const std::size_t n = EncodeMessage(s, static_cast<std::uint16_t>(step), frame);
+      REQUIRE(peer.Write({frame, n}) == WriteStatus::kSent);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));  // all of it is in the socket now
+    // The loop of the SVF processes: drain, newest wins.
+    std::optional<std::uint32_t> newest;
+    int messages = 0;
+    for (;;) {
+      const PollResult r = fsw.Poll(0);
+      if (r.status != PollStatus::kMessage) break;
+      if (const auto* f = std::get_if<msg::SensorFrame>(&r.message)) newest = f->step;
+      ++messages;
+    }
+    INFO("period " << period);
+    REQUIRE(newest.has_value());
+    CHECK(*newest == step);
+    CHECK(messages == 3);
+  }
+  const LinkStats s = fsw.Stats();
+  CHECK(s.foreign_datagrams == 0);  // the peer's address: not foreign, decoded and rejected
+  CHECK(s.bytes_discarded > 0);
+  CHECK(s.frames_in == 150);
+}
+
+TEST_CASE("UDP: DrainLatest keeps the newest frame, counts the superseded ones, and bounds a flood",
+          "[link][transport][udp][latest]") {
+  UdpPair p = MakeUdpPair();
+  UdpTransport& peer = *p.a;
+  LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw, .drain_budget_bytes = 4096});
+  std::uint8_t frame[kMaxFrameSize];
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    msg::SensorFrame s;
+    s.step = k;
+    peer.Write({frame, EncodeMessage(s, static_cast<std::uint16_t>(k), frame)});
+  }
+  msg::ActuatorCommand c;
+  c.step = 99;
+  peer.Write({frame, EncodeMessage(c, 6, frame)});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  DrainResult d = fsw.DrainLatest();
+  CHECK(d.status == PollStatus::kMessage);
+  REQUIRE(d.frame.has_value());
+  CHECK(d.frame->step == 5);
+  REQUIRE(d.command.has_value());
+  CHECK(d.command->step == 99);
+  CHECK(d.superseded == 4);
+  CHECK(fsw.Stats().frames_superseded == 4);
+  d = fsw.DrainLatest();  // nothing left
+  CHECK(d.status == PollStatus::kTimeout);
+  CHECK(!d.frame.has_value());
+  // A flood of 100 kB of garbage: one drain stops at the budget (bounded time), the next ones
+  // continue, and the frame behind the flood is found.
+  std::vector<std::uint8_t> junk(1000, 0x55);
+  for (int i = 0; i < 100; ++i) peer.Write(junk);
+  msg::SensorFrame s;
+  s.step = 7;
+  peer.Write({frame, EncodeMessage(s, 7, frame)});
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int drains = 0;
+  do {
+    d = fsw.DrainLatest();
+    ++drains;
+  } while (!d.frame && drains < 100);
+  REQUIRE(d.frame.has_value());
+  CHECK(d.frame->step == 7);
+  CHECK(drains > 1);
+  CHECK(fsw.Stats().drain_budget_hits > 0);
 }

@@ -293,6 +293,22 @@ nlohmann::json ToJson(const RunRecord& r) {
   j["sim_time_s"] = Opt(r.sim_time_s);
   j["wall_time_s"] = Opt(r.wall_time_s);
   j["realtime_factor"] = Opt(r.realtime_factor);
+  if (r.link_health) {
+    const LinkHealth& h = *r.link_health;
+    j["link_health"] = {{"commands_applied", Opt(h.commands_applied)},
+                        {"commands_late", Opt(h.commands_late)},
+                        {"commands_stale", Opt(h.commands_stale)},
+                        {"periods_held", Opt(h.periods_held)},
+                        {"command_age_p50_periods", Opt(h.command_age_p50_periods)},
+                        {"command_age_p99_periods", Opt(h.command_age_p99_periods)},
+                        {"command_age_max_periods", Opt(h.command_age_max_periods)},
+                        {"command_in_effect_max_age_periods", Opt(h.command_in_effect_max_age_periods)},
+                        {"max_wakeup_lateness_ms", Opt(h.max_wakeup_lateness_ms)},
+                        {"frame_loss_fraction", Opt(h.frame_loss_fraction)},
+                        {"frames_superseded", h.frames_superseded}};
+  } else {
+    j["link_health"] = nullptr;
+  }
   j["provenance"] = {{"git_revision", p.git_revision}, {"version", p.version},
                      {"mission_file", p.mission_file}, {"vehicle_file", p.vehicle_file},
                      {"seed", p.seed},                 {"overrides", p.overrides},
@@ -356,6 +372,23 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
   r.sim_time_s = rd.GetOpt<double>("sim_time_s");
   r.wall_time_s = rd.GetOpt<double>("wall_time_s");
   r.realtime_factor = rd.GetOpt<double>("realtime_factor");
+  // Absent in records written before the key existed: read as null.
+  if (j.is_object() && j.contains("link_health") && !j["link_health"].is_null()) {
+    const Reader h = rd.Child("link_health");
+    LinkHealth l;
+    l.commands_applied = h.GetOpt<std::uint64_t>("commands_applied");
+    l.commands_late = h.GetOpt<std::uint64_t>("commands_late");
+    l.commands_stale = h.GetOpt<std::uint64_t>("commands_stale");
+    l.periods_held = h.GetOpt<std::uint64_t>("periods_held");
+    l.command_age_p50_periods = h.GetOpt<double>("command_age_p50_periods");
+    l.command_age_p99_periods = h.GetOpt<double>("command_age_p99_periods");
+    l.command_age_max_periods = h.GetOpt<double>("command_age_max_periods");
+    l.command_in_effect_max_age_periods = h.GetOpt<double>("command_in_effect_max_age_periods");
+    l.max_wakeup_lateness_ms = h.GetOpt<double>("max_wakeup_lateness_ms");
+    l.frame_loss_fraction = h.GetOpt<double>("frame_loss_fraction");
+    l.frames_superseded = h.Get<std::uint64_t>("frames_superseded");
+    r.link_health = l;
+  }
   const Reader p = rd.Child("provenance");
   r.provenance.git_revision = p.Get<std::string>("git_revision");
   r.provenance.version = p.Get<std::string>("version");

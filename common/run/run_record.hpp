@@ -121,6 +121,23 @@ struct Verdict {
   std::optional<std::string> declared_infeasibility;
 };
 
+/// How the real-time link served one SVF process (SVF real time only; nullopt elsewhere, `null` in
+/// the file). Command ages are in G&C periods (k - the step of the SensorFrame the command answers)
+/// and exist only where commands are applied (the simulator); elsewhere they are null.
+struct LinkHealth {
+  std::optional<std::uint64_t> commands_applied;      ///< fresh commands applied (late ones included)
+  std::optional<std::uint64_t> commands_late;         ///< applied with age >= 2
+  std::optional<std::uint64_t> commands_stale;        ///< received too old: never applied
+  std::optional<std::uint64_t> periods_held;          ///< periods flown on the held last command
+  std::optional<double> command_age_p50_periods;      ///< of the applied commands
+  std::optional<double> command_age_p99_periods;
+  std::optional<double> command_age_max_periods;
+  std::optional<double> command_in_effect_max_age_periods;  ///< held ones included: the validity figure
+  std::optional<double> max_wakeup_lateness_ms;       ///< this process's own loop
+  std::optional<double> frame_loss_fraction;          ///< inbound, from sequence numbers; null below 100 frames
+  std::uint64_t frames_superseded = 0;                ///< skipped by latest-wins (a newer one won)
+};
+
 struct RunRecord {
   RunKind kind = RunKind::kFes;
   std::string producer;              ///< fes, vehicle_sim, flight_sw, svf_verdict
@@ -129,6 +146,9 @@ struct RunRecord {
   Provenance provenance;
 
   bool valid = true;                 ///< false: the facility failed (link, peer), the flight says nothing
+  /// Why (invalid only). A process's own record says what it saw ("stalled: ..." when its own loop
+  /// woke too late, "command age ..." when the commands it applies were too old); svf_verdict prefixes
+  /// the process name ("vehicle_sim: stalled: ...").
   std::string invalid_reason;
 
   std::optional<SimFacts> sim;       ///< filled by whoever ran the simulator
@@ -142,6 +162,7 @@ struct RunRecord {
   std::optional<double> sim_time_s;
   std::optional<double> wall_time_s;
   std::optional<double> realtime_factor;
+  std::optional<LinkHealth> link_health;      ///< SVF real time: set by each process for its side
 
   /// Producer-specific sections, each written by one ToJson of its own type: counters (simulator,
   /// flight_software, link), solves, executive timing, time split...

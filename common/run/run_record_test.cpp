@@ -134,3 +134,62 @@ TEST_CASE("A bad summary.json is refused naming the file and the key", "[run_rec
     CHECK_THROWS_WITH(RunRecordFromJson(j, "f.json"), "f.json: flight.plans: plans[1].reason: missing");
   }
 }
+
+TEST_CASE("Real-time link health round-trips; absent figures are null, never 0", "[run_record]") {
+  RunRecord r = FullRecord();
+  CHECK(ToJson(r)["link_health"].is_null());  // lockstep, FES: no link health
+  LinkHealth h;
+  h.commands_applied = 3023;
+  h.commands_late = 4;
+  h.commands_stale = 1;
+  h.periods_held = 14;
+  h.command_age_p50_periods = 0.0;
+  h.command_age_p99_periods = 1.0;
+  h.command_age_max_periods = 3.0;
+  h.command_in_effect_max_age_periods = 4.0;
+  h.max_wakeup_lateness_ms = 93.682961000000006;
+  h.frame_loss_fraction = 0.0012345678901234567;
+  h.frames_superseded = 21;
+  r.kind = RunKind::kSvfRealtime;
+  r.link_health = h;
+  const nlohmann::json j = ToJson(r);
+  CHECK(j["link_health"]["command_age_p99_periods"] == 1.0);
+  const RunRecord back = RunRecordFromJson(nlohmann::json::parse(j.dump()), "x");
+  REQUIRE(back.link_health.has_value());
+  CHECK(back.link_health->commands_applied == 3023u);
+  CHECK(back.link_health->commands_stale == 1u);
+  CHECK(back.link_health->command_in_effect_max_age_periods == 4.0);
+  CHECK(back.link_health->max_wakeup_lateness_ms == h.max_wakeup_lateness_ms);
+  CHECK(back.link_health->frame_loss_fraction == h.frame_loss_fraction);
+  CHECK(back.link_health->frames_superseded == 21u);
+  CHECK(ToJson(back) == j);
+  // flight_sw's side: it applies no commands, so the command figures are null, not 0.
+  LinkHealth f;
+  f.max_wakeup_lateness_ms = 0.8;
+  r.link_health = f;
+  const nlohmann::json jf = ToJson(r);
+  CHECK(jf["link_health"]["commands_applied"].is_null());
+  CHECK(jf["link_health"]["command_age_p50_periods"].is_null());
+  CHECK(jf["link_health"]["frame_loss_fraction"].is_null());
+  CHECK_FALSE(RunRecordFromJson(jf, "x").link_health->command_age_p50_periods.has_value());
+  // A record written before the key existed reads as no link health.
+  nlohmann::json old = jf;
+  old.erase("link_health");
+  CHECK_FALSE(RunRecordFromJson(old, "x").link_health.has_value());
+  // A wrong type is refused naming the key.
+  nlohmann::json bad = j;
+  bad["link_health"]["frames_superseded"] = "many";
+  CHECK_THROWS_WITH(RunRecordFromJson(bad, "s.json"), Catch::Contains("s.json: link_health.frames_superseded"));
+}
+
+TEST_CASE("An invalid real-time run keeps its reason naming the stalled process", "[run_record]") {
+  RunRecord r = FullRecord();
+  r.kind = RunKind::kSvfRealtime;
+  r.valid = false;
+  r.invalid_reason = "stalled: the simulator loop woke 1995 ms late at step 509 (limit 250 ms)";
+  const RunRecord back = RunRecordFromJson(ToJson(r), "x");
+  CHECK_FALSE(back.valid);
+  CHECK(back.invalid_reason == r.invalid_reason);
+  CHECK(VerdictText(back) == "INVALID: " + r.invalid_reason);
+  CHECK(ExitCode(back) == 3);
+}

@@ -5,6 +5,8 @@
 // Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage, 3 invalid run (a facility fault).
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,8 +24,15 @@ using fsvf::run::RunRecord;
 RunRecord Join(const fsvf::facility::MissionFile& m, const RunRecord& v, const RunRecord& f) {
   RunRecord r = fsvf::facility::NewRecord(m, v.kind, "svf_verdict");
   std::string why;
-  if (!v.valid) why += "vehicle_sim: " + v.invalid_reason;
-  if (!f.valid) why += (why.empty() ? "" : "; ") + std::string("flight_sw: ") + f.invalid_reason;
+  // A process that saw its own loop stall is the cause: it is named first (the other side then
+  // only saw the consequence, e.g. old commands).
+  const bool f_first = !f.valid && f.invalid_reason.rfind("stalled", 0) == 0 &&
+                       !(!v.valid && v.invalid_reason.rfind("stalled", 0) == 0);
+  const std::string vs = v.valid ? "" : "vehicle_sim: " + v.invalid_reason;
+  const std::string fs = f.valid ? "" : "flight_sw: " + f.invalid_reason;
+  for (const std::string& x : f_first ? std::vector<std::string>{fs, vs} : std::vector<std::string>{vs, fs}) {
+    if (!x.empty()) why += (why.empty() ? "" : "; ") + x;
+  }
   if (v.kind != f.kind) {
     why += (why.empty() ? "" : "; ") + std::string("the processes ran in different modes (") +
            fsvf::run::RunKindLabel(v.kind) + ", " + fsvf::run::RunKindLabel(f.kind) + ")";
@@ -77,6 +86,7 @@ int main(int argc, char** argv) {
     std::cerr << "svf_verdict: " << e.what() << '\n';
     return 3;
   }
+  if (!r.valid) std::printf("invalid run: %s\n", r.invalid_reason.c_str());  // exit 3 below
   std::printf("%s\n", fsvf::facility::OneLineSummary(r).c_str());
   if (r.verdict) {
     for (const auto& x : r.verdict->failures) std::printf("  - %s\n", x.c_str());

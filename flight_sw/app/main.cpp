@@ -25,12 +25,16 @@ int main(int argc, char** argv) {
   app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
   app.add_flag("--inject-schema-mismatch", cfg.inject_schema_mismatch,
                "facility test: announce a wrong SensorFrame layout hash (the peer must refuse)");
+  app.add_option("--record-link", cfg.record_link_path,
+                 "record every received byte with its time to FILE (docs/link.md)");
+  app.add_option("--replay", cfg.replay_path,
+                 "lockstep: feed a flight_sw --record-link FILE instead of --link (commands go nowhere)");
   app.add_flag("--mat", cfg.write_mat, "also write the logs as logs.mat (MAT v5, one struct per log)");
   fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "flight_sw");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
-  if (cfg.mission_path.empty() || cfg.link_spec.empty() || cfg.out_dir.empty()) {
-    std::cerr << "flight_sw: --mission, --link and --out are required (see --help)\n";
+  if (cfg.mission_path.empty() || (cfg.link_spec.empty() == cfg.replay_path.empty()) || cfg.out_dir.empty()) {
+    std::cerr << "flight_sw: --mission, --out and one of --link or --replay are required (see --help)\n";
     return 2;
   }
   cfg.realtime = mode == "realtime";

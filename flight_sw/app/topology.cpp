@@ -6,9 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
@@ -20,6 +23,8 @@
 #include "flight_sw/executive/executive.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
 #include "link/link_endpoint.hpp"
+#include "link/link_recording.hpp"
+#include "link/realtime_health.hpp"
 #include "link/link_stats_json.hpp"
 #include "common/run/run_record.hpp"
 #include "common/mat/log_mat.hpp"
@@ -92,29 +97,27 @@ class CsvLogSink : public exec::LogSink {
 /// The link as the executive's frame source and command sink (both on the G&C thread).
 class LinkIo : public exec::FrameSource, public exec::CommandSink {
  public:
-  LinkIo(link::LinkEndpoint& ep, TimeNs peer_timeout_ns) : ep_(ep), peer_timeout_ns_(peer_timeout_ns) {}
+  explicit LinkIo(link::LinkEndpoint& ep) : ep_(ep) {}
   bool Poll(msg::SensorFrame& out) override {
-    bool got = false;
-    for (int i = 0; i < 16; ++i) {  // drain what arrived; the newest frame wins
-      link::PollResult r = ep_.Poll(0);
-      if (r.status == link::PollStatus::kMessage) {
-        if (const auto* f = std::get_if<msg::SensorFrame>(&r.message)) {
-          if (f->end_of_run != 0) {
-            ended_.store(true);
-            return false;
-          }
-          out = *f;
-          got = true;
-          last_frame_ns_ = f->t_ns;
-        }
-        continue;
-      }
-      if (r.status == link::PollStatus::kPeerLost || r.status == link::PollStatus::kPeerClosed) {
-        lost_.store(true);
-      }
-      break;
+    // Latest wins: everything the transport holds is read; older frames are skipped (counted).
+    const link::DrainResult d = ep_.DrainLatest();
+    if (d.status == link::PollStatus::kPeerLost || d.status == link::PollStatus::kPeerClosed ||
+        d.status == link::PollStatus::kError) {
+      lost_.store(true);
     }
-    return got;
+    if (!d.frame) return false;
+    if (d.frame->end_of_run != 0) {
+      ended_.store(true);
+      return false;
+    }
+    if (have_step_ && d.frame->step <= last_step_) {
+      ++stale_frames_;  // older than one already answered (a corrupted-then-valid reorder): skip
+      return false;
+    }
+    have_step_ = true;
+    last_step_ = d.frame->step;
+    out = *d.frame;
+    return true;
   }
   void Send(const msg::ActuatorCommand& cmd) override {
     digest_.Add(cmd);
@@ -123,11 +126,13 @@ class LinkIo : public exec::FrameSource, public exec::CommandSink {
   [[nodiscard]] bool Ended() const { return ended_.load(); }
   [[nodiscard]] bool Lost() const { return lost_.load(); }
   [[nodiscard]] const msg::StreamDigest& Digest() const { return digest_; }
+  [[nodiscard]] std::uint64_t StaleFrames() const { return stale_frames_.load(); }
 
  private:
   link::LinkEndpoint& ep_;
-  TimeNs peer_timeout_ns_;
-  TimeNs last_frame_ns_ = 0;
+  bool have_step_ = false;
+  std::uint32_t last_step_ = 0;
+  std::atomic<std::uint64_t> stale_frames_{0};
   std::atomic<bool> ended_{false};
   std::atomic<bool> lost_{false};
   msg::StreamDigest digest_;
@@ -153,9 +158,27 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   }
   const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
   std::optional<link::LinkEndpoint> ep;
+  std::unique_ptr<link::LinkRecordWriter> recorder;
+  const link::EndpointParams ep_params{.role = link::Role::kFlightSw, .peer_timeout_ns = peer_timeout_ns};
   try {
-    ep.emplace(link::LinkEndpoint::Open(
-        cfg.link_spec, {.role = link::Role::kFlightSw, .peer_timeout_ns = peer_timeout_ns}));
+    if (!cfg.replay_path.empty()) {
+      if (cfg.realtime) throw ConfigError("--replay '" + cfg.replay_path + "': replays run in lockstep only");
+      link::Recording rec = link::ReadRecording(cfg.replay_path);
+      if (rec.role != 2) {
+        throw ConfigError("--replay '" + cfg.replay_path + "': recorded by " +
+                          (rec.role == 1 ? std::string("vehicle_sim") : "role " + std::to_string(rec.role)) +
+                          ", not flight_sw: it holds commands, flight_sw replays sensor frames");
+      }
+      if (rec.truncated) std::fprintf(stderr, "flight_sw: --replay %s: cut short, replaying its whole chunks\n",
+                                      cfg.replay_path.c_str());
+      ep.emplace(std::make_unique<link::ReplayTransport>(std::move(rec), "replay " + cfg.replay_path), ep_params);
+    } else {
+      ep.emplace(link::LinkEndpoint::Open(cfg.link_spec, ep_params));
+    }
+    if (!cfg.record_link_path.empty()) {
+      recorder = std::make_unique<link::LinkRecordWriter>(cfg.record_link_path, 2);
+      ep->SetRecorder(recorder.get());
+    }
   } catch (const ConfigError& e) {
     std::cerr << "flight_sw: " << e.what() << '\n';
     return 2;
@@ -200,6 +223,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                cfg.realtime ? "realtime" : "lockstep");
 
   CsvLogSink log(out / "flight_log.csv");
+  const link::ValidityLimits limits;
   bool valid = true;
   std::string invalid_reason;
   std::string digest;
@@ -239,7 +263,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     commands = d.Count();
   } else {
     // --- Real time: the executive's periodic task, solver worker and logger ---
-    LinkIo io(*ep, peer_timeout_ns);
+    LinkIo io(*ep);
     exec::FlightSoftwareCore gnc(core);
     exec::ExecutiveParams xp;
     xp.period_ns = params.period_ns;
@@ -269,11 +293,29 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
       record.details["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
                            {"growth_after_5s", rss.back().second - rss[5].second}};
     }
-    if (io.Lost()) {
+    const exec::ExecutiveStats s = executive.Stats();
+    // Validity (docs/svf.md): this process's own stall first (it names itself), then the link.
+    const TimeNs max_late_ns = executive.WakeupLatency().Max();
+    const link::LinkStats ls = ep->Stats();
+    const std::optional<double> loss = link::FrameLossFraction(ls.frames_in, ls.frames_lost, limits);
+    if (max_late_ns > limits.max_stall_ns) {
+      valid = false;
+      invalid_reason = fmt::format("stalled: the G&C task woke {:.0f} ms late (limit {:.0f} ms)",
+                                   NsToSeconds(max_late_ns) * 1e3, NsToSeconds(limits.max_stall_ns) * 1e3);
+    } else if (io.Lost()) {
       valid = false;
       invalid_reason = "link: peer lost";
+    } else if (loss && *loss > limits.max_frame_loss_fraction) {
+      valid = false;
+      invalid_reason = fmt::format("link: {:.1f} % of the sensor frames lost (limit {:.1f} %)", *loss * 100.0,
+                                   limits.max_frame_loss_fraction * 100.0);
     }
-    const exec::ExecutiveStats s = executive.Stats();
+    run::LinkHealth h;
+    h.max_wakeup_lateness_ms = NsToSeconds(max_late_ns) * 1e3;
+    h.frame_loss_fraction = loss;
+    h.frames_superseded = ls.frames_superseded;
+    record.link_health = h;
+    record.details["stale_frames"] = io.StaleFrames();
     record.details["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
                             {"frames_missing", s.frames_missing}, {"overruns", s.overruns},
                             {"slips", s.slips}, {"slips_during_solve", s.slips_during_solve},
@@ -309,6 +351,13 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   std::vector<fsw::PlanRecord> plans = solver.Records();
   fsw::WriteFlightSwOutputs(out, mission.header.name, core, plans, record);
   record.details["counters"]["link"] = link::ToJson(ep->Stats());
+  if (recorder) {
+    const bool ok = recorder->Close();
+    record.details["link_recording"] = {{"file", cfg.record_link_path}, {"chunks", recorder->Chunks()},
+                                        {"bytes", recorder->Bytes()}, {"write_errors", recorder->Errors()}};
+    if (!ok) std::fprintf(stderr, "flight_sw: --record-link %s: write failed\n", cfg.record_link_path.c_str());
+  }
+  if (!cfg.replay_path.empty()) record.details["replay_of"] = cfg.replay_path;
   run::WriteSummary(out, record);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",

@@ -21,6 +21,10 @@ struct FlightSwAppConfig {
   /// compiled one, as a flight_sw built from other message definitions would.
   bool inject_schema_mismatch = false;
   bool write_mat = false;         ///< also logs.mat (MAT v5) beside the CSV logs
+  std::string record_link_path;   ///< --record-link: raw received bytes (link/link_recording.hpp)
+  /// --replay: feed this recording (a flight_sw --record-link file) in place of the link, lockstep
+  /// only; the commands go nowhere, the run folder is written as for a live run.
+  std::string replay_path;
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid

@@ -31,3 +31,17 @@ foreach(c IN ITEMS kill_fsw_udp kill_sim_pty schema_mismatch)
   set_tests_properties(svf_faults:${c} PROPERTIES LABELS "svf" TIMEOUT 120)
   math(EXPR _port "${_port} + 2")
 endforeach()
+
+# The real-time link under garbage, stalls and pty byte noise, and record/replay (issue 11;
+# link_faults.sh). udp_spoof sends garbage with the peer's source address through a raw socket; a
+# case without CAP_NET_RAW is skipped (exit 77). Not in the module table: a test tool, no DEPS.
+add_executable(udp_spoof udp_spoof.cpp)
+fsvf_target_defaults(udp_spoof)
+foreach(c IN ITEMS garbage_udp_1x garbage_udp_10x garbage_udp_bursts stall_sim stall_fsw pty_noise record_replay)
+  add_test(NAME svf_link:${c}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_faults.sh ${CMAKE_BINARY_DIR}/bin ${c} ${_port}
+                   ${CMAKE_BINARY_DIR}/svf_link/${c}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(svf_link:${c} PROPERTIES LABELS "svf" TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  math(EXPR _port "${_port} + 2")
+endforeach()

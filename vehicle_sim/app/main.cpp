@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command");
   app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer");
+  app.add_option("--record-link", svf.record_link_path,
+                 "SVF: record every received byte with its time to FILE (docs/link.md)");
   bool mat = false;
   app.add_flag("--mat", mat, "also write the logs as logs.mat (MAT v5, one struct per log, with units)");
   fsvf::OverrideOptions overrides(app);

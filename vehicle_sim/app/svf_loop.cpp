@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/config/config_node.hpp"
@@ -14,6 +16,8 @@
 #include "vehicle_sim/sim_mission.hpp"
 #include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
+#include "link/link_recording.hpp"
+#include "link/realtime_health.hpp"
 #include "link/link_stats_json.hpp"
 #include "common/run/run_record.hpp"
 #include "common/mat/log_mat.hpp"
@@ -40,9 +44,14 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   const TimeNs dt_ns = mission.mission.header.period_ns;  // the header both sides read
   const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
   std::optional<link::LinkEndpoint> ep;
+  std::unique_ptr<link::LinkRecordWriter> recorder;
   try {
     ep.emplace(link::LinkEndpoint::Open(
         cfg.link_spec, {.role = link::Role::kVehicleSim, .peer_timeout_ns = peer_timeout_ns}));
+    if (!cfg.record_link_path.empty()) {
+      recorder = std::make_unique<link::LinkRecordWriter>(cfg.record_link_path, 1);
+      ep->SetRecorder(recorder.get());
+    }
   } catch (const ConfigError& e) {
     std::cerr << "vehicle_sim: " << e.what() << '\n';
     return 2;
@@ -86,8 +95,11 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   msg::ActuatorCommand cmd{};
   bool valid = true;
   std::string invalid_reason;
-  std::uint64_t late_commands = 0, resends = 0, slips = 0, stale_commands = 0;
+  std::uint64_t no_command = 0, resends = 0, slips = 0, stale_commands = 0;
   TimeNs max_lateness_ns = 0;
+  std::uint32_t max_lateness_step = 0;
+  const link::ValidityLimits limits;
+  link::CommandAgeTracker ages(limits);
   SimFactsTracker sim_facts(sim.Truth());
   const auto wall0 = std::chrono::steady_clock::now();
   const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
@@ -133,36 +145,48 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
         break;
       }
     } else {
-      // Real time: absolute release times; the newest command received by the release wins.
+      // Real time: absolute release times; at each release the newest command wins (unless stale).
       next_ns += dt_ns;
       SleepUntilMonotonicNs(next_ns);
       const TimeNs now = MonotonicNowNs();
       const TimeNs late = now - next_ns;
-      max_lateness_ns = std::max(max_lateness_ns, late);
+      if (late > max_lateness_ns) {
+        max_lateness_ns = late;
+        max_lateness_step = k;
+      }
+      if (late > limits.max_stall_ns) {
+        // This process did not run (SIGSTOP, host overload): its own fault, whatever the peer did.
+        invalid_reason = fmt::format("stalled: the simulator loop woke {:.0f} ms late at step {} (limit {:.0f} ms)",
+                                     NsToSeconds(late) * 1e3, k, NsToSeconds(limits.max_stall_ns) * 1e3);
+        valid = false;
+        break;
+      }
       if (late > dt_ns) {
         const TimeNs skipped = late / dt_ns;
         slips += static_cast<std::uint64_t>(skipped);
         next_ns += skipped * dt_ns;  // keep the grid; sim time still advances one period
       }
-      bool fresh = false;
-      for (;;) {
-        const link::PollResult r = ep->Poll(0);
-        if (r.status != link::PollStatus::kMessage) {
-          if (r.status == link::PollStatus::kPeerClosed) invalid_reason = "link: peer closed";
-          break;
-        }
-        if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
-          cmd = *c;
-          fresh = true;
-        }
+      const link::DrainResult d = ep->DrainLatest();
+      if (d.status == link::PollStatus::kPeerClosed || d.status == link::PollStatus::kError) {
+        invalid_reason = std::string("link: ") + link::PollStatusName(d.status);
       }
-      if (fresh) {
+      std::optional<std::uint32_t> fresh;
+      if (d.command) fresh = d.command->step;
+      const link::CommandDecision decision = ages.OnRelease(k, fresh);
+      if (decision == link::CommandDecision::kApply || decision == link::CommandDecision::kApplyLate) {
+        cmd = *d.command;
         last_valid_ns = now;
       } else {
-        ++late_commands;
+        ++no_command;  // the last applied command is held (docs/svf.md)
       }
-      if (!invalid_reason.empty() || now - last_valid_ns > peer_timeout_ns) {
-        if (invalid_reason.empty()) invalid_reason = "link: no command for " + std::to_string(cfg.peer_timeout_s) + " s";
+      if (invalid_reason.empty() && ages.Exceeded()) {
+        invalid_reason = fmt::format("command age {} periods at step {} (limit {}): no fresh command from "
+                                     "flight_sw in time", ages.AgePeriods(), k, limits.max_command_age_periods);
+      }
+      if (invalid_reason.empty() && now - last_valid_ns > peer_timeout_ns) {
+        invalid_reason = "link: no command for " + std::to_string(cfg.peer_timeout_s) + " s";
+      }
+      if (!invalid_reason.empty()) {
         valid = false;
         break;
       }
@@ -179,16 +203,51 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   for (int i = 0; i < 3; ++i) (void)ep->Send(end);
   log.Flush();
 
+  const link::LinkStats ls = ep->Stats();
+  if (cfg.realtime) {
+    // Commands lost on the way (sequence numbers), judged over the whole run.
+    const std::optional<double> loss = link::FrameLossFraction(ls.frames_in, ls.frames_lost, limits);
+    if (valid && loss && *loss > limits.max_frame_loss_fraction) {
+      valid = false;
+      invalid_reason = fmt::format("link: {:.1f} % of the commands lost (limit {:.1f} %)", *loss * 100.0,
+                                   limits.max_frame_loss_fraction * 100.0);
+    }
+    const link::CommandAgeStats& a = ages.Stats();
+    run::LinkHealth h;
+    h.commands_applied = a.applied;
+    h.commands_late = a.late;
+    h.commands_stale = a.stale;
+    h.periods_held = a.held;
+    auto q = [&](double p) -> std::optional<double> {
+      if (const auto v = a.Quantile(p)) return static_cast<double>(*v);
+      return std::nullopt;
+    };
+    h.command_age_p50_periods = q(0.5);
+    h.command_age_p99_periods = q(0.99);
+    h.command_age_max_periods = q(1.0);
+    if (a.applied > 0) h.command_in_effect_max_age_periods = static_cast<double>(a.max_age_periods);
+    h.max_wakeup_lateness_ms = NsToSeconds(max_lateness_ns) * 1e3;
+    h.frame_loss_fraction = loss;
+    h.frames_superseded = ls.frames_superseded;
+    record.link_health = h;
+  }
   record.valid = valid;
   record.invalid_reason = invalid_reason;
   AddSimOutputs(sim, sim_facts, record);
   record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   record.command_digest = digest.Hex();
   record.commands = digest.Count();
-  record.details["timing"] = {{"late_commands", late_commands}, {"slips", slips},
+  record.details["timing"] = {{"periods_without_fresh_command", no_command}, {"slips", slips},
                               {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
+                              {"max_release_lateness_step", max_lateness_step},
                               {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
-  record.details["counters"]["link"] = link::ToJson(ep->Stats());
+  record.details["counters"]["link"] = link::ToJson(ls);
+  if (recorder) {
+    const bool ok = recorder->Close();
+    record.details["link_recording"] = {{"file", cfg.record_link_path}, {"chunks", recorder->Chunks()},
+                                        {"bytes", recorder->Bytes()}, {"write_errors", recorder->Errors()}};
+    if (!ok) std::fprintf(stderr, "vehicle_sim: --record-link %s: write failed\n", cfg.record_link_path.c_str());
+  }
   run::WriteSummary(out, record);
   WriteResolvedConfig(out, mission);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);

@@ -2,7 +2,11 @@
 // vehicle_sim as the SVF's real-time simulator (the Speedgoat of the reference set-up): sends a
 // SensorFrame per G&C period over the link and applies the flight software's ActuatorCommand.
 //   lockstep: integrates step k -> k+1 only after the command for step k (host speed irrelevant);
-//   realtime: paces sim time to CLOCK_MONOTONIC with absolute clock_nanosleep, latest command wins.
+//   realtime: paces sim time to CLOCK_MONOTONIC with absolute clock_nanosleep; each release drains
+//             the link and applies the newest command unless it is stale (older than
+//             ValidityLimits::stale_age_periods), else holds the last one; the run ends invalid when
+//             the command in effect gets too old, when this loop itself stalls, when too many
+//             commands are lost, or when the peer is lost (link/realtime_health.hpp, docs/svf.md).
 #include <string>
 #include <vector>
 
@@ -21,6 +25,7 @@ struct SvfVehicleConfig {
   double handshake_timeout_s = 20.0;
   double linger_s = 0.5;             ///< keep simulating after the engine is off (as the FES)
   bool write_mat = false;            ///< also logs.mat (MAT v5) beside log.csv
+  std::string record_link_path;      ///< --record-link: raw received bytes (link/link_recording.hpp)
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid.

@@ -1,0 +1,156 @@
+// Command age, stale commands, hold and the validity limits (pure), and link recordings.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <catch2/catch.hpp>
+
+#include "common/config/config_node.hpp"
+#include "link/link_endpoint.hpp"
+#include "link/link_recording.hpp"
+#include "link/realtime_health.hpp"
+#include "link/test_messages.hpp"
+
+using namespace fsvf;
+using namespace fsvf::link;
+
+TEST_CASE("command age: on time, late, stale never applied, the held command ages until invalid",
+          "[link][health]") {
+  const ValidityLimits lim;  // stale > 3, invalid > 10
+  CommandAgeTracker t(lim);
+  // Before the first command nothing is held and nothing is judged (vehicle on the pad).
+  for (std::uint32_t k = 0; k < 30; ++k) CHECK(t.OnRelease(k, std::nullopt) == CommandDecision::kNone);
+  CHECK_FALSE(t.Exceeded());
+  CHECK(t.Stats().held == 0);
+  CHECK(t.OnRelease(30, 30) == CommandDecision::kApply);   // age 0
+  CHECK(t.OnRelease(31, 30) == CommandDecision::kApply);   // age 1: nominal
+  CHECK(t.OnRelease(32, 30) == CommandDecision::kApplyLate);  // age 2: late, applied
+  CHECK(t.OnRelease(33, 30) == CommandDecision::kApplyLate);  // age 3: late, applied
+  CHECK(t.OnRelease(34, 30) == CommandDecision::kStale);   // age 4: stale, held instead
+  CHECK(t.OnRelease(35, 40) == CommandDecision::kStale);   // from the future (corrupt step): never applied
+  CHECK(t.AgePeriods() == 5);                              // the command of step 30 is still in effect
+  CHECK(t.Stats().late == 2);
+  CHECK(t.Stats().stale == 2);
+  CHECK(t.Stats().held == 2);
+  for (std::uint32_t k = 36; k <= 40; ++k) t.OnRelease(k, std::nullopt);
+  CHECK(t.AgePeriods() == 10);
+  CHECK_FALSE(t.Exceeded());                               // 10 is the limit itself
+  t.OnRelease(41, std::nullopt);
+  CHECK(t.Exceeded());                                     // 11 > 10: run invalid
+  CHECK(t.Stats().max_age_periods == 11);
+  CHECK(t.OnRelease(42, 41) == CommandDecision::kApply);   // a fresh one resets the age
+  CHECK_FALSE(t.Exceeded());
+  // Quantiles of the applied ages {0, 1, 2, 3, 1}: nearest rank.
+  CHECK(t.Stats().applied == 5);
+  CHECK(t.Stats().Quantile(0.5) == 1u);
+  CHECK(t.Stats().Quantile(0.99) == 3u);
+  CHECK(t.Stats().Quantile(1.0) == 3u);
+  CHECK_FALSE(CommandAgeStats{}.Quantile(0.5).has_value());  // no command: null, never 0
+}
+
+TEST_CASE("frame loss fraction: judged from 100 frames on", "[link][health]") {
+  const ValidityLimits lim;
+  CHECK_FALSE(FrameLossFraction(50, 49, lim).has_value());
+  CHECK(FrameLossFraction(95, 4, lim) == std::nullopt);
+  CHECK(*FrameLossFraction(95, 5, lim) == Approx(0.05));
+  CHECK(*FrameLossFraction(1000, 0, lim) == 0.0);
+}
+
+TEST_CASE("a link recording replays its bytes exactly, bad files are clear errors", "[link][recording]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "fsvf_link_recording_test";
+  fs::create_directories(dir);
+  const std::string path = (dir / "a.rec").string();
+  std::mt19937_64 rng(3);
+  std::vector<std::vector<std::uint8_t>> chunks;
+  {
+    LinkRecordWriter w(path, 2);
+    for (int i = 0; i < 200; ++i) {
+      std::vector<std::uint8_t> c(1 + rng() % 300);
+      for (auto& b : c) b = static_cast<std::uint8_t>(rng());
+      w.Append(1000 + i * 10, c);
+      chunks.push_back(c);
+    }
+    CHECK(w.Close());
+    CHECK(w.Chunks() == 200);
+  }
+  const Recording r = ReadRecording(path);
+  CHECK(r.role == 2);
+  CHECK_FALSE(r.truncated);
+  REQUIRE(r.chunks.size() == chunks.size());
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    CHECK(r.chunks[i].bytes == chunks[i]);
+    CHECK(r.chunks[i].t_ns == static_cast<TimeNs>(i) * 10);  // relative to the first chunk
+  }
+  // Through the transport: the same bytes in the same order, then the end.
+  ReplayTransport t(r, "replay");
+  std::vector<std::uint8_t> all, want;
+  for (const auto& c : chunks) want.insert(want.end(), c.begin(), c.end());
+  std::array<std::uint8_t, 128> buf{};  // smaller than some chunks: they are split, never lost
+  for (;;) {
+    const ReadResult rr = t.Read(buf, 0);
+    if (rr.status != IoStatus::kOk) {
+      CHECK(rr.status == IoStatus::kPeerClosed);
+      break;
+    }
+    all.insert(all.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(rr.bytes));
+  }
+  CHECK(all == want);
+  // Cut inside a chunk: the whole chunks before it, flagged.
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream cut(dir / "cut.rec", std::ios::binary);
+    cut.write(data.data(), static_cast<std::streamsize>(data.size() - 5));
+  }
+  const Recording c = ReadRecording((dir / "cut.rec").string());
+  CHECK(c.truncated);
+  CHECK(c.chunks.size() == 199);
+  {
+    std::ofstream bad(dir / "bad.rec");
+    bad << "not a recording at all";
+  }
+  CHECK_THROWS_WITH(ReadRecording((dir / "bad.rec").string()), Catch::Contains("not a link recording"));
+  CHECK_THROWS_WITH(ReadRecording((dir / "missing.rec").string()), Catch::Contains("cannot open"));
+  CHECK_THROWS_WITH(LinkRecordWriter((dir / "no/such/dir/x.rec").string(), 1),
+                    Catch::Contains("--record-link") && Catch::Contains("cannot create"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an endpoint records what it receives and a replay endpoint delivers the same messages",
+          "[link][recording]") {
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / "fsvf_link_endpoint_rec.rec";
+  std::mt19937_64 rng(9);
+  std::vector<msg::SensorFrame> sent;
+  {
+    // A replay transport as the live link too: the recording of a recording must be identical.
+    Recording live;
+    std::uint8_t frame[kMaxFrameSize];
+    for (std::uint16_t k = 0; k < 100; ++k) {
+      const msg::SensorFrame s = testing::RandomSensorFrame(rng);
+      sent.push_back(s);
+      const std::size_t n = EncodeMessage(s, k, frame);
+      live.chunks.push_back({k, std::vector<std::uint8_t>(frame, frame + n)});
+    }
+    LinkEndpoint ep(std::make_unique<ReplayTransport>(live, "live"), {.role = Role::kFlightSw});
+    LinkRecordWriter w(path.string(), 2);
+    ep.SetRecorder(&w);
+    for (const auto& s : sent) {
+      const PollResult r = ep.Poll(0);
+      REQUIRE(r.status == PollStatus::kMessage);
+      CHECK(testing::BitEqual(r.message, AnyMessage{s}));
+    }
+    CHECK(w.Close());
+  }
+  LinkEndpoint rep(std::make_unique<ReplayTransport>(ReadRecording(path.string()), "replay"),
+                   {.role = Role::kFlightSw});
+  for (const auto& s : sent) {
+    const PollResult r = rep.Poll(0);
+    REQUIRE(r.status == PollStatus::kMessage);
+    CHECK(testing::BitEqual(r.message, AnyMessage{s}));
+  }
+  CHECK(rep.Poll(0).status == PollStatus::kPeerClosed);
+  fs::remove(path);
+}
