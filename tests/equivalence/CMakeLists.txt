@@ -37,7 +37,7 @@ endforeach()
 # case without CAP_NET_RAW is skipped (exit 77). Not in the module table: a test tool, no DEPS.
 add_executable(udp_spoof udp_spoof.cpp)
 fsvf_target_defaults(udp_spoof)
-foreach(c IN ITEMS garbage_udp_1x garbage_udp_10x garbage_udp_bursts stall_sim stall_fsw pty_noise record_replay)
+foreach(c IN ITEMS garbage_udp_1x garbage_udp_10x garbage_udp_bursts stall_sim stall_fsw pty_noise record_replay options)
   add_test(NAME svf_link:${c}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_faults.sh ${CMAKE_BINARY_DIR}/bin ${c} ${_port}
                    ${CMAKE_BINARY_DIR}/svf_link/${c}

@@ -5,7 +5,7 @@
 # invalid (exit 3) with the right reason; never a valid run that crashed because of the link.
 #   link_faults.sh BIN_DIR CASE PORT OUT_DIR
 #   CASE = garbage_udp_1x | garbage_udp_10x | garbage_udp_bursts | stall_sim | stall_fsw | pty_noise
-#          | record_replay
+#          | record_replay | options
 set -uo pipefail
 bin=$1 case=$2 port=$3 out=$4
 mission=config/missions/1d_nominal.yaml
@@ -119,16 +119,26 @@ PY
     ts=$(readlink -f "$out/tty_sim") tf=$(readlink -f "$out/tty_fsw")
     start_pair "serial:$ts@921600" "serial:$tf@921600" realtime
     wait_rows "$out/sim/log.csv" 50 || { kill $soc; fail "the run did not start"; }
-    # Byte noise into both directions: bytes written to one slave come out of the other one.
-    (for i in $(seq 600); do head -c $((1 + RANDOM % 24)) /dev/urandom; sleep 0.05; done > "$ts") 2>/dev/null &
+    # Byte noise into both directions: bytes written to one slave come out of the other one, between
+    # the processes' own writes (a write to a pty is not split, so the noise lands between frames).
+    # Every other burst starts with a fake frame header (sync, version 1, id 1, length 160): the
+    # decoder takes the next real frame's bytes into it, fails the CRC and must rescan to find the
+    # real frame behind the fake sync.
+    noise() {
+      for i in $(seq 600); do
+        [ $((i % 2)) = 0 ] && printf '\xa5\x5a\x01\x01\x00\x00\xa0\x00'
+        head -c $((1 + RANDOM % 24)) /dev/urandom; sleep 0.05
+      done
+    }
+    (noise > "$ts") 2>/dev/null &
     n1=$!
-    (for i in $(seq 600); do head -c $((1 + RANDOM % 24)) /dev/urandom; sleep 0.05; done > "$tf") 2>/dev/null &
+    (noise > "$tf") 2>/dev/null &
     n2=$!
     finish_pair
     kill $n1 $n2 $soc 2>/dev/null; wait $n1 $n2 $soc 2>/dev/null
     judge "(vehicle_sim|flight_sw): (stalled|link: |command age)"
-    counted sim bytes_discarded resyncs
-    counted fsw bytes_discarded resyncs
+    counted sim bytes_discarded resyncs crc_errors
+    counted fsw bytes_discarded resyncs crc_errors
     ;;
   record_replay)
     # A lockstep run recorded by both processes, then flight_sw fed its own recording: the replayed
@@ -172,6 +182,29 @@ PY
     rc=$?
     [ $rc = 2 ] && grep -q "recorded by vehicle_sim" "$out/replay_bad.txt" || fail "replaying the simulator's recording: exit $rc"
     ok "the simulator's recording is refused (exit 2, says why)"
+    ;;
+  options)
+    # The new options' bad input: exit 2 and a message naming the option (no run starts).
+    expect2() {  # WHAT PATTERN CMD...
+      local what=$1 pat=$2; shift 2
+      "$@" > "$out/opt.txt" 2>&1; local rc=$?
+      [ $rc = 2 ] || fail "$what: exit $rc (want 2): $(cat "$out/opt.txt")"
+      grep -q -- "$pat" "$out/opt.txt" || fail "$what: message does not say '$pat': $(cat "$out/opt.txt")"
+      ok "$what: exit 2, '$(head -1 "$out/opt.txt")'"
+    }
+    expect2 "vehicle_sim --record-link into a missing folder" "--record-link" "$bin/vehicle_sim" --mission $mission \
+      --link "udp://127.0.0.1:$port" --out "$out/s" --record-link "$out/no/such/x.rec" --handshake-timeout-s 1
+    expect2 "flight_sw --record-link into a missing folder" "--record-link" "$bin/flight_sw" --mission $mission \
+      --link "udp://127.0.0.1:$port" --out "$out/f" --record-link "$out/no/such/x.rec" --handshake-timeout-s 1
+    expect2 "flight_sw --replay of a missing file" "--replay" "$bin/flight_sw" --mission $mission \
+      --replay "$out/missing.rec" --out "$out/f2"
+    echo "not a recording" > "$out/bad.rec"
+    expect2 "flight_sw --replay of a file that is not a recording" "not a link recording" "$bin/flight_sw" \
+      --mission $mission --replay "$out/bad.rec" --out "$out/f3"
+    expect2 "flight_sw --replay in real time" "lockstep only" "$bin/flight_sw" --mission $mission \
+      --replay "$out/bad.rec" --mode realtime --out "$out/f4"
+    expect2 "flight_sw --replay and --link together" "one of --link or --replay" "$bin/flight_sw" \
+      --mission $mission --replay "$out/bad.rec" --link "udp://127.0.0.1:$port" --out "$out/f5"
     ;;
   *) echo "link_faults.sh: unknown case $case" >&2; exit 2 ;;
 esac
