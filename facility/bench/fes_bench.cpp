@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "common/cli/config_overrides.hpp"
 #include "common/config/config_node.hpp"
 #include "facility/fes/fes_runner.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   int count = 5;
   app.add_option("--mission", mission, "mission file");
   app.add_option("--count", count, "number of runs (median reported)")->check(CLI::Range(1, 1000));
-  app.add_option("--out", out, "JSON file to write (also printed)");
+  app.add_option("--out", out, "JSON file to write (also printed)")->check(fsvf::cli::WritableFile());
   fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "fes_bench");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;

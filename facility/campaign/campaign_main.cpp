@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "common/config/config_node.hpp"
 #include "facility/campaign/campaign_spec.hpp"
 #include "facility/campaign/merge.hpp"
@@ -89,8 +90,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--ids", ids, "only these rows (comma separated ids)");
   run_cmd->add_option("--facility", facility, "fes, or svf-lockstep: the two SVF processes in lockstep (with --sample; FES rows flown beside)")
       ->check(CLI::IsMember({"fes", "svf-lockstep"}));
-  run_cmd->add_option("--timeout-s", timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)");
-  run_cmd->add_option("--sample-folders", sample_folders, "also write run folders for about N passed rows");
+  run_cmd->add_option("--timeout-s", timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)")
+      ->check(fsvf::cli::Positive());
+  run_cmd->add_option("--sample-folders", sample_folders, "also write run folders for about N passed rows")
+      ->check(fsvf::cli::IntRange(0, 1000000));
   run_cmd->add_flag("--failure-folders", failure_folders,
                     "fly failed rows a second time into DIR/runs/ID (logs, summary.json; same digest)");
   run_cmd->add_flag("--no-failure-folders", no_failure_folders, "the default (kept for old scripts)");

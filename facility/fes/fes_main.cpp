@@ -1,6 +1,7 @@
 // fes: flies a mission with the vehicle simulator and the flight software in one process.
 //   fes --mission config/missions/fig9a_nominal_3d.yaml --out out/fig9a
-// Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage, 3 facility fault (e.g. output I/O).
+// Exit codes (docs/exit_codes.md): 0 pass, 1 verdict fail, 2 bad input or usage (an --out that
+// cannot be a run folder included), 3 facility fault (output I/O during the run).
 #include <cstdio>
 #include <iostream>
 
@@ -8,8 +9,10 @@
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
+#include "common/cli/validators.hpp"
 #include "common/mat/log_mat.hpp"
 #include "common/config/config_node.hpp"
+#include "common/run/run_folder.hpp"
 #include "facility/fes/fes_runner.hpp"
 
 int main(int argc, char** argv) {
@@ -25,13 +28,15 @@ int main(int argc, char** argv) {
   double deadline_s = fsvf::facility::FesOptions{}.solver_deadline_s;
   app.add_option("--solver-deadline-s", deadline_s,
                  "wall-clock solver deadline overriding the mission's guidance.deadline_s "
-                 "(<= 0: keep the mission's; the default keeps runs independent of machine load)");
+                 "(<= 0: keep the mission's; the default keeps runs independent of machine load)")
+      ->check(fsvf::cli::Finite());
   fsvf::AddVersionFlag(app, "fes");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (mission.empty() || out.empty()) {
     std::cerr << "fes: --mission and --out are required (see --help)\n";
     return 2;
   }
+  if (const auto code = fsvf::run::PrepareRunFolderOption("--out", out, "fes", {mission, vehicle})) return *code;
   fsvf::facility::MissionFile m;
   try {
     m = fsvf::facility::LoadMissionFile(mission, vehicle, overrides.Overrides());

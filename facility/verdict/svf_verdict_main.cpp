@@ -12,6 +12,7 @@
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
+#include "common/cli/validators.hpp"
 #include "common/run/run_record.hpp"
 #include "facility/mission/mission_file.hpp"
 
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission)->required();
   app.add_option("--vehicle-run", vrun)->required();
   app.add_option("--fsw-run", frun)->required();
-  app.add_option("--out", out, "folder for the combined summary.json")->required();
+  app.add_option("--out", out, "folder for the combined summary.json")->required()->check(fsvf::cli::WritableFolder());
   fsvf::OverrideOptions overrides(app);  // the same --set/--seed the two processes were given
   fsvf::AddVersionFlag(app, "svf_verdict");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;

@@ -9,6 +9,8 @@
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
+#include "common/cli/validators.hpp"
+#include "common/run/run_folder.hpp"
 #include "flight_sw/app/topology.hpp"
 
 int main(int argc, char** argv) {
@@ -21,8 +23,10 @@ int main(int argc, char** argv) {
                  "udp://HOST:PORT[:REMOTE] | serial:/dev/ttyX@BAUD | pty:/dev/pts/N");
   app.add_option("--mode", mode, "lockstep | realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--out", cfg.out_dir, "run folder (flight_log.csv, events.csv, summary.json)");
-  app.add_option("--peer-timeout-s", cfg.peer_timeout_s, "link loss after this long without a valid frame");
-  app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer");
+  app.add_option("--peer-timeout-s", cfg.peer_timeout_s, "link loss after this long without a valid frame")
+      ->check(fsvf::cli::Positive());
+  app.add_option("--handshake-timeout-s", cfg.handshake_timeout_s, "give up waiting for the peer")
+      ->check(fsvf::cli::Positive());
   app.add_flag("--inject-schema-mismatch", cfg.inject_schema_mismatch,
                "facility test: announce a wrong SensorFrame layout hash (the peer must refuse)");
   app.add_option("--record-link", cfg.record_link_path,
@@ -37,6 +41,9 @@ int main(int argc, char** argv) {
     std::cerr << "flight_sw: --mission, --out and one of --link or --replay are required (see --help)\n";
     return 2;
   }
+  if (const auto code = fsvf::run::PrepareRunFolderOption("--out", cfg.out_dir, "flight_sw",
+                                                          {cfg.mission_path, cfg.vehicle_override, cfg.replay_path}))
+    return *code;
   cfg.realtime = mode == "realtime";
   cfg.overrides = overrides.Overrides();
   try {

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "common/cli/config_overrides.hpp"
 #include "common/config/config_node.hpp"
 #include "common/params/vehicle_loader.hpp"
@@ -32,9 +33,10 @@ int main(int argc, char** argv) {
   double deadline_s = -1.0;
   app.add_option("--mission", mission_path, "mission YAML (its flight_sw: section); default: built-in 3-pad mission");
   app.add_option("--vehicle", vehicle_path, "vehicle YAML; default: built-in DTV numbers");
-  app.add_option("--duration", duration_s, "maximum simulated time [s]");
+  app.add_option("--duration", duration_s, "maximum simulated time [s]")->check(fsvf::cli::FiniteRange(1e-3, 3600.0));
   app.add_option("--deadline-s", deadline_s,
-                 "override the solver's wall-clock deadline (a deterministic run needs a large one)");
+                 "override the solver's wall-clock deadline (a deterministic run needs a large one; <= 0: keep)")
+      ->check(fsvf::cli::Finite());
   fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "fsw_bench");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "common/config/config_node.hpp"
 #include "common/time/monotonic_clock.hpp"
 #include "link/link_endpoint.hpp"
@@ -48,8 +49,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sim", "fsw"}));
   app.add_option("--link", link_text, "udp://HOST:LOCAL:REMOTE | udp://HOST:PORT | serial:/dev/X@BAUD | pty | pty:/dev/pts/N");
   app.add_option("--count", count, "round trips (sim side)")->check(CLI::PositiveNumber);
-  app.add_option("--rate", rate_hz, "send rate [Hz], 0 = as fast as answered")->check(CLI::NonNegativeNumber);
-  app.add_option("--timeout", timeout_s, "handshake timeout [s]")->check(CLI::PositiveNumber);
+  app.add_option("--rate", rate_hz, "send rate [Hz], 0 = as fast as answered")->check(fsvf::cli::NonNegative());
+  app.add_option("--timeout", timeout_s, "handshake timeout [s]")->check(fsvf::cli::Positive());
   fsvf::AddVersionFlag(app, "link_ping");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
   if (link_text.empty()) {

@@ -12,6 +12,8 @@
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
+#include "common/cli/validators.hpp"
+#include "common/run/run_folder.hpp"
 #include "common/mat/log_mat.hpp"
 #include "vehicle_sim/app/svf_loop.hpp"
 #include <nlohmann/json.hpp>
@@ -97,8 +99,10 @@ int main(int argc, char** argv) {
                  "SVF: udp://HOST:PORT[:REMOTE] | serial:/dev/ttyX@BAUD | pty | pty:/dev/pts/N");
   app.add_option("--mode", mode, "SVF: lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command");
-  app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer");
+  app.add_option("--peer-timeout-s", svf.peer_timeout_s, "SVF: link loss after this long without a command")
+      ->check(fsvf::cli::Positive());
+  app.add_option("--handshake-timeout-s", svf.handshake_timeout_s, "SVF: give up waiting for the peer")
+      ->check(fsvf::cli::Positive());
   app.add_option("--record-link", svf.record_link_path,
                  "SVF: record every received byte with its time to FILE (docs/link.md)");
   bool mat = false;
@@ -106,6 +110,7 @@ int main(int argc, char** argv) {
   fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "vehicle_sim");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
+  if (const auto code = fsvf::run::PrepareRunFolderOption("--out", out, "vehicle_sim", {mission, vehicle})) return *code;
   try {
     if (!svf.link_spec.empty()) {
       svf.mission_path = mission;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "common/math/rotation.hpp"
 #include "common/params/vehicle_loader.hpp"
 #include "vehicle_sim/sim_run_outputs.hpp"
@@ -69,16 +70,18 @@ int main(int argc, char** argv) {
   int repeats = 3, max_nonlin_iters = 3, max_order = 0;
   double nonlin_conv_coef = 0.1;
   bool no_init_step = false;
-  app.add_option("--out", out, "JSON output file");
+  app.add_option("--out", out, "JSON output file")->check(fsvf::cli::WritableFile());
   app.add_option("--vehicle", vehicle_path, "vehicle file");
-  app.add_option("--duration", duration_s, "simulated seconds");
-  app.add_option("--method", method, "adams or bdf");
-  app.add_option("--rtol", rtol, "relative tolerance");
-  app.add_option("--atol", atol, "absolute tolerance");
-  app.add_option("--repeats", repeats, "runs; the fastest wall time is reported");
-  app.add_option("--max-nonlin-iters", max_nonlin_iters, "CVODE corrector iterations");
-  app.add_option("--nonlin-conv-coef", nonlin_conv_coef, "CVODE nonlinear convergence coefficient");
-  app.add_option("--max-order", max_order, "CVODE maximum order (0: default)");
+  app.add_option("--duration", duration_s, "simulated seconds")->check(fsvf::cli::Positive());
+  app.add_option("--method", method, "adams or bdf")->check(CLI::IsMember({"adams", "bdf"}));
+  app.add_option("--rtol", rtol, "relative tolerance")->check(fsvf::cli::Positive());
+  app.add_option("--atol", atol, "absolute tolerance")->check(fsvf::cli::Positive());
+  app.add_option("--repeats", repeats, "runs; the fastest wall time is reported")->check(fsvf::cli::IntRange(1, 1000));
+  app.add_option("--max-nonlin-iters", max_nonlin_iters, "CVODE corrector iterations")->check(fsvf::cli::IntRange(1, 100));
+  app.add_option("--nonlin-conv-coef", nonlin_conv_coef, "CVODE nonlinear convergence coefficient")
+      ->check(fsvf::cli::Positive());
+  app.add_option("--max-order", max_order, "CVODE maximum order (0: default; adams <= 12, bdf <= 5)")
+      ->check(fsvf::cli::IntRange(0, 12));
   app.add_flag("--no-init-step", no_init_step, "let CVODE estimate the first step after each reinit");
   fsvf::AddVersionFlag(app, "vehicle_sim_bench");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;

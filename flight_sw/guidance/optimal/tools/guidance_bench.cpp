@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli/command_line.hpp"
+#include "common/cli/validators.hpp"
 #include "flight_sw/guidance/optimal/optimal_guidance.hpp"
 
 namespace {
@@ -206,15 +207,15 @@ int main(int argc, char** argv) {
   double deadline_s = 2.0;
   double warm_mu = 1e-8;
   bool no_warm_mult = false, warm_adaptive = false;
-  cli.add_option("--out", out, "output JSON file");
+  cli.add_option("--out", out, "output JSON file")->check(fsvf::cli::WritableFile());
   cli.add_option("--count", count, "number of problems (>= 1)")->check(CLI::Range(1, 100000));
   cli.add_option("--seed", seed, "RNG seed");
   cli.add_option("--nodes", nodes, "grid nodes")->check(CLI::Range(3, 400));
-  cli.add_option("--replan-dt", replan_dt_s, "warm replanning offset [s]")->check(CLI::Range(0.0, 5.0));
+  cli.add_option("--replan-dt", replan_dt_s, "warm replanning offset [s]")->check(fsvf::cli::FiniteRange(0.0, 5.0));
   std::vector<std::string> ipopt_opts;
   cli.add_option("--ipopt", ipopt_opts, "expert Ipopt option override name=value (repeatable)");
-  cli.add_option("--deadline", deadline_s, "per-solve deadline [s] (raise it under valgrind)")->check(CLI::PositiveNumber);
-  cli.add_option("--warm-mu", warm_mu, "mu_init of warm starts")->check(CLI::PositiveNumber);
+  cli.add_option("--deadline", deadline_s, "per-solve deadline [s] (raise it under valgrind)")->check(fsvf::cli::Positive());
+  cli.add_option("--warm-mu", warm_mu, "mu_init of warm starts")->check(fsvf::cli::Positive());
   cli.add_flag("--no-warm-multipliers", no_warm_mult, "warm-start the primal point only");
   cli.add_flag("--warm-adaptive", warm_adaptive, "adaptive (not monotone) mu strategy for warm starts");
   std::string kkt = "stage";
