@@ -44,6 +44,8 @@ foreach(_flags IN ITEMS CMAKE_EXE_LINKER_FLAGS_INIT CMAKE_SHARED_LINKER_FLAGS_IN
 endforeach()
 
 # Run target executables (tests, test discovery) under user-mode emulation; -L makes the guest's
-# dynamic loader and libraries come from the sysroot. No binfmt registration needed.
+# dynamic loader and libraries come from the sysroot. No binfmt registration needed. FSVF_EMULATOR
+# tells a test it is emulated (what qemu-user does not translate, e.g. termios speeds > 460800).
 find_program(FSVF_QEMU_AARCH64 qemu-aarch64-static REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR "${FSVF_QEMU_AARCH64};-L;${CMAKE_SYSROOT}")
+find_program(FSVF_ENV env REQUIRED)
+set(CMAKE_CROSSCOMPILING_EMULATOR "${FSVF_ENV};FSVF_EMULATOR=qemu-aarch64;${FSVF_QEMU_AARCH64};-L;${CMAKE_SYSROOT}")

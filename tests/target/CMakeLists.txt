@@ -2,6 +2,8 @@
 # 1. The serial transport with the termios settings a real port gets, read back through a pty: built
 #    in every build (host, and arm64 where it runs under qemu-aarch64).
 fsvf_add_test(serial_termios_test SOURCES serial_termios_test.cpp DEPS fsvf_link LABELS "target;link")
+# The floating-point contract (-ffp-contract=off) in effect on this ISA: fails on arm64 without it.
+fsvf_add_test(fp_contract_test SOURCES fp_contract_test.cpp DEPS LABELS "target")
 
 # 2. Cross-ISA equivalence (host build only, and only when an arm64 build exists: a machine without
 #    the sysroot still passes scripts/test): the x86-64 FES against vehicle_sim (host) + flight_sw

@@ -8,7 +8,8 @@
 # Then either the command stream, touchdown state and plans are bit-identical to the FES's (the result
 # we get: docs/target.md), or the first divergent period and its size are reported and the touchdown
 # must lie within the bounds below (a library we do not build, Debian's arm64 Ipopt/MUMPS/BLAS, may
-# round differently in its last bits). OUT_DIR/cross_isa.json records which, with the wall times.
+# round differently in its last bits: they do, docs/target.md). OUT_DIR/cross_isa.json records which,
+# with the wall times and the solve times under emulation.
 set -euo pipefail
 host_bin=$1 arm64_build=$2 mission=$3 port=$4 out=$5
 [ -x "$host_bin/fes" ] && [ -x "$host_bin/vehicle_sim" ] && [ -x "$host_bin/svf_verdict" ] ||
@@ -82,19 +83,20 @@ else:
     first_plan = next((i for i, (x, y) in enumerate(zip(pf["plans"], ps["plans"])) if x != y), None)
     result.update({"first_divergence": first, "max_command_difference": dmax, "first_different_plan": first_plan})
     print(f"info command streams differ: first logged difference {first}, largest {dmax}, first different plan {first_plan}")
-    # Bounds (docs/target.md): touchdown within 5 cm and 0.05 m/s, 0.1 s, 0.5 deg, fuel within 0.5 %.
+    # Bounds (docs/target.md): last-bit differences of the plans (measured ~1e-13 relative) must stay
+    # last-bit sized at touchdown (measured <= 7e-14 m/s, 2e-12 s): within 1e-6 m, m/s, s, deg, 1e-9 fuel.
     check((td_f is None) == (td_s is None), "touchdown in both or in neither")
     if td_f and td_s:
         dr = max(abs(x - y) for x, y in zip(td_f["r_I_m"], td_s["r_I_m"]))
         dv = max(abs(x - y) for x, y in zip(td_f["v_I_mps"], td_s["v_I_mps"]))
         dt, dtilt = abs(td_f["t_s"] - td_s["t_s"]), abs(td_f["tilt_deg"] - td_s["tilt_deg"])
         result["touchdown_difference"] = {"r_m": dr, "v_mps": dv, "t_s": dt, "tilt_deg": dtilt}
-        check(dr <= 0.05 and dv <= 0.05 and dt <= 0.1 and dtilt <= 0.5,
+        check(dr <= 1e-6 and dv <= 1e-6 and dt <= 1e-6 and dtilt <= 1e-6,
               f"touchdown within bounds: |dr| {dr:.3g} m, |dv| {dv:.3g} m/s, |dt| {dt:.3g} s, |dtilt| {dtilt:.3g} deg")
     if fes["fuel_used_kg"]:
         dfuel = abs(svf["fuel_used_kg"] - fes["fuel_used_kg"]) / fes["fuel_used_kg"]
         result["fuel_difference_rel"] = dfuel
-        check(dfuel <= 0.005, f"fuel within 0.5 % ({100 * dfuel:.3f} %)")
+        check(dfuel <= 1e-9, f"fuel within 1e-9 relative ({dfuel:.3g})")
 result["ok"] = bool(ok)
 json.dump(result, open(f"{out}/cross_isa.json", "w"), indent=1)
 print(f"info wall time: FES {t1 - t0:.1f} s, SVF with arm64 flight_sw under qemu {t2 - t1:.1f} s; "
