@@ -1,5 +1,7 @@
 #include "link/link_stats_json.hpp"
 
+#include <fmt/format.h>
+
 namespace fsvf::link {
 
 nlohmann::json ToJson(const LinkStats& s) {
@@ -27,6 +29,14 @@ nlohmann::json ToJson(const LinkStats& s) {
           {"peer_closed_events", s.peer_closed_events},
           {"max_interarrival_ms", NsToSeconds(s.max_interarrival_ns) * 1e3},
           {"max_queued_bytes", s.max_queued_bytes}};
+}
+
+std::string SummaryLine(const LinkStats& s) {
+  return fmt::format(
+      "link: {} frames in ({} superseded, {} lost), rejected: {} crc, {} length, {} version, {} id, {} value; "
+      "{} resyncs, {} bytes discarded, {} foreign datagrams",
+      s.frames_in, s.frames_superseded, s.frames_lost, s.crc_errors, s.bad_length, s.bad_version, s.unknown_id,
+      s.bad_value, s.resyncs, s.bytes_discarded, s.foreign_datagrams);
 }
 
 }  // namespace fsvf::link

@@ -363,6 +363,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),
                static_cast<unsigned long long>(commands), digest.c_str());
+  std::fprintf(stderr, "flight_sw: %s\n", link::SummaryLine(ep->Stats()).c_str());
   return valid ? 0 : 3;
 }
 

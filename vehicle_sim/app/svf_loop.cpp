@@ -254,6 +254,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
                valid ? "run complete" : invalid_reason.c_str(),
                static_cast<unsigned long long>(digest.Count()), digest.Hex().c_str());
+  std::fprintf(stderr, "vehicle_sim: %s\n", link::SummaryLine(ls).c_str());
   return valid ? 0 : 3;
 }
 
