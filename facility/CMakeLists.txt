@@ -5,3 +5,4 @@ add_subdirectory(mission)
 add_subdirectory(fes)
 add_subdirectory(bench)
 add_subdirectory(campaign)
+add_subdirectory(line)      # the line emulator between the two SVF processes
