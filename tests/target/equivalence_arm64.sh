@@ -81,8 +81,21 @@ else:
                 first = {"step": int(ra["step {-}"]), "t_s": float(ra["t {s}"]), "column": c, "fes": ra[c], "svf": rb[c]}
             dmax[c] = max(dmax[c], d)
     first_plan = next((i for i, (x, y) in enumerate(zip(pf["plans"], ps["plans"])) if x != y), None)
-    result.update({"first_divergence": first, "max_command_difference": dmax, "first_different_plan": first_plan})
-    print(f"info command streams differ: first logged difference {first}, largest {dmax}, first different plan {first_plan}")
+    # Largest difference of any number in plans.json (node positions, times), absolute and relative.
+    diffs = []
+    def walk(x, y):
+        if isinstance(x, dict) and isinstance(y, dict):
+            for k in x: walk(x[k], y.get(k))
+        elif isinstance(x, list) and isinstance(y, list):
+            for u, w in zip(x, y): walk(u, w)
+        elif isinstance(x, float) and isinstance(y, (int, float)) and x != y:
+            diffs.append((abs(x - y), abs(x - y) / max(abs(x), 1e-300)))
+    walk(pf, ps)
+    plan_diff = {"numbers_differing": len(diffs), "max_abs": max((d[0] for d in diffs), default=0.0),
+                 "max_rel": max((d[1] for d in diffs), default=0.0)}
+    result.update({"first_divergence": first, "max_command_difference": dmax, "first_different_plan": first_plan,
+                   "plans_difference": plan_diff})
+    print(f"info command streams differ: first logged difference {first}, largest {dmax}, first different plan {first_plan}, plans.json {plan_diff}")
     # Bounds (docs/target.md): last-bit differences of the plans (measured ~1e-13 relative) must stay
     # last-bit sized at touchdown (measured <= 7e-14 m/s, 2e-12 s): within 1e-6 m, m/s, s, deg, 1e-9 fuel.
     check((td_f is None) == (td_s is None), "touchdown in both or in neither")
