@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "common/config/config_node.hpp"
+#include "link/frame_codec.hpp"
+#include "link/message_codec.hpp"
 
 namespace fsvf::link {
 namespace {
@@ -104,6 +106,25 @@ Recording ReadRecording(const std::string& path) {
     p += 12 + n;
   }
   return r;
+}
+
+std::optional<msg::Handshake> FirstHandshake(const Recording& recording) {
+  auto decoder = std::make_unique<FrameDecoder>(MessageIdTable());
+  for (const RecordedChunk& c : recording.chunks) {
+    std::size_t pos = 0;
+    while (pos < c.bytes.size()) {
+      pos += decoder->Feed({c.bytes.data() + pos, c.bytes.size() - pos});
+      Frame f;
+      DecodeStatus ds = DecodeStatus::kNeedMore;
+      while ((ds = decoder->Next(f)) != DecodeStatus::kNeedMore) {
+        AnyMessage m;
+        if (ds == DecodeStatus::kFrame && DecodeMessage(f, m) == MessageStatus::kOk) {
+          if (const auto* h = std::get_if<msg::Handshake>(&m)) return *h;
+        }
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 ReplayTransport::ReplayTransport(Recording recording, std::string description)

@@ -15,10 +15,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "common/msg/messages.hpp"
 #include "common/time/time.hpp"
 #include "link/transport.hpp"
 
@@ -65,6 +67,10 @@ class LinkRecordWriter {
 
 /// Reads a recording. Throws ConfigError naming the file (missing, not a recording, other version).
 [[nodiscard]] Recording ReadRecording(const std::string& path);
+
+/// The first valid Handshake in the recording (the peer's), decoded as the endpoint would; nullopt if
+/// there is none. A replay agrees with the recorded peer's run mode through it.
+[[nodiscard]] std::optional<msg::Handshake> FirstHandshake(const Recording& recording);
 
 /// The recorded bytes as a transport: each Read returns the next chunk at once (time is not
 /// replayed: the replay runs in lockstep), then kPeerClosed at the end. Writes are discarded and

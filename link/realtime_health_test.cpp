@@ -154,3 +154,27 @@ TEST_CASE("an endpoint records what it receives and a replay endpoint delivers t
   CHECK(rep.Poll(0).status == PollStatus::kPeerClosed);
   fs::remove(path);
 }
+
+TEST_CASE("the first handshake of a recording is found behind garbage (a replay agrees on its mode)",
+          "[link][recording]") {
+  Recording r;
+  r.chunks.push_back({0, {0xA5, 0x5A, 0x01, 0x03, 0x00, 0x00, 0x10, 0x00, 1, 2, 3}});  // a fake header
+  std::array<std::uint8_t, 2 * kMaxFrameSize> frame{};
+  CHECK_FALSE(FirstHandshake(r).has_value());
+  HandshakeParams hp;
+  hp.role = Role::kVehicleSim;
+  hp.mode = RunMode::kRealtime;
+  const msg::Handshake h = MakeHandshake(hp, 0);
+  const std::size_t n = EncodeMessage(h, 0, std::span<std::uint8_t>(frame));
+  // Split across two chunks, after a SensorFrame.
+  const std::size_t m = EncodeMessage(msg::SensorFrame{}, 1, std::span<std::uint8_t>(frame).subspan(n));
+  std::vector<std::uint8_t> all(frame.begin() + static_cast<std::ptrdiff_t>(n),
+                                frame.begin() + static_cast<std::ptrdiff_t>(n + m));
+  all.insert(all.end(), frame.begin(), frame.begin() + static_cast<std::ptrdiff_t>(n));
+  r.chunks.push_back({1, std::vector<std::uint8_t>(all.begin(), all.begin() + 100)});
+  r.chunks.push_back({2, std::vector<std::uint8_t>(all.begin() + 100, all.end())});
+  const auto got = FirstHandshake(r);
+  REQUIRE(got.has_value());
+  CHECK(got->mode == static_cast<std::uint8_t>(RunMode::kRealtime));
+  CHECK(got->role == h.role);
+}

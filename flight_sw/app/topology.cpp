@@ -159,6 +159,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
   std::optional<link::LinkEndpoint> ep;
   std::unique_ptr<link::LinkRecordWriter> recorder;
+  std::optional<link::RunMode> replay_mode;
   const link::EndpointParams ep_params{.role = link::Role::kFlightSw, .peer_timeout_ns = peer_timeout_ns};
   try {
     if (!cfg.replay_path.empty()) {
@@ -169,6 +170,9 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                           (rec.role == 1 ? std::string("vehicle_sim") : "role " + std::to_string(rec.role)) +
                           ", not flight_sw: it holds commands, flight_sw replays sensor frames");
       }
+      // The replay runs the lockstep loop whatever the recorded run was: agree with the recorded
+      // peer's mode (a real-time recording replays its frames, not its solver timing).
+      if (const auto h = link::FirstHandshake(rec)) replay_mode = static_cast<link::RunMode>(h->mode);
       if (rec.truncated) std::fprintf(stderr, "flight_sw: --replay %s: cut short, replaying its whole chunks\n",
                                       cfg.replay_path.c_str());
       ep.emplace(std::make_unique<link::ReplayTransport>(std::move(rec), "replay " + cfg.replay_path), ep_params);
@@ -204,6 +208,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   link::HandshakeParams hp;
   hp.role = link::Role::kFlightSw;
   hp.mode = cfg.realtime ? link::RunMode::kRealtime : link::RunMode::kLockstep;
+  if (replay_mode) hp.mode = *replay_mode;
   hp.period_ns = static_cast<std::uint32_t>(params.period_ns);
   hp.timeout_ns = SecondsToNs(cfg.handshake_timeout_s);
   msg::Handshake local = link::MakeHandshake(hp, 0);
