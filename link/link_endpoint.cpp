@@ -133,7 +133,14 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
 
 DrainResult LinkEndpoint::DrainLatest() {
   DrainResult d;
-  for (;;) {
+  // Bounded like Poll: a peer sending valid messages faster than they are decoded cannot keep the
+  // caller here (1024 messages is 100 s of frames at 10 ms).
+  for (int n = 0;; ++n) {
+    if (n == 1024) {
+      ++drain_budget_hits_;
+      d.status = (d.frame || d.command) ? PollStatus::kMessage : PollStatus::kTimeout;
+      return d;
+    }
     const PollResult r = Poll(0);
     if (r.status != PollStatus::kMessage) {
       const bool any = d.frame.has_value() || d.command.has_value();
