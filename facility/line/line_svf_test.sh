@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The SVF through the line emulator (scripts/svf --line), the acceptance of issue 11:
+#   line_svf_test.sh BIN_DIR OUT_DIR CASE
+#   lockstep_udp / lockstep_pty: 921600 baud, ber=0, latency 0.5 ms + jitter 0.2 ms: the run lands and
+#     both processes' command stream equals the FES's bit for bit; the emulator's counters show the
+#     bytes paced through it unchanged.
+#   realtime_115200: 172-byte frames need 14.9 ms at 115200 baud, more than the 10 ms period: the
+#     overload must show as queue delay on the line, counted late/stale commands and an invalid run
+#     (svf exit 3), never as a valid run that crashed.
+set -euo pipefail
+bin=$1 out=$2 case=$3
+mission=config/missions/1d_nominal.yaml
+rm -rf "$out"; mkdir -p "$out"
+svf() { FSVF_BIN_DIR="$bin" scripts/svf --mission "$mission" --no-build --no-plot "$@"; }
+rc=0
+case "$case" in
+  lockstep_udp|lockstep_pty)
+    link=${case#lockstep_}
+    "$bin/fes" --mission "$mission" --out "$out/fes" --no-plot > "$out/fes.txt"
+    svf --link "$link" --out "$out/svf" --line baud=921600,ber=0,latency_ms=0.5,jitter_ms=0.2,seed=5 \
+      > "$out/svf.txt" 2>&1 || rc=$?
+    ;;
+  realtime_115200)
+    svf --mode realtime --out "$out/svf" --line baud=115200,seed=5 > "$out/svf.txt" 2>&1 || rc=$?
+    ;;
+  *) echo "unknown case $case" >&2; exit 2 ;;
+esac
+cat "$out/svf.txt"
+/usr/bin/python3 - "$out" "$case" "$rc" <<'PY'
+import json, sys
+out, case, rc = sys.argv[1], sys.argv[2], int(sys.argv[3])
+svf = json.load(open(f"{out}/svf/summary.json"))
+line = json.load(open(f"{out}/svf/line.json"))
+v, f = svf["details"]["vehicle_sim"], svf["details"]["flight_sw"]
+ok = True
+def check(cond, what):
+    global ok
+    print(("ok   " if cond else "FAIL ") + what)
+    ok &= bool(cond)
+down, up = line["sim_to_fsw"], line["fsw_to_sim"]
+check(line["line"]["baud"] == (921600 if case.startswith("lockstep") else 115200) and line["line"]["bits_per_byte"] == 10,
+      f"line.json records the line ({line['line']})")
+check(down["bytes_in"] > 0 and up["bytes_in"] > 0, f"bytes through the line: {down['bytes_in']} down, {up['bytes_in']} up")
+if case.startswith("lockstep"):
+    fes = json.load(open(f"{out}/fes/summary.json"))
+    check(rc == 0, f"svf exit 0 (got {rc})")
+    check(svf["valid"] and svf["pass"], f"valid run that passes ({svf['outcome'] if 'outcome' in svf else ''})")
+    check(v["command_digest"] == f["command_digest"] == fes["command_digest"],
+          f"command stream == FES bit for bit ({f['command_digest']} vs {fes['command_digest']}, {f['commands']} commands)")
+    check(svf["landing_error_m"] == fes["landing_error_m"], f"landing error == FES ({svf['landing_error_m']} m)")
+    for d in (down, up):
+        check(d["bits_flipped"] == 0 and d["bytes_dropped"] == 0 and d["bytes_overflow"] == 0, "ber=0: nothing flipped or lost")
+    if case == "lockstep_udp":  # datagrams: every byte delivered once the process is up
+        check(down["bytes_out"] == down["bytes_in"] and up["bytes_out"] == up["bytes_in"], "every byte delivered")
+else:
+    h = v["link_health"]
+    check(rc == 3, f"svf exit 3: an invalid run, a facility fault (got {rc})")
+    check(svf["valid"] is False and svf["invalid_reason"], f"valid: false, reason: {svf['invalid_reason']}")
+    check(h["commands_late"] + h["commands_stale"] > 0,
+          f"late/stale commands counted ({h['commands_late']} late, {h['commands_stale']} stale)")
+    check(down["queue_delay_max_s"] > 0.010, f"the line queued frames beyond a period ({down['queue_delay_max_s'] * 1e3:.1f} ms)")
+sys.exit(0 if ok else 1)
+PY
