@@ -25,7 +25,7 @@ namespace fsvf::link {
 struct ValidityLimits {
   std::uint32_t stale_age_periods = 3;        ///< older commands are never applied
   std::uint32_t max_command_age_periods = 10; ///< command in effect older than this: run invalid
-  TimeNs max_stall_ns = 250 * kNsPerMs;       ///< own loop woke later than this: run invalid
+  TimeNs max_stall_ns = 500 * kNsPerMs;       ///< own loop woke later than this: run invalid
   double max_frame_loss_fraction = 0.05;      ///< valid frames lost (sequence) / expected: invalid above
   std::uint64_t min_frames_for_loss = 100;    ///< the fraction is judged from this many frames on
 };
