@@ -162,6 +162,8 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
         g->Number("descent_final_altitude_m", gp.descent_final_altitude_m, Range::NonNegative());
     gp.descent_final_speed_mps =
         g->Number("descent_final_speed_mps", gp.descent_final_speed_mps, Range::NonNegative());
+    gp.descent_thrust_reserve =
+        g->Number("descent_thrust_reserve", gp.descent_thrust_reserve, Range{0.0, 0.5, false, true});
     gp.enable_glide_slope = g->Bool("enable_glide_slope", gp.enable_glide_slope);
     gp.enable_max_speed = g->Bool("enable_max_speed", gp.enable_max_speed);
     gp.enable_thrust_rate = g->Bool("enable_thrust_rate", gp.enable_thrust_rate);

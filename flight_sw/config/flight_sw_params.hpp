@@ -59,6 +59,10 @@ struct GuidanceParams {
   double tf_max_s = 120.0;
   double descent_final_altitude_m = 4.0;   ///< descent plan ends this high above the pad ...
   double descent_final_speed_mps = 0.5;    ///< ... descending at this speed (landing takes over)
+  /// Fraction of the maximum thrust a descent plan keeps out of its bounds while the engine still
+  /// has its full range (no propulsion fault seen): a late thrust loss can still be braked. Plans
+  /// after a fault use the whole remaining range (one fault per flight). 0: off.
+  double descent_thrust_reserve = 0.0;
   bool enable_glide_slope = true;          ///< in descent plans (never in ascent plans)
   bool enable_max_speed = true;
   bool enable_thrust_rate = true;

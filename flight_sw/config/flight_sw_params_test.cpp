@@ -133,6 +133,14 @@ TEST_CASE("Bad flight_sw input is rejected with file:line:col, key and reason", 
     const std::string e = ErrorOf(Replace(ok, "planning_lead_s: 0.5", "planning_lead_s: -1"));
     CHECK_THAT(e, Catch::Contains("flight_sw.replan.planning_lead_s: value -1 out of range"));
   }
+  SECTION("descent thrust reserve out of [0, 0.5)") {
+    CHECK_THAT(ErrorOf(Replace(ok, "descent_thrust_reserve: 0.0", "descent_thrust_reserve: 0.5")),
+               Catch::Contains("flight_sw.guidance.descent_thrust_reserve: value 0.5 out of range"));
+    CHECK_THAT(ErrorOf(Replace(ok, "descent_thrust_reserve: 0.0", "descent_thrust_reserve: -0.25")),
+               Catch::Contains("flight_sw.guidance.descent_thrust_reserve: value -0.25 out of range"));
+    CHECK(Parse(Replace(ok, "descent_thrust_reserve: 0.0", "descent_thrust_reserve: 0.3"))
+              .guidance.descent_thrust_reserve == 0.3);
+  }
   SECTION("ascent target below ground") {
     const std::string e = ErrorOf(Replace(ok, "r_I_m: [100, -50, 25]", "r_I_m: [-1, -50, 25]"));
     CHECK_THAT(e, Catch::Contains("ascent.r_I_m: ascent target must be above ground"));
@@ -199,6 +207,7 @@ TEST_CASE("The documented example states the defaults (except its targets)", "[f
   CHECK(a.tf_max_s == b.tf_max_s);
   CHECK(a.descent_final_altitude_m == b.descent_final_altitude_m);
   CHECK(a.descent_final_speed_mps == b.descent_final_speed_mps);
+  CHECK(a.descent_thrust_reserve == b.descent_thrust_reserve);
   CHECK(doc.control.tilt_max_rad == Approx(def.control.tilt_max_rad));
   // No pads list: the simulator's default, one takeoff pad at the origin.
   REQUIRE(def.targets.pads.size() == 1);

@@ -49,6 +49,22 @@ bool TargetManager::LimitsChanged(const gnc::EngineLimits& a,
          differs(a.vane_max_rad, b.vane_max_rad);
 }
 
+double TargetManager::DescentThrustReserve_N(Phase phase, const gnc::EngineLimits& lim,
+                                             double mass_kg) const {
+  const double k = params_.guidance.descent_thrust_reserve;
+  const gnc::EngineLimits design{vehicle_.engine.thrust_min_N, vehicle_.engine.thrust_max_N,
+                                 vehicle_.vanes.deflection_max_rad};
+  if (phase != Phase::kDescent || !(k > 0.0) || LimitsChanged(lim, design)) return 0.0;
+  // The reserved plan must still brake with (1 + kReserveMinBrake) x its weight of derated thrust. A
+  // vehicle that cannot keep the whole reserve keeps none: a partial one (the single at 0.4: 205 of
+  // 360 N) slows every descent to ~1 m/s^2 of braking and cost more gust landings than the faults it
+  // covered (campaign samples: +10 / -5 single rows; the triple +10 / -0).
+  const double keep_N = (1.0 + kReserveMinBrake) * mass_kg * params_.control.gravity_mps2 /
+                        (1.0 - vehicle_.engine.nu_D);
+  const double reserve_N = k * lim.thrust_max_N;
+  return reserve_N <= lim.thrust_max_N - keep_N ? reserve_N : 0.0;
+}
+
 guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0_I_m,
                                                      const Vec3& v0_I_mps, const Vec3& thrust0_I_N,
                                                      double mass_kg,
@@ -87,6 +103,11 @@ guidance::OptimalProblem TargetManager::BuildProblem(Phase phase, const Vec3& r0
   p.v_tol_mps = g.v_tol_mps;
   p.thrust_min_N = lim.thrust_min_N;
   p.thrust_max_N = lim.thrust_max_N;
+  // A min-fuel descent brakes at full thrust in its last seconds; a thrust loss there, or too late to
+  // replan, can no longer be braked (campaign: touchdowns at 1-5 m/s). While the engine has its full
+  // range, descent plans keep a reserve (dropped by the solver when the reserved plan fails); after a
+  // fault the plan uses all that is left (one fault per flight).
+  p.thrust_reserve_N = DescentThrustReserve_N(phase, lim, mass_kg);
   p.thrust_rate_max_Nps = vehicle_.engine.thrust_rate_max_Nps;
   p.tilt_max_rad = g.tilt_max_rad;
   p.beta_per_m = vehicle_.engine.beta_per_m;

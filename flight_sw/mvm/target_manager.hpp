@@ -79,6 +79,9 @@ struct TargetManagerInput {
 /// "reaches" the pad, at several times v_max and climbing hundreds of metres for the glide cone, and no
 /// controller tuned for v_max can fly it (seen: a pad 1500 m away, plans at 30 m/s, a climb to 500 m).
 inline constexpr double kRangeSpeedFactor = 1.5;
+/// A descent plan's thrust reserve is kept only if it leaves the plan at least this fraction of its
+/// weight to brake with (derated thrust >= 1.1 m g: 1 m/s^2).
+inline constexpr double kReserveMinBrake = 0.1;
 /// True when the problem's target lies beyond that range (horizontal distance start -> target).
 [[nodiscard]] bool BeyondRange(const guidance::OptimalProblem& p);
 
@@ -146,6 +149,11 @@ class TargetManager {
  private:
   [[nodiscard]] bool LimitsChanged(const gnc::EngineLimits& a, const gnc::EngineLimits& b) const;
   [[nodiscard]] gnc::EngineLimits Effective(const gnc::EngineLimits& l) const;
+  /// The thrust reserve of a plan: guidance.descent_thrust_reserve x T_max for a descent while the
+  /// engine limits are the design model's (no fault seen), else 0; and 0 when the reserved plan would
+  /// keep less than (1 + kReserveMinBrake) x its weight of derated thrust (all or nothing).
+  [[nodiscard]] double DescentThrustReserve_N(Phase phase, const gnc::EngineLimits& effective,
+                                              double mass_kg) const;
   PlanSpec Make(ReplanReason reason, Phase phase, TimeNs t_apply_ns, const TargetManagerInput& in);
 
   VehicleParams vehicle_;

@@ -561,3 +561,39 @@ TEST_CASE("A replan after a fault starts from the thrust clamped into the new ra
   const auto inside = tm.BuildProblem(Phase::kDescent, r0, v0, Vec3(500.0, 0.0, 0.0), 60.0, faulted);
   CHECK(inside.thrust0_I_N == Vec3(500.0, 0.0, 0.0));
 }
+
+TEST_CASE("Descent plans keep guidance.descent_thrust_reserve until a fault, if it leaves 1.1 m g",
+          "[mvm][target_manager]") {
+  fsw::FlightSwParams p = ThreePadParams();
+  const VehicleParams v = DtvVehicle();
+  const Vec3 r0(40.0, 0.0, 0.0), v0(-2.0, 0.0, 0.0), t0(600.0, 0.0, 0.0);
+  const double g0 = p.control.gravity_mps2;
+  {
+    const TargetManager off(v, p);
+    CHECK(off.BuildProblem(Phase::kDescent, r0, v0, t0, 60.0, kNominal).thrust_reserve_N == 0.0);
+  }
+  p.guidance.descent_thrust_reserve = 0.15;
+  const TargetManager tm(v, p);
+  const auto d = tm.BuildProblem(Phase::kDescent, r0, v0, t0, 60.0, kNominal);
+  CHECK(d.thrust_reserve_N == Approx(0.15 * 900.0).epsilon(1e-12));
+  CHECK(d.thrust_max_N == 900.0);  // the bound itself is the engine's: the solver applies the reserve
+  CHECK(tm.BuildProblem(Phase::kAscent, r0, v0, t0, 60.0, kNominal).thrust_reserve_N == 0.0);
+  const gnc::EngineLimits faulted{130.0, 780.0, 30.0 * kDegToRad};
+  CHECK(tm.BuildProblem(Phase::kDescent, r0, v0, t0, 60.0, faulted).thrust_reserve_N == 0.0);
+  // All or nothing: 900 N keeps 1.1 x 60 kg g / 0.95 = 681.3 N, so at most 218.7 N can be reserved.
+  const double room_N = 900.0 - 1.1 * 60.0 * g0 / (1.0 - v.engine.nu_D);
+  REQUIRE(room_N == Approx(218.7).margin(0.1));
+  p.guidance.descent_thrust_reserve = 0.24;  // 216 N: kept
+  CHECK(TargetManager(v, p).BuildProblem(Phase::kDescent, r0, v0, t0, 60.0, kNominal).thrust_reserve_N ==
+        Approx(216.0).epsilon(1e-12));
+  p.guidance.descent_thrust_reserve = 0.25;  // 225 N: not kept at all
+  CHECK(TargetManager(v, p).BuildProblem(Phase::kDescent, r0, v0, t0, 60.0, kNominal).thrust_reserve_N == 0.0);
+  // The triple (2700 N, 126 kg) keeps 0.4 x 2700 = 1080 N (room 2700 - 1.1 x 126 g / 0.95 = 1269 N).
+  VehicleParams tri = v;
+  tri.engine.thrust_min_N = 390.0;
+  tri.engine.thrust_max_N = 2700.0;
+  p.guidance.descent_thrust_reserve = 0.4;
+  const gnc::EngineLimits tri_nominal{390.0, 2700.0, 30.0 * kDegToRad};
+  CHECK(TargetManager(tri, p).BuildProblem(Phase::kDescent, r0, v0, Vec3(1240.0, 0.0, 0.0), 126.0,
+                                           tri_nominal).thrust_reserve_N == Approx(1080.0).epsilon(1e-12));
+}

@@ -250,6 +250,7 @@ std::string ValidateProblem(const OptimalProblem& p) {
   if (!(p.thrust_max_N > 0.0)) return "thrust_max_N must be > 0";
   if (p.thrust_min_N < 0.0) return "thrust_min_N must be >= 0";
   if (p.thrust_min_N > p.thrust_max_N) return "thrust_min_N > thrust_max_N";
+  if (!(p.thrust_reserve_N >= 0.0) || !std::isfinite(p.thrust_reserve_N)) return "thrust_reserve_N must be >= 0";
   if (p.enable_thrust_rate && !(p.thrust_rate_max_Nps > 0.0)) return "thrust_rate_max_Nps must be > 0";
   if (p.enable_tilt && !(p.tilt_max_rad > 0.0 && p.tilt_max_rad <= kPi)) return "tilt_max_rad not in (0, pi]";
   if (p.enable_glide_slope && !(p.glide_slope_rad >= 0.0 && p.glide_slope_rad < 0.5 * kPi)) {
@@ -650,9 +651,14 @@ OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(st
 OptimalGuidance::~OptimalGuidance() = default;
 
 SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajectory* warm_start) {
-  const Clock::time_point t0 = Clock::now();
   const Clock::time_point deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.deadline_s));
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.deadline_s));
+  return SolveBefore(problem, warm_start, deadline);
+}
+
+SolveResult OptimalGuidance::SolveBefore(const OptimalProblem& problem, const Trajectory* warm_start,
+                                         Deadline deadline) {
+  const Clock::time_point t0 = Clock::now();
   SolveResult res;
   res.kind = problem.kind;
   const std::string invalid = ValidateProblem(problem);
@@ -661,6 +667,33 @@ SolveResult OptimalGuidance::Solve(const OptimalProblem& problem, const Trajecto
     res.message = invalid;
     res.solve_ms = ElapsedMs(t0);
     return res;
+  }
+  if (problem.thrust_reserve_N > 0.0 && problem.kind == ProblemKind::kMinFuel &&
+      problem.thrust_max_N - problem.thrust_reserve_N > problem.thrust_min_N) {
+    // The reserved plan first; the whole range when it is not a min-fuel plan (the reserve must never
+    // turn a flyable situation into a failed solve or a min-error landing).
+    OptimalProblem reserved = problem;
+    reserved.thrust_max_N = problem.thrust_max_N - problem.thrust_reserve_N;
+    reserved.thrust_reserve_N = 0.0;
+    const double t0_N = reserved.thrust0_I_N.norm();
+    if (t0_N > reserved.thrust_max_N) reserved.thrust0_I_N *= reserved.thrust_max_N / t0_N;
+    SolveResult r = SolveBefore(reserved, warm_start, deadline);
+    if (IsFlyable(r) && r.kind == ProblemKind::kMinFuel) {
+      r.message = "thrust reserve " + Num(problem.thrust_reserve_N, 1) + " N; " + r.message;
+      r.solve_ms = ElapsedMs(t0);
+      return r;
+    }
+    OptimalProblem full = problem;
+    full.thrust_reserve_N = 0.0;
+    SolveResult f = SolveBefore(full, warm_start, deadline);
+    f.iterations += r.iterations;
+    f.solves += r.solves;
+    f.restoration_phase = f.restoration_phase || r.restoration_phase;
+    f.kkt_fallbacks += r.kkt_fallbacks;
+    f.message = "thrust reserve dropped (reserved plan: " + std::string(ToString(r.status)) + ", " +
+                ToString(r.kind) + "); " + f.message;
+    f.solve_ms = ElapsedMs(t0);
+    return f;
   }
   const OptimalProblem& p = problem;
   auto declare = [&](Infeasibility why, std::string message) {

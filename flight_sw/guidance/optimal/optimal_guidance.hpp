@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 // Optimal guidance: the 3-DoF free-final-time minimum-fuel problem (reference Problem 1, eq. 19-31) and
 // its minimum-landing-error variant (eq. 32), transcribed with explicit RK4 defects and solved by Ipopt.
 //
@@ -55,6 +56,10 @@ struct OptimalProblem {
   double v_tol_mps = 0.05;           ///< final velocity tolerance, per axis
   double thrust_min_N = 0.0;         ///< eq. 28
   double thrust_max_N = 0.0;
+  /// Min-fuel only: first plan with thrust_max_N - thrust_reserve_N (a margin kept for a thrust loss
+  /// the plan could not otherwise brake); if that plan is not a flyable min-fuel plan, the whole range
+  /// is used. 0: off. Ignored when it would leave no range above thrust_min_N.
+  double thrust_reserve_N = 0.0;
   double thrust_rate_max_Nps = 0.0;  ///< eq. 29, on |dT/dt|
   double tilt_max_rad = 0.0;         ///< eq. 30, angle of T from Up
   double beta_per_m = 0.0;           ///< eq. 31: |T| <= (1 - nu_D) T_max (1 - beta h_up)
@@ -179,6 +184,10 @@ class OptimalGuidance {
 
  private:
   struct Impl;
+  using Deadline = std::chrono::steady_clock::time_point;
+  // One Solve: the reserve pass and the full-range pass share the call's deadline.
+  [[nodiscard]] SolveResult SolveBefore(const OptimalProblem& problem, const Trajectory* warm_start,
+                                        Deadline deadline);
   SolverOptions options_;
   std::unique_ptr<Impl> impl_;
 };

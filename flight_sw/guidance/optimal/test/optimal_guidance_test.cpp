@@ -790,3 +790,45 @@ TEST_CASE("path margins between nodes: an analytic dip, and the independent 1 ms
     if (c.problem.enable_max_speed) CHECK(r.worst_speed_margin_mps == Approx(c.problem.v_max_mps - ref.max_speed_mps).margin(0.01));
   }
 }
+
+TEST_CASE("a thrust reserve bounds the min-fuel plan's thrust; a reserve that leaves no plan is dropped",
+          "[optimal_guidance][reserve]") {
+  const GuidanceCase c = Load("dtv_descent");
+  auto max_thrust = [](const SolveResult& r) {
+    double t = 0.0;
+    for (const TrajectoryPoint& q : r.trajectory.points) t = std::max(t, q.thrust_I_N.norm());
+    return t;
+  };
+  OptimalGuidance g(c.solver);
+  const SolveResult full = g.Solve(c.problem);
+  REQUIRE(IsFlyable(full));
+  // The min-fuel descent brakes near the derated maximum (0.95 x 900 N): the reserve must bite.
+  REQUIRE(max_thrust(full) > 800.0);
+  OptimalProblem reserved = c.problem;
+  reserved.thrust_reserve_N = 200.0;  // plan with at most 0.95 x 700 N
+  const SolveResult r = g.Solve(reserved);
+  REQUIRE(IsFlyable(r));
+  CHECK(r.kind == ProblemKind::kMinFuel);
+  CHECK(max_thrust(r) <= 0.95 * 700.0 + 1e-6);
+  CHECK(r.fuel_kg > full.fuel_kg);  // braking earlier and softer costs fuel
+  CheckPlan(c.problem, r);          // and it is a plan of the original problem
+  // Falling at 12 m/s 25 m above the target: only (nearly) full thrust brakes in time. With a 400 N
+  // reserve (at most 475 N, below the weight) no min-fuel plan exists: the full range is used.
+  OptimalProblem fast = c.problem;
+  fast.r0_I_m = fast.rf_I_m + Vec3(25.0, 0.0, 0.0);
+  fast.v0_I_mps = Vec3(-12.0, 0.0, 0.0);
+  fast.glide_apex_I_m = fast.rf_I_m - Vec3(4.0, 0.0, 0.0);
+  const SolveResult fast_full = g.Solve(fast);
+  REQUIRE(IsFlyable(fast_full));
+  REQUIRE(fast_full.kind == ProblemKind::kMinFuel);
+  fast.thrust_reserve_N = 400.0;
+  const SolveResult dropped = g.Solve(fast);
+  REQUIRE(IsFlyable(dropped));
+  CHECK(dropped.kind == ProblemKind::kMinFuel);
+  CHECK(max_thrust(dropped) > 0.95 * 500.0);
+  CHECK(dropped.fuel_kg == Approx(fast_full.fuel_kg).epsilon(1e-3));
+  CHECK(dropped.message.find("thrust reserve dropped") != std::string::npos);
+  OptimalProblem bad = c.problem;
+  bad.thrust_reserve_N = -1.0;
+  CHECK(g.Solve(bad).status == SolveStatus::kInvalidInput);
+}
