@@ -27,6 +27,7 @@ if(NOT FSVF_FLIGHT_SIDE_ONLY)
   add_subdirectory(tests/integration)
   add_subdirectory(tests/equivalence)  # FES vs SVF
   add_subdirectory(tests/campaign_report)  # campaign report, browser check, Slurm / GNU parallel samples
+  add_subdirectory(tests/cli)  # the exit-code contract of every executable (docs/exit_codes.md)
 endif()
 add_subdirectory(tests/target)  # the arm64 target: pty termios test; cross-ISA equivalence (host build)
 fsvf_check_module_includes()   # LAST line: module include check and dependency table (cmake/fsvf.cmake)

@@ -77,11 +77,11 @@ int main(int argc, char** argv) {
 
   CLI::App* plan_cmd = app.add_subcommand("plan", "write DIR/manifest.csv from a campaign file");
   plan_cmd->add_option("--campaign", campaign_file, "campaign file (config/campaigns/*.yaml)")->required();
-  plan_cmd->add_option("--out", out, "campaign folder")->required();
+  plan_cmd->add_option("--out", out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
 
   CLI::App* run_cmd = app.add_subcommand("run", "plan if needed, fly the rows in worker processes, merge");
   run_cmd->add_option("--campaign", campaign_file, "campaign file")->required();
-  run_cmd->add_option("--out", out, "campaign folder")->required();
+  run_cmd->add_option("--out", out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
   run_cmd->add_option("--jobs", jobs, "worker processes (default 2)")->check(CLI::Range(1, 256));
   run_cmd->add_option("--shard", shard, "i/N: run rows i, i+N, ... of the selection (0-based)");
   run_cmd->add_flag("--resume", resume, "skip rows that have a valid passed/failed result");
@@ -102,14 +102,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--inject-hang", inject_hang, "test hook: the worker hangs on this row")->group("");
 
   CLI::App* merge_cmd = app.add_subcommand("merge", "results/*.json -> runs.csv, solves.csv, summary.json, junit.xml");
-  merge_cmd->add_option("--out", out, "campaign folder")->required();
+  merge_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
 
   CLI::App* rerun_cmd = app.add_subcommand("rerun", "fly one row again and compare its command digest");
   rerun_cmd->add_option("id", rerun_id, "row id")->required();
-  rerun_cmd->add_option("--out", out, "campaign folder")->required();
+  rerun_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
 
   CLI::App* report_cmd = app.add_subcommand("report", "merge if needed, then scripts/campaign_report.py DIR");
-  report_cmd->add_option("--out", out, "campaign folder")->required();
+  report_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
   fsvf::AddVersionFlag(app, "campaign");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
 

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--role", role_name, "sim (sends SensorFrames) or fsw (answers)")
       ->check(CLI::IsMember({"sim", "fsw"}));
   app.add_option("--link", link_text, "udp://HOST:LOCAL:REMOTE | udp://HOST:PORT | serial:/dev/X@BAUD | pty | pty:/dev/pts/N");
-  app.add_option("--count", count, "round trips (sim side)")->check(CLI::PositiveNumber);
+  app.add_option("--count", count, "round trips (sim side)")->check(fsvf::cli::IntRange(1, 1000000000));
   app.add_option("--rate", rate_hz, "send rate [Hz], 0 = as fast as answered")->check(fsvf::cli::NonNegative());
   app.add_option("--timeout", timeout_s, "handshake timeout [s]")->check(fsvf::cli::Positive());
   fsvf::AddVersionFlag(app, "link_ping");
