@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
     }
     out["stats"] = StatsJson(ep.Stats());
     std::printf("%s\n", out.dump(2).c_str());
-    return out.contains("end") && role == Role::kVehicleSim ? 4 : 0;
+    // The link ended before the round trips were done: a facility fault (docs/exit_codes.md; was 4).
+    return out.contains("end") && role == Role::kVehicleSim ? 3 : 0;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
