@@ -55,6 +55,15 @@ def read_cyclictest(path):
     return hist, overflow, mx
 
 
+def load_average(path="/proc/loadavg"):
+    """1-minute load average (other work on the machine), null if unknown."""
+    try:
+        with open(path) as f:
+            return float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("soak_dir")
@@ -65,6 +74,8 @@ def main():
     runs = sorted(glob.glob(os.path.join(a.soak_dir, "run_*/")), key=lambda p: int(p.rstrip("/").split("_")[-1]))
     lat, exe = {}, {}
     slips = slips_solve = overruns = frames_lost = frames_dropped = crc = 0
+    gnc_faults = gnc_fault_cycles = sim_slips = 0
+    sim_late_max_us, sim_rt = None, []
     rss_growth = []
     solves, passes, valid = [], 0, 0
     rss_series = []
@@ -85,6 +96,14 @@ def main():
         slips += ex.get("slips", 0)
         slips_solve += ex.get("slips_during_solve", 0)
         overruns += ex.get("overruns", 0)
+        gnc_faults += ex.get("gnc_page_faults", 0)
+        gnc_fault_cycles += ex.get("gnc_cycles_with_faults", 0)
+        t = v["details"].get("timing", {})
+        sim_slips += t.get("slips", 0)
+        if t.get("max_release_lateness_us") is not None:
+            sim_late_max_us = max(sim_late_max_us or 0.0, t["max_release_lateness_us"])
+        if "realtime_granted" in t:
+            sim_rt.append(bool(t["realtime_granted"]))
         for side in (f, v):
             ls = side["details"].get("counters", {}).get("link", {})
             frames_lost += ls.get("frames_lost", 0)
@@ -119,9 +138,17 @@ def main():
         "cyclictest_p999_us": quantile(cyc, 0.999),
         "cyclictest_max_us": cyc_max,
         "cyclictest_overflows": cyc_overflow,
+        "load_average_1min_start": load_average(os.path.join(a.soak_dir, "loadavg_start")),
+        "load_average_1min_end": load_average(),
         "slips": slips,
         "slips_during_solve": slips_solve,
         "overruns": overruns,
+        "gnc_page_faults": gnc_faults,
+        "gnc_cycles_with_faults": gnc_fault_cycles,
+        # the simulator's own release (its slips are periods it woke > 1 period late; null: not recorded)
+        "sim_slips": sim_slips,
+        "sim_release_late_max_us": sim_late_max_us,
+        "sim_realtime_granted": all(sim_rt) if sim_rt else None,
         "rss_growth_kb": max(rss_growth) if rss_growth else None,
         "frames_lost": frames_lost,
         "frames_dropped_out": frames_dropped,
@@ -131,6 +158,8 @@ def main():
     }
     if out["loop_p999_us"] and out["cyclictest_p999_us"]:
         out["loop_vs_cyclictest_p999"] = out["loop_p999_us"] / out["cyclictest_p999_us"]
+    if out["loop_p99_us"] and out["cyclictest_p99_us"]:
+        out["loop_vs_cyclictest_p99"] = out["loop_p99_us"] / out["cyclictest_p99_us"]
     with open(os.path.join(a.soak_dir, "soak.json"), "w") as f:
         json.dump(out, f, indent=1)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))

@@ -328,6 +328,8 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                             {"requests_overwritten", s.requests_overwritten},
                             {"log_rows_written", s.log_rows_written},
                             {"log_rows_dropped", s.log_rows_dropped}, {"log_gaps", s.log_gaps},
+                            {"gnc_page_faults", s.gnc_page_faults},
+                            {"gnc_cycles_with_faults", s.gnc_cycles_with_faults},
                             {"realtime_granted", executive.RealtimeGranted()},
                             {"memory_locked", memory_locked},
                             {"notes", executive.Notes()}};

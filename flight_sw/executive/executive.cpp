@@ -2,15 +2,34 @@
 
 #include "common/time/monotonic_clock.hpp"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 
 #include <cerrno>
 #include <cstring>
 
 namespace fsvf::exec {
 namespace {
+
+/// Minor + major page faults of the calling thread so far (0 if getrusage fails: never here).
+std::uint64_t ThreadPageFaults() {
+  rusage ru{};
+  if (getrusage(RUSAGE_THREAD, &ru) != 0) return 0;
+  return static_cast<std::uint64_t>(ru.ru_minflt) + static_cast<std::uint64_t>(ru.ru_majflt);
+}
+
+/// Touches `bytes` of this thread's stack below the caller's frame so the loop never faults them in.
+[[gnu::noinline]] unsigned PrefaultStack(std::size_t bytes) {
+  if (bytes == 0) return 0;
+  constexpr std::size_t kChunk = 16 * 1024;
+  volatile unsigned char buf[kChunk];
+  for (std::size_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
+  const unsigned deeper = bytes > kChunk ? PrefaultStack(bytes - kChunk) : 0u;
+  return deeper + buf[0];  // read after the recursion: the frame stays live (no tail call)
+}
 
 }  // namespace
 
@@ -46,7 +65,10 @@ void Executive::Start() {
   if (params_.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       memory_locked_ = true;
-      notes_.push_back("mlockall: memory locked");
+      // Freed memory stays in the process (locked, resident): no munmap/trim from the solver's frees.
+      const bool kept = mallopt(M_TRIM_THRESHOLD, -1) == 1 && mallopt(M_MMAP_MAX, 0) == 1;
+      notes_.push_back(kept ? "mlockall: memory locked; malloc keeps freed memory (no trim, no mmap)"
+                            : "mlockall: memory locked; mallopt refused: freed memory may be unmapped");
     } else {
       notes_.push_back(std::string("mlockall not permitted (") + std::strerror(errno) +
                        "): pages may fault in the G&C task");
@@ -93,10 +115,12 @@ void Executive::Stop() {
 
 void Executive::GncLoop() {
   const TimeNs period = params_.period_ns;
+  (void)PrefaultStack(params_.prefault_stack_bytes);
   TimeNs release = MonotonicNowNs() + period;
   msg::SensorFrame frame;
   guidance::PlanResult result;
   std::uint64_t cycles = 0;
+  std::uint64_t faults_before = ThreadPageFaults();
   while (!stop_.load(std::memory_order_acquire) &&
          (params_.max_cycles == 0 || cycles < params_.max_cycles)) {
     SleepUntilMonotonicNs(release);
@@ -124,6 +148,12 @@ void Executive::GncLoop() {
 
     const TimeNs done = MonotonicNowNs();
     execution_time_.Add(done - woke);
+    const std::uint64_t faults_now = ThreadPageFaults();
+    if (cycles > 0 && faults_now > faults_before) {  // the first cycle touches its code and data
+      gnc_page_faults_.fetch_add(faults_now - faults_before, std::memory_order_relaxed);
+      gnc_cycles_with_faults_.fetch_add(1, std::memory_order_relaxed);
+    }
+    faults_before = faults_now;
     ++cycles;
     cycles_.store(cycles, std::memory_order_relaxed);
     release += period;
@@ -203,6 +233,8 @@ ExecutiveStats Executive::Stats() const {
   s.log_rows_written = log_written_.load(std::memory_order_relaxed);
   s.log_rows_dropped = ring_.Dropped();
   s.log_gaps = log_gaps_.load(std::memory_order_relaxed);
+  s.gnc_page_faults = gnc_page_faults_.load(std::memory_order_relaxed);
+  s.gnc_cycles_with_faults = gnc_cycles_with_faults_.load(std::memory_order_relaxed);
   return s;
 }
 

@@ -5,6 +5,8 @@
 //     log row into a preallocated ring, posts plan requests and picks up plan results through
 //     single-slot latest-wins mailboxes. Never blocks, never allocates after start-up.
 //   - solver worker (lower priority): one solve at a time (Ipopt/MUMPS is not thread-safe).
+//     With memory locked, malloc keeps what it frees (no trim, no mmap'd chunks): a solver's
+//     munmap would take mmap_lock for writing and send TLB-shootdown IPIs to the G&C's CPU.
 //   - logger (lowest): drains the ring into a LogSink; sequence numbers make drops visible.
 // Counters: overruns (execution longer than a period), slips (periods missed entirely), missing
 // frames; histograms of wake-up latency, execution time and solve time.
@@ -71,6 +73,9 @@ struct ExecutiveParams {
   int gnc_priority = 80;         ///< SCHED_FIFO priorities: G&C > solver > logger
   int solver_priority = 40;
   int logger_priority = 10;
+  /// Stack the G&C thread touches before its first release: the pages a deep step needs are
+  /// resident before the loop even when mlockall is refused (with MCL_FUTURE they already are).
+  std::size_t prefault_stack_bytes = 256 * 1024;
   std::size_t log_capacity = 8192;   ///< ring records (about 80 s at 100 Hz)
   TimeNs logger_poll_ns = 20 * kNsPerMs;
   std::uint64_t max_cycles = 0;      ///< stop after this many periods (0: until Stop())
@@ -90,6 +95,10 @@ struct ExecutiveStats {
   std::uint64_t log_rows_written = 0;
   std::uint64_t log_rows_dropped = 0;      ///< ring full
   std::uint64_t log_gaps = 0;              ///< missing sequence numbers seen by the logger
+  /// Page faults (minor + major, getrusage RUSAGE_THREAD) of the G&C thread after its first cycle,
+  /// and the cycles that took any: a fault in the loop is memory not locked or not prefaulted.
+  std::uint64_t gnc_page_faults = 0;
+  std::uint64_t gnc_cycles_with_faults = 0;
 };
 
 class Executive {
@@ -152,6 +161,8 @@ class Executive {
   std::atomic<std::uint64_t> solves_{0};
   std::atomic<std::uint64_t> log_written_{0};
   std::atomic<std::uint64_t> log_gaps_{0};
+  std::atomic<std::uint64_t> gnc_page_faults_{0};
+  std::atomic<std::uint64_t> gnc_cycles_with_faults_{0};
   std::atomic<bool> gnc_done_{false};
   std::uint64_t last_seq_ = 0;   // logger only
   bool seen_any_ = false;        // logger only

@@ -2,6 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <pthread.h>
+#include <sys/mman.h>
+
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -123,7 +126,141 @@ class CountingLog : public exec::LogSink {
   std::uint32_t last_step_ = 0;
 };
 
+// Plain commands, no plan requests (no heap on the G&C thread); at step 3 it writes once into each
+// page of `touch` (memory mapped but never touched) and uses `stack_bytes` of fresh stack.
+class TouchingCore : public exec::GncCore {
+ public:
+  TouchingCore(unsigned char* touch, std::size_t touch_bytes, std::size_t stack_bytes)
+      : touch_(touch), touch_bytes_(touch_bytes), stack_bytes_(stack_bytes) {}
+  msg::ActuatorCommand Step(const msg::SensorFrame& f) override {
+    if (f.step == 3) {
+      for (std::size_t i = 0; i < touch_bytes_; i += 4096) touch_[i] = 1;
+      sum_ += DeepStack(stack_bytes_);
+    }
+    msg::ActuatorCommand c;
+    c.t_ns = f.t_ns;
+    c.step = f.step;
+    return c;
+  }
+  std::optional<guidance::PlanRequest> TakePlanRequest() override { return std::nullopt; }
+  void OfferPlanResult(guidance::PlanResult&&) override {}
+  [[nodiscard]] const fsw::FlightLogRow& LastLog() const override { return row_; }
+  unsigned sum_ = 0;
+
+ private:
+  [[gnu::noinline]] static unsigned DeepStack(std::size_t bytes) {
+    if (bytes == 0) return 0;
+    volatile unsigned char buf[8192];
+    for (std::size_t i = 0; i < sizeof buf; i += 4096) buf[i] = 2;
+    const unsigned deeper = DeepStack(bytes > sizeof buf ? bytes - sizeof buf : 0);
+    return deeper + buf[0];
+  }
+  unsigned char* touch_;
+  std::size_t touch_bytes_;
+  std::size_t stack_bytes_;
+  fsw::FlightLogRow row_;
+};
+
+struct Mapping {
+  explicit Mapping(std::size_t n) : bytes(n) {
+    void* p = mmap(nullptr, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    REQUIRE(p != MAP_FAILED);
+    data = static_cast<unsigned char*>(p);
+  }
+  ~Mapping() { munmap(data, bytes); }
+  std::size_t bytes;
+  unsigned char* data = nullptr;
+};
+
+// New threads get a default stack larger than any glibc holds in its cache of joined threads'
+// stacks (those keep pages an earlier test faulted in), so the G&C thread starts on fresh pages.
+class FreshThreadStacks {
+ public:
+  FreshThreadStacks() {
+    static std::size_t bump = 0;
+    REQUIRE(pthread_getattr_default_np(&saved_) == 0);
+    pthread_attr_t a;
+    REQUIRE(pthread_attr_init(&a) == 0);
+    bump += 1024 * 1024;
+    REQUIRE(pthread_attr_setstacksize(&a, 64 * 1024 * 1024 + bump) == 0);
+    REQUIRE(pthread_setattr_default_np(&a) == 0);
+    pthread_attr_destroy(&a);
+  }
+  ~FreshThreadStacks() {
+    pthread_setattr_default_np(&saved_);
+    pthread_attr_destroy(&saved_);
+  }
+
+ private:
+  pthread_attr_t saved_{};
+};
+
+exec::ExecutiveStats RunTouching(TouchingCore& core, bool lock_memory, std::size_t prefault_bytes,
+                                 bool* locked = nullptr) {
+  const FreshThreadStacks fresh;
+  FakeFrames frames;
+  FakeSink sink;
+  FakeSolver solver;
+  CountingLog log;
+  exec::ExecutiveParams p;
+  p.period_ns = kPeriod;
+  p.max_cycles = 8;
+  p.realtime = false;
+  p.lock_memory = lock_memory;
+  p.prefault_stack_bytes = prefault_bytes;
+  exec::Executive ex(core, frames, sink, solver, log, p);
+  ex.Start();
+  if (locked != nullptr) *locked = ex.MemoryLocked();
+  ex.WaitForCycles();
+  ex.Stop();
+  return ex.Stats();
+}
+
 }  // namespace
+
+TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory takes none",
+          "[executive][realtime]") {
+  constexpr std::size_t kPages = 64;
+  SECTION("memory not locked: one fault per page touched for the first time") {
+    Mapping m(kPages * 4096);
+    TouchingCore core(m.data, m.bytes, 0);
+    const exec::ExecutiveStats s = RunTouching(core, false, 0);
+    CHECK(s.steps == 8);
+    CHECK(s.gnc_page_faults >= kPages);
+    CHECK(s.gnc_page_faults < kPages + 32);
+    CHECK(s.gnc_cycles_with_faults >= 1);
+  }
+  SECTION("memory locked (MCL_CURRENT populates the mapping): no fault in the loop") {
+    Mapping m(kPages * 4096);
+    TouchingCore core(m.data, m.bytes, 0);
+    bool locked = false;
+    const exec::ExecutiveStats s = RunTouching(core, true, 0, &locked);
+    if (!locked) {
+      WARN("mlockall not permitted here: the locked case is not checked");
+      return;
+    }
+    CHECK(s.steps == 8);
+    CHECK(s.gnc_page_faults == 0);
+    CHECK(s.gnc_cycles_with_faults == 0);
+  }
+}
+
+TEST_CASE("Executive: the G&C stack is prefaulted before the first release, even unlocked",
+          "[executive][realtime]") {
+  constexpr std::size_t kDeep = 160 * 1024;  // 40 pages deeper than any earlier cycle went
+  SECTION("prefaulted 256 kB: the deep step takes no fault") {
+    TouchingCore core(nullptr, 0, kDeep);
+    const exec::ExecutiveStats s = RunTouching(core, false, 256 * 1024);
+    CHECK(s.steps == 8);
+    CHECK(s.gnc_page_faults == 0);
+  }
+  SECTION("reference: not prefaulted, the same step faults its stack pages in") {
+    TouchingCore core(nullptr, 0, kDeep);
+    const exec::ExecutiveStats s = RunTouching(core, false, 0);
+    CHECK(s.steps == 8);
+    CHECK(s.gnc_page_faults >= 30);
+  }
+}
 
 TEST_CASE("Executive: a short real-time run steps every period, solves asynchronously, logs every "
           "row, and the G&C thread never allocates",

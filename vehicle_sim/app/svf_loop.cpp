@@ -1,7 +1,13 @@
 #include "vehicle_sim/app/svf_loop.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,6 +36,47 @@ namespace fsvf::vsim {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The simulator's release below the G&C task (SCHED_FIFO 80): above every SCHED_OTHER process, so a
+/// build or a busy loop cannot delay the frame the G&C waits for (226 ms late measured at SCHED_OTHER).
+constexpr int kSimLoopPriority = 70;
+
+struct RealtimeSetup {
+  bool fifo = false;
+  bool memory_locked = false;
+  std::vector<std::string> notes;
+};
+
+[[gnu::noinline]] unsigned PrefaultStack(std::size_t bytes) {
+  constexpr std::size_t kChunk = 16 * 1024;
+  volatile unsigned char buf[kChunk];
+  for (std::size_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
+  const unsigned deeper = bytes > kChunk ? PrefaultStack(bytes - kChunk) : 0u;
+  return deeper + buf[0];  // read after the recursion: the frame stays live (no tail call)
+}
+
+/// Real-time set-up of this (single-threaded) process: memory locked and the stack prefaulted, then
+/// SCHED_FIFO for the loop. Each refusal degrades to the ordinary behaviour and is said in a note.
+RealtimeSetup SetUpRealtime() {
+  RealtimeSetup r;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    r.memory_locked = true;
+    r.notes.push_back("mlockall: memory locked");
+  } else {
+    r.notes.push_back(fmt::format("mlockall not permitted ({}): pages may fault in the loop", std::strerror(errno)));
+  }
+  (void)PrefaultStack(256 * 1024);
+  sched_param sp{};
+  sp.sched_priority = kSimLoopPriority;
+  if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc == 0) {
+    r.fifo = true;
+    r.notes.push_back(fmt::format("loop: SCHED_FIFO {}", kSimLoopPriority));
+  } else {
+    r.notes.push_back(fmt::format("SCHED_FIFO {} not permitted for the loop ({}): running SCHED_OTHER",
+                                  kSimLoopPriority, std::strerror(rc)));
+  }
+  return r;
+}
 
 }  // namespace
 
@@ -90,6 +137,12 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
 
   VehicleSimulator sim(mission.vehicle, mission.mission);
   SimLog log((out / "log.csv").string());
+  // After the set-up that allocates (simulator, log file): the loop's pages are then locked.
+  std::optional<RealtimeSetup> rt;
+  if (cfg.realtime) {
+    rt = SetUpRealtime();
+    for (const auto& n : rt->notes) std::fprintf(stderr, "vehicle_sim: %s\n", n.c_str());
+  }
   RunEndDetector run_end(SecondsToNs(mission.mission.header.duration_s), SecondsToNs(cfg.linger_s));
   msg::StreamDigest digest;
   msg::ActuatorCommand cmd{};
@@ -241,6 +294,11 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
                               {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
                               {"max_release_lateness_step", max_lateness_step},
                               {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
+  if (rt) {
+    record.details["timing"]["realtime_granted"] = rt->fifo;
+    record.details["timing"]["memory_locked"] = rt->memory_locked;
+    record.details["timing"]["notes"] = rt->notes;
+  }
   record.details["counters"]["link"] = link::ToJson(ls);
   if (recorder) {
     const bool ok = recorder->Close();
