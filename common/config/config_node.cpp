@@ -55,7 +55,7 @@ class LimitCounter : public YAML::EventHandler {
   void OnMapEnd() override { Close(); }
 
  private:
-  struct Open_ {
+  struct Level {
     YAML::anchor_t anchor;
     long long size;
     YAML::Mark mark;
@@ -84,7 +84,7 @@ class LimitCounter : public YAML::EventHandler {
     stack_.push_back({anchor, 1, mark});
   }
   void Close() {
-    const Open_ done = stack_.back();
+    const Level done = stack_.back();
     stack_.pop_back();
     if (done.anchor != 0) anchored_size_[done.anchor] = done.size;
     // The collection's own node was counted at Open; its children were counted as they came.
@@ -93,7 +93,7 @@ class LimitCounter : public YAML::EventHandler {
 
   std::string name_;
   bool marks_;
-  std::vector<Open_> stack_;
+  std::vector<Level> stack_;
   std::map<YAML::anchor_t, long long> anchored_size_;
   long aliases_ = 0;
   long long total_ = 0;

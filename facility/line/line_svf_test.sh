@@ -4,6 +4,8 @@
 #   lockstep_udp / lockstep_pty: 921600 baud, ber=0, latency 0.5 ms + jitter 0.2 ms: the run lands and
 #     both processes' command stream equals the FES's bit for bit; the emulator's counters show the
 #     bytes paced through it unchanged.
+#   lockstep_udp_ber: the same at ber=1e-5 (seed 3): corrupted frames are rejected by the CRC and
+#     re-sent (lockstep), and the command stream still equals the FES's.
 #   realtime_115200: 172-byte frames need 14.9 ms at 115200 baud, more than the 10 ms period: the
 #     overload must show as queue delay on the line, counted late/stale commands and an invalid run
 #     (svf exit 3), never as a valid run that crashed.
@@ -14,10 +16,11 @@ rm -rf "$out"; mkdir -p "$out"
 svf() { FSVF_BIN_DIR="$bin" scripts/svf --mission "$mission" --no-build --no-plot "$@"; }
 rc=0
 case "$case" in
-  lockstep_udp|lockstep_pty)
-    link=${case#lockstep_}
+  lockstep_udp|lockstep_pty|lockstep_udp_ber)
+    link=${case#lockstep_}; link=${link%_ber}
+    ber=0 seed=5; [ "$case" = lockstep_udp_ber ] && ber=1e-5 seed=3
     "$bin/fes" --mission "$mission" --out "$out/fes" --no-plot > "$out/fes.txt"
-    svf --link "$link" --out "$out/svf" --line baud=921600,ber=0,latency_ms=0.5,jitter_ms=0.2,seed=5 \
+    svf --link "$link" --out "$out/svf" --line baud=921600,ber=$ber,latency_ms=0.5,jitter_ms=0.2,seed=$seed \
       > "$out/svf.txt" 2>&1 || rc=$?
     ;;
   realtime_115200)
@@ -48,8 +51,14 @@ if case.startswith("lockstep"):
     check(v["command_digest"] == f["command_digest"] == fes["command_digest"],
           f"command stream == FES bit for bit ({f['command_digest']} vs {fes['command_digest']}, {f['commands']} commands)")
     check(svf["landing_error_m"] == fes["landing_error_m"], f"landing error == FES ({svf['landing_error_m']} m)")
-    for d in (down, up):
-        check(d["bits_flipped"] == 0 and d["bytes_dropped"] == 0 and d["bytes_overflow"] == 0, "ber=0: nothing flipped or lost")
+    if case == "lockstep_udp_ber":
+        crc = [x["details"]["counters"]["link"]["crc_errors"] for x in (v, f)]
+        check(down["bits_flipped"] > 0 and up["bits_flipped"] > 0,
+              f"bits flipped on the line ({down['bits_flipped']} down, {up['bits_flipped']} up)")
+        check(crc[0] > 0 and crc[1] > 0, f"CRC errors counted by both processes (vehicle_sim {crc[0]}, flight_sw {crc[1]})")
+    else:
+        for d in (down, up):
+            check(d["bits_flipped"] == 0 and d["bytes_dropped"] == 0 and d["bytes_overflow"] == 0, "ber=0: nothing flipped or lost")
     if case == "lockstep_udp":  # datagrams: every byte delivered once the process is up
         check(down["bytes_out"] == down["bytes_in"] and up["bytes_out"] == up["bytes_in"], "every byte delivered")
 else:
