@@ -1,12 +1,15 @@
 // --set / --seed overrides: applied to the tree before any read, validated like the file, and every
 // error caused by an override names it.
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
+#include "common/cli/validators.hpp"
 #include "common/config/config_node.hpp"
 
 using namespace fsvf;
@@ -199,4 +202,46 @@ TEST_CASE("OverrideOptions: repeatable --set in order, then --seed; bad values e
   CHECK_THAT(RunCli({"--set", "foo"}).err, Catch::Contains("'foo': expected key.path=value"));
   // One value per --set: a second word is not swallowed.
   CHECK(RunCli({"--set", "a=1", "b=2"}).code == 2);
+}
+
+namespace {
+// Parses `args` with one double option checked by `v`: the exit code (nullopt: accepted) and stderr.
+std::pair<std::optional<int>, std::string> ParseWith(const CLI::Validator& v, std::vector<std::string> args) {
+  CLI::App app{"t"};
+  double x = 0;
+  app.add_option("--x-s", x)->check(v);
+  std::vector<char*> argv{const_cast<char*>("t")};
+  for (std::string& a : args) argv.push_back(a.data());
+  std::stringstream err;
+  std::streambuf* old = std::cerr.rdbuf(err.rdbuf());
+  const auto code = fsvf::ParseCommandLine(app, static_cast<int>(argv.size()), argv.data());
+  std::cerr.rdbuf(old);
+  return {code, err.str()};
+}
+}  // namespace
+
+TEST_CASE("cli validators: finite numbers only, the option named; CLI11's own let nan through", "[common][cli]") {
+  // The reason for fsvf::cli: CLI11's PositiveNumber and Range accept nan (and inf).
+  CHECK_FALSE(ParseWith(CLI::PositiveNumber, {"--x-s", "nan"}).first);
+  CHECK_FALSE(ParseWith(CLI::Range(0.0, 5.0), {"--x-s", "nan"}).first);
+  for (const char* bad : {"nan", "inf", "-inf", "-1", "0", "1e999", "2s", ""}) {
+    const auto [code, err] = ParseWith(fsvf::cli::Positive(), {"--x-s", bad});
+    CHECK(code == 2);
+    CHECK_THAT(err, Catch::Contains("--x-s"));
+  }
+  CHECK_THAT(ParseWith(fsvf::cli::Positive(), {"--x-s", "nan"}).second, Catch::Contains("'nan' is not a finite number"));
+  CHECK_THAT(ParseWith(fsvf::cli::Positive(), {"--x-s", "-1"}).second, Catch::Contains("'-1' must be > 0"));
+  CHECK_FALSE(ParseWith(fsvf::cli::Positive(), {"--x-s", "0.25"}).first);
+  CHECK_FALSE(ParseWith(fsvf::cli::NonNegative(), {"--x-s", "0"}).first);
+  CHECK(ParseWith(fsvf::cli::NonNegative(), {"--x-s", "-0.1"}).first == 2);
+  CHECK_FALSE(ParseWith(fsvf::cli::FiniteRange(0.0, 5.0), {"--x-s", "5"}).first);
+  CHECK_THAT(ParseWith(fsvf::cli::FiniteRange(0.0, 5.0), {"--x-s", "5.5"}).second, Catch::Contains("must be <= 5"));
+  CHECK_FALSE(ParseWith(fsvf::cli::Finite(), {"--x-s", "-3"}).first);
+  CHECK(ParseWith(fsvf::cli::Finite(), {"--x-s", "inf"}).first == 2);
+  CHECK(ParseWith(fsvf::cli::IntRange(1, 10), {"--x-s", "1.5"}).first == 2);
+  CHECK(ParseWith(fsvf::cli::IntRange(1, 10), {"--x-s", "11"}).first == 2);
+  CHECK_FALSE(ParseWith(fsvf::cli::IntRange(1, 10), {"--x-s", "10"}).first);
+  // An output path that cannot be created: named with errno's reason.
+  CHECK_THAT(ParseWith(fsvf::cli::WritableFile(), {"--x-s", "/proc/fsvf_x/y.json"}).second,
+             Catch::Contains("No such file or directory"));
 }
