@@ -37,6 +37,8 @@ flight_sw:
     deadline_s: 30.0   # FES/lockstep: far above any solve time (the FES also overrides it)
     v_max_mps: 6.0
     tilt_max_deg: 15.0
+    descent_thrust_reserve: 0.35  # descent plans keep 35 % of T_max until a fault (the triple's engine-out
+                                  # third) if that leaves 1.1 m g; the single cannot and keeps none (docs/guidance.md)
     tf_min_s: 5.0
     tf_max_s: 90.0
     lambda1: 1.0e-3
