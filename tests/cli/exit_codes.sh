@@ -136,6 +136,14 @@ for s in campaign-parallel campaign-slurm; do
   expect 2 "--shards" scripts/$s --campaign $C --out $o/p --shards nan
 done
 
+# A UDP port in use: found at once (exit 2), never a handshake wait.
+busy=$((30000 + RANDOM % 20000))
+socat -u UDP-RECV:$busy,bind=127.0.0.1 /dev/null & busy_pid=$!
+sleep 0.3
+expect 2 "Address already in use" line_emulator --line baud=9600 --stats $o/l.json --udp $((busy - 1)):$busy:$((busy + 1)):$((busy + 2))
+expect 2 "in use" $S --mission $M --no-build --no-plot --port $((busy - 1)) --out $o/svf_busy
+kill $busy_pid 2>/dev/null; wait $busy_pid 2>/dev/null
+
 # Coverage: every executable of the build has cases.
 while IFS=$'\t' read -r kind name _; do
   [ "$kind" = executable ] || continue
