@@ -1,7 +1,9 @@
 #pragma once
 // Command-line conventions shared by every executable (CLI11, header only): `--version` prints
 // "<name> <version> (<git revision>)"; --help and --version exit 0, a usage error exits 2 (the
-// project's bad-input code) after CLI11 has printed it.
+// project's bad-input code, docs/exit_codes.md; never CLI11's 106-114) after CLI11 has printed it.
+// Numeric and output options take the validators of common/cli/validators.hpp (CLI11's own let
+// nan through); ctest cli:exit_codes holds every executable to this.
 #include <optional>
 #include <string>
 
