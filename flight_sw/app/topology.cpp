@@ -330,6 +330,8 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                             {"log_rows_dropped", s.log_rows_dropped}, {"log_gaps", s.log_gaps},
                             {"gnc_page_faults", s.gnc_page_faults},
                             {"gnc_cycles_with_faults", s.gnc_cycles_with_faults},
+                            {"gnc_first_fault_cycle", s.gnc_first_fault_cycle ? nlohmann::json(*s.gnc_first_fault_cycle)
+                                                                              : nlohmann::json(nullptr)},
                             {"realtime_granted", executive.RealtimeGranted()},
                             {"memory_locked", memory_locked},
                             {"notes", executive.Notes()}};

@@ -151,7 +151,10 @@ void Executive::GncLoop() {
     const std::uint64_t faults_now = ThreadPageFaults();
     if (cycles > 0 && faults_now > faults_before) {  // the first cycle touches its code and data
       gnc_page_faults_.fetch_add(faults_now - faults_before, std::memory_order_relaxed);
-      gnc_cycles_with_faults_.fetch_add(1, std::memory_order_relaxed);
+      if (gnc_cycles_with_faults_.load(std::memory_order_relaxed) == 0) {
+        gnc_first_fault_cycle_.store(cycles, std::memory_order_relaxed);
+      }
+      gnc_cycles_with_faults_.fetch_add(1, std::memory_order_release);
     }
     faults_before = faults_now;
     ++cycles;
@@ -234,7 +237,8 @@ ExecutiveStats Executive::Stats() const {
   s.log_rows_dropped = ring_.Dropped();
   s.log_gaps = log_gaps_.load(std::memory_order_relaxed);
   s.gnc_page_faults = gnc_page_faults_.load(std::memory_order_relaxed);
-  s.gnc_cycles_with_faults = gnc_cycles_with_faults_.load(std::memory_order_relaxed);
+  s.gnc_cycles_with_faults = gnc_cycles_with_faults_.load(std::memory_order_acquire);
+  if (s.gnc_cycles_with_faults > 0) s.gnc_first_fault_cycle = gnc_first_fault_cycle_.load(std::memory_order_relaxed);
   return s;
 }
 

@@ -99,6 +99,7 @@ struct ExecutiveStats {
   /// and the cycles that took any: a fault in the loop is memory not locked or not prefaulted.
   std::uint64_t gnc_page_faults = 0;
   std::uint64_t gnc_cycles_with_faults = 0;
+  std::optional<std::uint64_t> gnc_first_fault_cycle;  ///< the first cycle that faulted (none: empty)
 };
 
 class Executive {
@@ -163,6 +164,7 @@ class Executive {
   std::atomic<std::uint64_t> log_gaps_{0};
   std::atomic<std::uint64_t> gnc_page_faults_{0};
   std::atomic<std::uint64_t> gnc_cycles_with_faults_{0};
+  std::atomic<std::uint64_t> gnc_first_fault_cycle_{0};  // valid once gnc_cycles_with_faults_ > 0
   std::atomic<bool> gnc_done_{false};
   std::uint64_t last_seq_ = 0;   // logger only
   bool seen_any_ = false;        // logger only

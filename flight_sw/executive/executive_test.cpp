@@ -229,6 +229,8 @@ TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory t
     CHECK(s.gnc_page_faults >= kPages);
     CHECK(s.gnc_page_faults < kPages + 32);
     CHECK(s.gnc_cycles_with_faults >= 1);
+    REQUIRE(s.gnc_first_fault_cycle.has_value());
+    CHECK(*s.gnc_first_fault_cycle == 3);  // the step that touched the pages (frame k in cycle k)
   }
   SECTION("memory locked (MCL_CURRENT populates the mapping): no fault in the loop") {
     Mapping m(kPages * 4096);
@@ -242,6 +244,7 @@ TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory t
     CHECK(s.steps == 8);
     CHECK(s.gnc_page_faults == 0);
     CHECK(s.gnc_cycles_with_faults == 0);
+    CHECK_FALSE(s.gnc_first_fault_cycle.has_value());
   }
 }
 
