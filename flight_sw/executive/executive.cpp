@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 namespace fsvf::exec {
@@ -29,6 +30,15 @@ std::uint64_t ThreadPageFaults() {
   for (std::size_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
   const unsigned deeper = bytes > kChunk ? PrefaultStack(bytes - kChunk) : 0u;
   return deeper + buf[0];  // read after the recursion: the frame stays live (no tail call)
+}
+
+/// Creates this thread's malloc arena and grows it by `bytes`, touched, before the loop needs it.
+void PrefaultHeap(std::size_t bytes) {
+  if (bytes == 0) return;
+  auto* p = static_cast<volatile unsigned char*>(std::malloc(bytes));
+  if (p == nullptr) return;
+  for (std::size_t i = 0; i < bytes; i += 4096) p[i] = 0;
+  std::free(const_cast<unsigned char*>(p));
 }
 
 }  // namespace
@@ -116,6 +126,7 @@ void Executive::Stop() {
 void Executive::GncLoop() {
   const TimeNs period = params_.period_ns;
   (void)PrefaultStack(params_.prefault_stack_bytes);
+  PrefaultHeap(params_.prefault_heap_bytes);
   TimeNs release = MonotonicNowNs() + period;
   msg::SensorFrame frame;
   guidance::PlanResult result;

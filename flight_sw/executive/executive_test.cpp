@@ -6,6 +6,7 @@
 #include <sys/mman.h>
 
 #include <array>
+#include <vector>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -130,12 +131,14 @@ class CountingLog : public exec::LogSink {
 // page of `touch` (memory mapped but never touched) and uses `stack_bytes` of fresh stack.
 class TouchingCore : public exec::GncCore {
  public:
-  TouchingCore(unsigned char* touch, std::size_t touch_bytes, std::size_t stack_bytes)
-      : touch_(touch), touch_bytes_(touch_bytes), stack_bytes_(stack_bytes) {}
+  TouchingCore(unsigned char* touch, std::size_t touch_bytes, std::size_t stack_bytes,
+               std::size_t heap_bytes = 0)
+      : touch_(touch), touch_bytes_(touch_bytes), stack_bytes_(stack_bytes), heap_bytes_(heap_bytes) {}
   msg::ActuatorCommand Step(const msg::SensorFrame& f) override {
     if (f.step == 3) {
       for (std::size_t i = 0; i < touch_bytes_; i += 4096) touch_[i] = 1;
       sum_ += DeepStack(stack_bytes_);
+      if (heap_bytes_ > 0) heap_.assign(heap_bytes_, 1);  // this thread's first allocation
     }
     msg::ActuatorCommand c;
     c.t_ns = f.t_ns;
@@ -158,6 +161,8 @@ class TouchingCore : public exec::GncCore {
   unsigned char* touch_;
   std::size_t touch_bytes_;
   std::size_t stack_bytes_;
+  std::size_t heap_bytes_;
+  std::vector<unsigned char> heap_;
   fsw::FlightLogRow row_;
 };
 
@@ -196,7 +201,7 @@ class FreshThreadStacks {
 };
 
 exec::ExecutiveStats RunTouching(TouchingCore& core, bool lock_memory, std::size_t prefault_bytes,
-                                 bool* locked = nullptr) {
+                                 bool* locked = nullptr, std::size_t prefault_heap_bytes = 0) {
   const FreshThreadStacks fresh;
   FakeFrames frames;
   FakeSink sink;
@@ -208,6 +213,7 @@ exec::ExecutiveStats RunTouching(TouchingCore& core, bool lock_memory, std::size
   p.realtime = false;
   p.lock_memory = lock_memory;
   p.prefault_stack_bytes = prefault_bytes;
+  p.prefault_heap_bytes = prefault_heap_bytes;
   exec::Executive ex(core, frames, sink, solver, log, p);
   ex.Start();
   if (locked != nullptr) *locked = ex.MemoryLocked();
@@ -245,6 +251,25 @@ TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory t
     CHECK(s.gnc_page_faults == 0);
     CHECK(s.gnc_cycles_with_faults == 0);
     CHECK_FALSE(s.gnc_first_fault_cycle.has_value());
+  }
+}
+
+TEST_CASE("Executive: the G&C thread's first allocation takes no page fault once its heap is prefaulted",
+          "[executive][realtime]") {
+  // Declared before any test whose G&C thread allocates: glibc hands a joined thread's arena to the
+  // next thread, so run alone or first this is the thread's first arena (without the prefault: 32
+  // faults, checked with PrefaultHeap disabled). No unprefaulted reference: arenas are reused.
+  constexpr std::size_t kHeap = 256 * 1024;  // a first allocation in the loop (the first transition's)
+  {
+    TouchingCore core(nullptr, 0, 0, kHeap);
+    bool locked = false;
+    const exec::ExecutiveStats s = RunTouching(core, true, 0, &locked, 1024 * 1024);
+    if (!locked) {
+      WARN("mlockall not permitted here: not checked");
+      return;
+    }
+    CHECK(s.steps == 8);
+    CHECK(s.gnc_page_faults == 0);
   }
 }
 
