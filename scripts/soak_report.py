@@ -75,6 +75,7 @@ def main():
     lat, exe = {}, {}
     slips = slips_solve = overruns = frames_lost = frames_dropped = crc = 0
     gnc_faults = gnc_fault_cycles = sim_slips = 0
+    faults_seen = sim_slips_seen = False  # older binaries do not record them: null, not 0
     sim_late_max_us, sim_rt = None, []
     rss_growth = []
     solves, passes, valid = [], 0, 0
@@ -96,10 +97,14 @@ def main():
         slips += ex.get("slips", 0)
         slips_solve += ex.get("slips_during_solve", 0)
         overruns += ex.get("overruns", 0)
-        gnc_faults += ex.get("gnc_page_faults", 0)
-        gnc_fault_cycles += ex.get("gnc_cycles_with_faults", 0)
+        if "gnc_page_faults" in ex:
+            faults_seen = True
+            gnc_faults += ex["gnc_page_faults"]
+            gnc_fault_cycles += ex.get("gnc_cycles_with_faults", 0)
         t = v["details"].get("timing", {})
-        sim_slips += t.get("slips", 0)
+        if "slips" in t:
+            sim_slips_seen = True
+            sim_slips += t["slips"]
         if t.get("max_release_lateness_us") is not None:
             sim_late_max_us = max(sim_late_max_us or 0.0, t["max_release_lateness_us"])
         if "realtime_granted" in t:
@@ -143,10 +148,10 @@ def main():
         "slips": slips,
         "slips_during_solve": slips_solve,
         "overruns": overruns,
-        "gnc_page_faults": gnc_faults,
-        "gnc_cycles_with_faults": gnc_fault_cycles,
+        "gnc_page_faults": gnc_faults if faults_seen else None,
+        "gnc_cycles_with_faults": gnc_fault_cycles if faults_seen else None,
         # the simulator's own release (its slips are periods it woke > 1 period late; null: not recorded)
-        "sim_slips": sim_slips,
+        "sim_slips": sim_slips if sim_slips_seen else None,
         "sim_release_late_max_us": sim_late_max_us,
         "sim_realtime_granted": all(sim_rt) if sim_rt else None,
         "rss_growth_kb": max(rss_growth) if rss_growth else None,
