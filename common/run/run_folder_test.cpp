@@ -12,7 +12,7 @@ using fsvf::run::RunFolderState;
 
 namespace {
 fs::path Scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fsvf_run_folder_test_" + name);
+  fs::path p = fs::temp_directory_path() / ("fsvf_run_folder_test_" + name);
   fs::remove_all(p);
   return p;
 }
