@@ -13,10 +13,7 @@ rm -rf "$work"; mkdir -p "$work"
 M=config/missions/1d_nominal.yaml
 C=config/campaigns/test_plan.yaml
 NOWRITE=/proc/fsvf_cannot_create   # no file or folder can be created under /proc, even by root
-KNOWN_BREAKS=(
-  "campaign-parallel --campaign"   # ${2:?} exits 1 ("parameter null or not set"), not 2
-  "campaign-slurm --campaign"
-)
+KNOWN_BREAKS=()  # "TOOL ARGS" of a case that is known to break the table (none now)
 fails=0 passes=0 n=0
 declare -A covered
 known() { local k; for k in "${KNOWN_BREAKS[@]}"; do [ "$k" = "$1" ] && return 0; done; return 1; }
