@@ -1,5 +1,10 @@
 // Campaign engine: statistics against published values, the plan's counts, ids and seeds.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -222,4 +227,42 @@ TEST_CASE("dispersion campaigns: every factor value flies the same scenarios", "
     }
     CHECK(factors.size() == spec.factor->values.size() - 1);
   }
+}
+
+TEST_CASE("plan: a base file over the loader's limits is refused at planning, naming its line", "[campaign]") {
+  // The planner reads pads and vehicle numbers from the base itself; it read them with yaml-cpp
+  // directly, so a base with an alias bomb was planned (2576 rows, each then failing in its worker).
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("campaign_bomb_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "bases");
+  fs::copy_file("config/campaigns/test_plan.yaml", dir / "test_plan.yaml");
+  for (const char* b : {"1d.yaml", "3d.yaml", "rtg.yaml"}) {
+    fs::copy_file(fs::path("config/campaigns/bases") / b, dir / "bases" / b);
+  }
+  std::ifstream in("config/campaigns/bases/1d.yaml");
+  std::string base((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The vehicle path made absolute so the copy names the same vehicle.
+  const std::string rel = "vehicle: ../../vehicles/";
+  const auto at = base.find(rel);
+  REQUIRE(at != std::string::npos);
+  base.replace(at, rel.size(), "vehicle: " + fs::absolute("config/vehicles").string() + "/");
+  std::ofstream out(dir / "bases" / "1d.yaml");
+  out << base << "\nbomb0: &b0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 11; ++i) {
+    out << "bomb" << i << ": &b" << i << " [";
+    for (int k = 0; k < 10; ++k) out << (k > 0 ? ", " : "") << "*b" << (i - 1);
+    out << "]\n";
+  }
+  out.close();
+  std::string error;
+  try {
+    const CampaignSpec spec = LoadCampaign((dir / "test_plan.yaml").string());
+    (void)Plan(spec);
+  } catch (const fsvf::ConfigError& e) {
+    error = e.what();
+  }
+  fs::remove_all(dir);
+  CHECK(error.find("1d.yaml:") != std::string::npos);
+  CHECK(error.find("more than 1000000 nodes with aliases expanded") != std::string::npos);
 }

@@ -12,6 +12,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/config/config_node.hpp"
+
+#include "common/config/config_node.hpp"
 #include "facility/campaign/csv.hpp"
 
 namespace fsvf::campaign {
@@ -86,6 +88,7 @@ Drawn Draw(const Distribution& d, Rng& rng, long& grid_rest) {
 
 // A value of a YAML file by dotted path (vehicle: mass.mass_wet_kg, engine.thrust_max_N).
 double YamlNumber(const std::string& file, const std::string& dotted) {
+  (void)ConfigNode::LoadFile(file);  // the loader's checks and limits (an alias bomb must not hang a plan)
   YAML::Node n = YAML::LoadFile(file);
   std::stringstream ss(dotted);
   std::string seg;
@@ -103,6 +106,7 @@ struct BaseInfo {
 
 BaseInfo ReadBase(const std::string& file) {
   BaseInfo b;
+  (void)ConfigNode::LoadFile(file);  // the loader's checks and limits, as for every mission file
   const YAML::Node root = YAML::LoadFile(file);
   int i = 0;
   for (const YAML::Node& p : root["pads"]) {
