@@ -60,7 +60,12 @@ if case.startswith("lockstep"):
         for d in (down, up):
             check(d["bits_flipped"] == 0 and d["bytes_dropped"] == 0 and d["bytes_overflow"] == 0, "ber=0: nothing flipped or lost")
     if case == "lockstep_udp":  # datagrams: every byte delivered once the process is up
-        check(down["bytes_out"] == down["bytes_in"] and up["bytes_out"] == up["bytes_in"], "every byte delivered")
+        # ... except what is still on the line when scripts/svf stops the emulator: at most the
+        # simulator's last end-of-run frame (172 bytes), which it re-sends in lockstep while flight_sw
+        # is already gone (seen in 1 of 3 runs at -j2).
+        in_flight = down["bytes_in"] - down["bytes_out"]
+        check(in_flight in (0, 172) and up["bytes_out"] == up["bytes_in"],
+              f"every byte delivered (sim->fsw in flight at stop: {in_flight}, fsw->sim {up['bytes_in'] - up['bytes_out']})")
 else:
     h = v["link_health"]
     check(rc == 3, f"svf exit 3: an invalid run, a facility fault (got {rc})")
