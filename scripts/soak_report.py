@@ -70,6 +70,7 @@ def main():
     ap.add_argument("--mission", default="")
     ap.add_argument("--seconds", type=float, default=0)
     ap.add_argument("--load", type=int, default=0, help="1: a CPU-bound process ran on the other core")
+    ap.add_argument("--cyclictest-interval-us", type=int, default=None, help="the baseline's period")
     a = ap.parse_args()
     runs = sorted(glob.glob(os.path.join(a.soak_dir, "run_*/")), key=lambda p: int(p.rstrip("/").split("_")[-1]))
     lat, exe = {}, {}
@@ -128,6 +129,7 @@ def main():
         "mission": a.mission,
         "seconds": a.seconds,
         "load": bool(a.load),
+        "cyclictest_interval_us": a.cyclictest_interval_us,
         "runs": len(runs),
         "runs_valid": valid,
         "runs_pass": passes,
