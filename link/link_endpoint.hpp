@@ -32,7 +32,7 @@ struct EndpointParams {
   std::size_t queue_capacity = 4096;         ///< outbound queue of stream transports [bytes]
   /// Most bytes one Poll reads once its timeout has passed (a flood of garbage must not keep the
   /// caller in Poll forever; what is left stays in the OS for the next period).
-  std::size_t drain_budget_bytes = 64 * 1024;
+  std::size_t drain_budget_bytes = std::size_t{64} * 1024;
 };
 
 enum class PollStatus : std::uint8_t {

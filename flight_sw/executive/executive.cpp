@@ -25,7 +25,7 @@ std::uint64_t ThreadPageFaults() {
 /// Touches `bytes` of this thread's stack below the caller's frame so the loop never faults them in.
 [[gnu::noinline]] unsigned PrefaultStack(std::size_t bytes) {
   if (bytes == 0) return 0;
-  constexpr std::size_t kChunk = 16 * 1024;
+  constexpr std::size_t kChunk = std::size_t{16} * 1024;
   volatile unsigned char buf[kChunk];
   for (std::size_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
   const unsigned deeper = bytes > kChunk ? PrefaultStack(bytes - kChunk) : 0u;

@@ -75,11 +75,11 @@ struct ExecutiveParams {
   int logger_priority = 10;
   /// Stack the G&C thread touches before its first release: the pages a deep step needs are
   /// resident before the loop even when mlockall is refused (with MCL_FUTURE they already are).
-  std::size_t prefault_stack_bytes = 256 * 1024;
+  std::size_t prefault_stack_bytes = std::size_t{256} * 1024;
   /// Heap the G&C thread allocates, touches and frees before its first release: its first malloc
   /// creates the thread's arena (33 page faults even with mlockall, measured: the soak's cycle 100,
   /// the first mode transition) and the arena's growth faults too; freed with trim off, it stays.
-  std::size_t prefault_heap_bytes = 1024 * 1024;
+  std::size_t prefault_heap_bytes = std::size_t{1024} * 1024;
   std::size_t log_capacity = 8192;   ///< ring records (about 80 s at 100 Hz)
   TimeNs logger_poll_ns = 20 * kNsPerMs;
   std::uint64_t max_cycles = 0;      ///< stop after this many periods (0: until Stop())

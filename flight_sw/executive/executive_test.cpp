@@ -186,8 +186,8 @@ class FreshThreadStacks {
     REQUIRE(pthread_getattr_default_np(&saved_) == 0);
     pthread_attr_t a;
     REQUIRE(pthread_attr_init(&a) == 0);
-    bump += 1024 * 1024;
-    REQUIRE(pthread_attr_setstacksize(&a, 64 * 1024 * 1024 + bump) == 0);
+    bump += std::size_t{1024} * 1024;
+    REQUIRE(pthread_attr_setstacksize(&a, std::size_t{64} * 1024 * 1024 + bump) == 0);
     REQUIRE(pthread_setattr_default_np(&a) == 0);
     pthread_attr_destroy(&a);
   }
@@ -259,11 +259,11 @@ TEST_CASE("Executive: the G&C thread's first allocation takes no page fault once
   // Declared before any test whose G&C thread allocates: glibc hands a joined thread's arena to the
   // next thread, so run alone or first this is the thread's first arena (without the prefault: 32
   // faults, checked with PrefaultHeap disabled). No unprefaulted reference: arenas are reused.
-  constexpr std::size_t kHeap = 256 * 1024;  // a first allocation in the loop (the first transition's)
+  constexpr std::size_t kHeap = std::size_t{256} * 1024;  // a first allocation in the loop (the first transition's)
   {
     TouchingCore core(nullptr, 0, 0, kHeap);
     bool locked = false;
-    const exec::ExecutiveStats s = RunTouching(core, true, 0, &locked, 1024 * 1024);
+    const exec::ExecutiveStats s = RunTouching(core, true, 0, &locked, std::size_t{1024} * 1024);
     if (!locked) {
       WARN("mlockall not permitted here: not checked");
       return;
@@ -275,10 +275,10 @@ TEST_CASE("Executive: the G&C thread's first allocation takes no page fault once
 
 TEST_CASE("Executive: the G&C stack is prefaulted before the first release, even unlocked",
           "[executive][realtime]") {
-  constexpr std::size_t kDeep = 160 * 1024;  // 40 pages deeper than any earlier cycle went
+  constexpr std::size_t kDeep = std::size_t{160} * 1024;  // 40 pages deeper than any earlier cycle went
   SECTION("prefaulted 256 kB: the deep step takes no fault") {
     TouchingCore core(nullptr, 0, kDeep);
-    const exec::ExecutiveStats s = RunTouching(core, false, 256 * 1024);
+    const exec::ExecutiveStats s = RunTouching(core, false, std::size_t{256} * 1024);
     CHECK(s.steps == 8);
     CHECK(s.gnc_page_faults == 0);
   }

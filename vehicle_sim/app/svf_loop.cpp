@@ -48,7 +48,7 @@ struct RealtimeSetup {
 };
 
 [[gnu::noinline]] unsigned PrefaultStack(std::size_t bytes) {
-  constexpr std::size_t kChunk = 16 * 1024;
+  constexpr std::size_t kChunk = std::size_t{16} * 1024;
   volatile unsigned char buf[kChunk];
   for (std::size_t i = 0; i < kChunk; i += 4096) buf[i] = 0;
   const unsigned deeper = bytes > kChunk ? PrefaultStack(bytes - kChunk) : 0u;
@@ -65,7 +65,7 @@ RealtimeSetup SetUpRealtime() {
   } else {
     r.notes.push_back(fmt::format("mlockall not permitted ({}): pages may fault in the loop", std::strerror(errno)));
   }
-  (void)PrefaultStack(256 * 1024);
+  (void)PrefaultStack(std::size_t{256} * 1024);
   sched_param sp{};
   sp.sched_priority = kSimLoopPriority;
   if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc == 0) {
