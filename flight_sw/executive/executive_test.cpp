@@ -200,6 +200,20 @@ class FreshThreadStacks {
   pthread_attr_t saved_{};
 };
 
+// Under ThreadSanitizer or AddressSanitizer the runtime's shadow memory faults pages of its own in
+// any thread (2 in CI's TSan run), so "no page fault" is a claim about the plain build only.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 exec::ExecutiveStats RunTouching(TouchingCore& core, bool lock_memory, std::size_t prefault_bytes,
                                  bool* locked = nullptr, std::size_t prefault_heap_bytes = 0) {
   const FreshThreadStacks fresh;
@@ -233,9 +247,13 @@ TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory t
     const exec::ExecutiveStats s = RunTouching(core, false, 0);
     CHECK(s.steps == 8);
     CHECK(s.gnc_page_faults >= kPages);
-    CHECK(s.gnc_page_faults < kPages + 32);
     CHECK(s.gnc_cycles_with_faults >= 1);
     REQUIRE(s.gnc_first_fault_cycle.has_value());
+    if (kSanitized) {
+      WARN("sanitizer build: exact page-fault counts not checked");
+      return;
+    }
+    CHECK(s.gnc_page_faults < kPages + 32);
     CHECK(*s.gnc_first_fault_cycle == 3);  // the step that touched the pages (frame k in cycle k)
   }
   SECTION("memory locked (MCL_CURRENT populates the mapping): no fault in the loop") {
@@ -248,6 +266,10 @@ TEST_CASE("Executive: page faults of the G&C thread are counted; locked memory t
       return;
     }
     CHECK(s.steps == 8);
+    if (kSanitized) {
+      WARN("sanitizer build: page faults not checked");
+      return;
+    }
     CHECK(s.gnc_page_faults == 0);
     CHECK(s.gnc_cycles_with_faults == 0);
     CHECK_FALSE(s.gnc_first_fault_cycle.has_value());
@@ -269,7 +291,11 @@ TEST_CASE("Executive: the G&C thread's first allocation takes no page fault once
       return;
     }
     CHECK(s.steps == 8);
-    CHECK(s.gnc_page_faults == 0);
+    if (kSanitized) {
+      WARN("sanitizer build: page faults not checked");
+    } else {
+      CHECK(s.gnc_page_faults == 0);
+    }
   }
 }
 
@@ -280,7 +306,11 @@ TEST_CASE("Executive: the G&C stack is prefaulted before the first release, even
     TouchingCore core(nullptr, 0, kDeep);
     const exec::ExecutiveStats s = RunTouching(core, false, std::size_t{256} * 1024);
     CHECK(s.steps == 8);
-    CHECK(s.gnc_page_faults == 0);
+    if (kSanitized) {
+      WARN("sanitizer build: page faults not checked");
+    } else {
+      CHECK(s.gnc_page_faults == 0);
+    }
   }
   SECTION("reference: not prefaulted, the same step faults its stack pages in") {
     TouchingCore core(nullptr, 0, kDeep);
