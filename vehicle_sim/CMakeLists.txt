@@ -8,6 +8,7 @@ fsvf_add_library(fsvf_vehicle_sim
     sim_log.cpp
     open_loop.cpp
     sim_run_outputs.cpp
+    braking_bound.cpp
   DEPS fsvf_params fsvf_common fsvf_run_record SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt
        nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)
 
@@ -21,6 +22,10 @@ fsvf_add_executable(vehicle_sim_bench
 
 fsvf_add_test(vehicle_sim_test
   SOURCES check_cases_test.cpp simulator_test.cpp config_errors_test.cpp dispersions_test.cpp
+  DEPS fsvf_vehicle_sim)
+
+fsvf_add_test(braking_bound_test
+  SOURCES braking_bound_test.cpp
   DEPS fsvf_vehicle_sim)
 
 # The executable rejects a malformed mission with exit code 2 and the file:line:col message.

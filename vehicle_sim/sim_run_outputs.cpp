@@ -1,11 +1,42 @@
 #include "vehicle_sim/sim_run_outputs.hpp"
 
 #include "common/config/resolved_config.hpp"
+#include "vehicle_sim/braking_bound.hpp"
 
 namespace fsvf::vsim {
 namespace {
 nlohmann::json Vec(const Vec3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+
+const char* FaultKind(FaultType t) {
+  switch (t) {
+    case FaultType::kThrustRange: return "thrust_range";
+    case FaultType::kVaneRange: return "vane_range";
+    case FaultType::kThrustEfficiency: return "thrust_efficiency";
+    case FaultType::kEngineOut: return "engine_out";
+  }
+  return "?";
+}
 }  // namespace
+
+std::optional<run::BrakingBoundFacts> BrakingBoundFacts(const VehicleSimulator& sim) {
+  const auto& pf = sim.PropulsionFault();
+  if (!pf) return std::nullopt;
+  const BrakingBound b = ComputeBrakingBound(pf->t_s, pf->x, pf->input, sim.Model());
+  run::BrakingBoundFacts f;
+  f.t_fault_s = b.t_fault_s;
+  f.fault_kind = FaultKind(pf->type);
+  f.height_m = b.height_m;
+  f.v_up_mps = b.v_up_mps;
+  f.mass_kg = b.mass_kg;
+  f.thrust_N = b.thrust_N;
+  f.thrust_max_N = b.thrust_max_N;
+  f.weight_N = b.weight_N;
+  f.soft_speed_mps = b.soft_speed_mps;
+  f.min_touchdown_speed_mps = b.min_touchdown_speed_mps;
+  f.soft_at_height_m = b.soft_at_height_m;
+  f.capped = b.capped;
+  return f;
+}
 
 nlohmann::json ToJson(const SimCounters& c) {
   return {{"advances", c.advances},
@@ -56,6 +87,7 @@ run::SimFacts SimFactsTracker::Facts(const VehicleSimulator& sim) const {
                                       .mass_kg = td->mass_kg};
     f.final_mass_kg = td->mass_kg;
   }
+  f.braking_bound = BrakingBoundFacts(sim);
   return f;
 }
 

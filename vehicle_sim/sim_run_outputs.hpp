@@ -4,6 +4,7 @@
 // the resolved mission the run used (config.resolved.yaml + vehicle.resolved.yaml).
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,10 @@ namespace fsvf::vsim {
 
 [[nodiscard]] nlohmann::json ToJson(const SimCounters& c);
 [[nodiscard]] nlohmann::json ToJson(const TruthState& t);
+
+/// The braking certificate of the run's first propulsion fault in flight (nullopt: none), computed
+/// from the state the simulator captured at it (same code in the FES and the vehicle_sim process).
+[[nodiscard]] std::optional<run::BrakingBoundFacts> BrakingBoundFacts(const VehicleSimulator& sim);
 
 /// Follows the truth over a run (call Update after every Advance).
 class SimFactsTracker {

@@ -129,8 +129,8 @@ VehicleSimulator::VehicleSimulator(const VehicleParams& vehicle, const SimMissio
     engine_mode_ = EngineMode::kRunning;
     x_[kThrustGross] = init.thrust_N > 0.0 ? init.thrust_N : thrust_min_avail_N_;
   }
+  wind_I_mps_ = mission.environment.wind.steady_I_mps;  // before ApplyFaults: a fault at 0 captures it
   ApplyFaults(0);
-  wind_I_mps_ = mission.environment.wind.steady_I_mps;
   InitCvode();
   UpdateTruth();
 }
@@ -250,6 +250,7 @@ void VehicleSimulator::EngineBoundary(TimeNs t_ns) {
 }
 
 void VehicleSimulator::ApplyFaults(TimeNs t_ns) {
+  std::optional<FaultType> propulsion;  // the first propulsion fault of this call
   while (next_fault_ < mission_.faults.size() &&
          SecondsToNs(mission_.faults[next_fault_].t_s) <= t_ns) {
     const FaultParams& f = mission_.faults[next_fault_++];
@@ -283,6 +284,12 @@ void VehicleSimulator::ApplyFaults(TimeNs t_ns) {
     }
     ++counters_.faults_applied;
     need_reinit_ = true;
+    if (!propulsion && f.type != FaultType::kVaneRange) propulsion = f.type;
+  }
+  // The braking bound's input: the first propulsion fault in flight (a fault on the ground or after the
+  // touchdown leaves nothing to brake).
+  if (propulsion && !propulsion_fault_ && !on_ground_ && !touchdown_) {
+    propulsion_fault_ = PropulsionFaultState{NsToSeconds(t_ns), *propulsion, x_, MakeInput()};
   }
 }
 

@@ -101,6 +101,15 @@ struct TouchdownRecord {
   double position_error_m = 0.0;   ///< horizontal distance to the pad
 };
 
+/// The truth just after the first propulsion fault (thrust_range, thrust_efficiency, engine_out; not
+/// vane_range) applied in flight before the touchdown: the input of the braking bound (braking_bound.hpp).
+struct PropulsionFaultState {
+  double t_s = 0.0;
+  FaultType type = FaultType::kThrustRange;
+  StateVector x{};   ///< after the fault's effect (engine_out: gross thrust scaled)
+  ModelInput input;  ///< in effect after it (range, rate, efficiency, wind held over the step)
+};
+
 class VehicleSimulator {
  public:
   /// Throws std::invalid_argument on inconsistent parameters (files are validated by the loaders).
@@ -120,6 +129,8 @@ class VehicleSimulator {
   [[nodiscard]] SimCounters Counters() const { return counters_; }
   [[nodiscard]] const ModelParams& Model() const { return model_; }
   [[nodiscard]] const StateVector& State() const { return x_; }
+  /// Captured only; the integrated flight does not depend on it.
+  [[nodiscard]] const std::optional<PropulsionFaultState>& PropulsionFault() const { return propulsion_fault_; }
 
  private:
   enum class EngineMode { kOff, kStarting, kRunning, kShutdown, kFailed };
@@ -167,6 +178,7 @@ class VehicleSimulator {
 
   TruthState truth_;
   std::optional<TouchdownRecord> touchdown_;
+  std::optional<PropulsionFaultState> propulsion_fault_;
   bool touchdown_armed_ = false;  // the vehicle has been above kTouchdownArmHeight_m: a contact is a landing
   SimCounters counters_;
 

@@ -89,8 +89,46 @@ TouchdownFacts TouchdownFromJson(const Reader& r) {
   return t;
 }
 
+json ToJson(const BrakingBoundFacts& b) {
+  return {{"t_fault_s", b.t_fault_s},
+          {"fault_kind", b.fault_kind},
+          {"height_m", b.height_m},
+          {"v_up_mps", b.v_up_mps},
+          {"mass_kg", b.mass_kg},
+          {"thrust_N", b.thrust_N},
+          {"thrust_max_N", b.thrust_max_N},
+          {"weight_N", b.weight_N},
+          {"soft_speed_mps", b.soft_speed_mps},
+          {"min_touchdown_speed_mps", Opt(b.min_touchdown_speed_mps)},
+          {"soft_at_height_m", Opt(b.soft_at_height_m)},
+          {"capped", b.capped}};
+}
+
+json ToJson(const std::optional<BrakingBoundFacts>& b) { return b ? ToJson(*b) : json(nullptr); }
+
+/// Absent (records written before the key) or null: nullopt.
+std::optional<BrakingBoundFacts> BrakingBoundFromJson(const Reader& parent) {
+  if (!parent.GetOptIfPresent<json>("braking_bound")) return std::nullopt;
+  const Reader r = parent.Child("braking_bound");
+  BrakingBoundFacts b;
+  b.t_fault_s = r.Get<double>("t_fault_s");
+  b.fault_kind = r.Get<std::string>("fault_kind");
+  b.height_m = r.Get<double>("height_m");
+  b.v_up_mps = r.Get<double>("v_up_mps");
+  b.mass_kg = r.Get<double>("mass_kg");
+  b.thrust_N = r.Get<double>("thrust_N");
+  b.thrust_max_N = r.Get<double>("thrust_max_N");
+  b.weight_N = r.Get<double>("weight_N");
+  b.soft_speed_mps = r.Get<double>("soft_speed_mps");
+  b.min_touchdown_speed_mps = r.GetOpt<double>("min_touchdown_speed_mps");
+  b.soft_at_height_m = r.GetOpt<double>("soft_at_height_m");
+  b.capped = r.Get<bool>("capped");
+  return b;
+}
+
 json ToJson(const SimFacts& s) {
   return {{"touchdown", s.touchdown ? ToJson(*s.touchdown) : json(nullptr)},
+          {"braking_bound", ToJson(s.braking_bound)},
           {"ever_airborne", s.ever_airborne},
           {"max_altitude_m", s.max_altitude_m},
           {"initial_mass_kg", s.initial_mass_kg},
@@ -101,6 +139,7 @@ json ToJson(const SimFacts& s) {
 SimFacts SimFactsFromJson(const Reader& r) {
   SimFacts s;
   if (!r.IsNull("touchdown")) s.touchdown = TouchdownFromJson(r.Child("touchdown"));
+  s.braking_bound = BrakingBoundFromJson(r);
   s.ever_airborne = r.Get<bool>("ever_airborne");
   s.max_altitude_m = r.Get<double>("max_altitude_m");
   s.initial_mass_kg = r.Get<double>("initial_mass_kg");
@@ -286,6 +325,7 @@ nlohmann::json ToJson(const RunRecord& r) {
   j["declared_infeasibility"] = fact(Opt(f.declared_infeasibility));
   j["declared_at_s"] = fact(Opt(f.declared_at_s));
   j["safe_action"] = fact(Opt(f.safe_action));
+  j["braking_bound"] = fact(ToJson(f.braking_bound));
   j["sim"] = r.sim ? ToJson(*r.sim) : json(nullptr);
   j["flight"] = r.fsw ? ToJson(*r.fsw) : json(nullptr);
   j["command_digest"] = Opt(r.command_digest);
@@ -363,6 +403,7 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
     f.declared_infeasibility = rd.GetOptIfPresent<std::string>("declared_infeasibility");
     f.declared_at_s = rd.GetOptIfPresent<double>("declared_at_s");
     f.safe_action = rd.GetOptIfPresent<std::string>("safe_action");
+    f.braking_bound = BrakingBoundFromJson(rd);
     r.facts = f;
   }
   if (!rd.IsNull("sim")) r.sim = SimFactsFromJson(rd.Child("sim"));

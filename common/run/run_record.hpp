@@ -53,9 +53,28 @@ struct TouchdownFacts {
   double mass_kg = 0.0;
 };
 
+/// The truth's braking certificate at the first propulsion fault in flight (vehicle_sim/braking_bound.hpp):
+/// the fault state and the touchdown speed of the ideal braking response (full thrust at once, upright,
+/// no vane loss), a lower bound on what any flight software could get.
+struct BrakingBoundFacts {
+  double t_fault_s = 0.0;
+  std::string fault_kind;            ///< thrust_range, thrust_efficiency, engine_out
+  double height_m = 0.0;             ///< CoM height at the fault
+  double v_up_mps = 0.0;             ///< vertical speed at the fault (negative descending)
+  double mass_kg = 0.0;
+  double thrust_N = 0.0;             ///< produced at the fault
+  double thrust_max_N = 0.0;         ///< produced thrust available at the fault height
+  double weight_N = 0.0;
+  double soft_speed_mps = 0.0;       ///< the "braked" speed the bound used
+  std::optional<double> min_touchdown_speed_mps;  ///< nullopt: it can still brake to soft_speed
+  std::optional<double> soft_at_height_m;         ///< where it reaches soft_speed (nullopt: it hits first)
+  bool capped = false;               ///< neither within the time cap: no certificate
+};
+
 /// What the simulator knows of the flight (truth).
 struct SimFacts {
   std::optional<TouchdownFacts> touchdown;  ///< nullopt: never touched down after lift-off
+  std::optional<BrakingBoundFacts> braking_bound;  ///< nullopt: no propulsion fault in flight
   bool ever_airborne = false;
   double max_altitude_m = 0.0;              ///< CoM height above the ground, maximum over the run
   double initial_mass_kg = 0.0;
@@ -112,6 +131,7 @@ struct FlightFacts {
   std::optional<std::string> declared_infeasibility;  ///< as the flight software declared it
   std::optional<double> declared_at_s;
   std::optional<std::string> safe_action;
+  std::optional<BrakingBoundFacts> braking_bound;  ///< the simulator's certificate (nullopt: no propulsion fault)
 };
 
 struct Verdict {

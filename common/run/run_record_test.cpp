@@ -193,3 +193,50 @@ TEST_CASE("An invalid real-time run keeps its reason naming the stalled process"
   CHECK(VerdictText(back) == "INVALID: " + r.invalid_reason);
   CHECK(ExitCode(back) == 3);
 }
+
+TEST_CASE("The braking certificate round-trips; no propulsion fault is null, an old record reads as none",
+          "[run_record]") {
+  RunRecord r = FullRecord();
+  BrakingBoundFacts b;
+  b.t_fault_s = 31.234567890123456;
+  b.fault_kind = "thrust_range";
+  b.height_m = 3.4000000000000004;
+  b.v_up_mps = -4.1;
+  b.mass_kg = 60.1;
+  b.thrust_N = 580.25;
+  b.thrust_max_N = 612.5;
+  b.weight_N = 589.3;
+  b.soft_speed_mps = 0.6;
+  b.min_touchdown_speed_mps = 2.7182818284590451;
+  r.sim->braking_bound = b;
+  r.facts->braking_bound = b;
+  const nlohmann::json j = ToJson(r);
+  CHECK(j["sim"]["braking_bound"]["soft_at_height_m"].is_null());
+  CHECK(j["braking_bound"]["min_touchdown_speed_mps"] == 2.7182818284590451);
+  const RunRecord back = RunRecordFromJson(nlohmann::json::parse(j.dump(2)), "summary.json");
+  CHECK(ToJson(back) == j);
+  REQUIRE(back.sim->braking_bound);
+  CHECK(back.sim->braking_bound->t_fault_s == 31.234567890123456);
+  CHECK(back.sim->braking_bound->fault_kind == "thrust_range");
+  CHECK(*back.sim->braking_bound->min_touchdown_speed_mps == 2.7182818284590451);
+  CHECK_FALSE(back.sim->braking_bound->soft_at_height_m);
+  REQUIRE(back.facts->braking_bound);
+  CHECK(back.facts->braking_bound->height_m == 3.4000000000000004);
+
+  // No propulsion fault: null in both places, read back as none.
+  const nlohmann::json none = ToJson(FullRecord());
+  CHECK(none["sim"]["braking_bound"].is_null());
+  CHECK(none["braking_bound"].is_null());
+  CHECK_FALSE(RunRecordFromJson(none, "x").sim->braking_bound);
+  // Written before the key existed: absent reads as none.
+  nlohmann::json old = none;
+  old["sim"].erase("braking_bound");
+  old.erase("braking_bound");
+  const RunRecord o = RunRecordFromJson(old, "x");
+  CHECK_FALSE(o.sim->braking_bound);
+  CHECK_FALSE(o.facts->braking_bound);
+  // A malformed certificate names the key.
+  nlohmann::json bad = j;
+  bad["sim"]["braking_bound"].erase("height_m");
+  CHECK_THROWS_WITH(RunRecordFromJson(bad, "s.json"), "s.json: sim.braking_bound.height_m: missing");
+}
