@@ -40,6 +40,23 @@ PassCriteria ParsePassCriteria(ConfigNode& n) {
     if (n.Has("declare_by_s")) n.Fail("declare_by_s", "only with expect: declared_infeasible");
     if (n.Has("safe_touchdown")) n.Fail("safe_touchdown", "only with expect: declared_infeasible");
   }
+  if (c.expect == ExpectedOutcome::kLanding) {
+    c.allow_cannot_brake = n.Bool("allow_cannot_brake", false);
+    if (c.allow_cannot_brake) {
+      c.cannot_brake_declare_within_s =
+          n.Number("cannot_brake_declare_within_s", c.cannot_brake_declare_within_s, Range::Positive());
+      c.cannot_brake_speed_margin_mps =
+          n.Number("cannot_brake_speed_margin_mps", c.cannot_brake_speed_margin_mps, Range::NonNegative());
+    } else {
+      for (const char* k : {"cannot_brake_declare_within_s", "cannot_brake_speed_margin_mps"}) {
+        if (n.Has(k)) n.Fail(k, "only with allow_cannot_brake: true");
+      }
+    }
+  } else {
+    for (const char* k : {"allow_cannot_brake", "cannot_brake_declare_within_s", "cannot_brake_speed_margin_mps"}) {
+      if (n.Has(k)) n.Fail(k, "only with expect: landing");
+    }
+  }
   c.landing_pad = n.String("landing_pad", c.landing_pad);
   c.landing_error_max_m = n.Number("landing_error_max_m", c.landing_error_max_m, Range::Positive());
   c.touchdown_vz_mps = n.Number("touchdown_vz_mps", c.touchdown_vz_mps, Range::Positive());
@@ -58,7 +75,88 @@ PassCriteria ParsePassCriteria(ConfigNode& n) {
   return c;
 }
 
+namespace {
+
+// The truth's certificate: ideal braking from the fault state cannot reach the soft speed.
+bool Certified(const PassCriteria& c, const run::BrakingBoundFacts& b) {
+  return b.min_touchdown_speed_mps && *b.min_touchdown_speed_mps > c.touchdown_vz_mps + c.touchdown_vz_tol_mps;
+}
+
+std::string FaultState(const run::BrakingBoundFacts& b) {
+  return fmt::format("({:.2f} m, {:.2f} m/s)", b.height_m, b.v_up_mps);
+}
+
+// `allow_cannot_brake` and the flight declared cannot_brake: accepted only on the truth's certificate.
+Verdict EvaluateCannotBrake(const PassCriteria& c, const FlightFacts& f) {
+  Verdict v;
+  auto fail = [&v](std::string s) { v.failures.push_back(std::move(s)); };
+  const std::string at = f.declared_at_s ? fmt::format(" at {:.2f} s", *f.declared_at_s) : "";
+  if (!f.braking_bound) {
+    fail("declared cannot_brake" + at + " without a propulsion fault");
+    return v;
+  }
+  const run::BrakingBoundFacts& b = *f.braking_bound;
+  const double soft = c.touchdown_vz_mps + c.touchdown_vz_tol_mps;
+  if (!Certified(c, b)) {
+    const std::string from = "ideal braking from the fault state " + FaultState(b);
+    if (b.soft_at_height_m) {
+      fail(fmt::format("declared cannot_brake{}, but {} reaches {:.2f} m/s at {:.2f} m", at, from, b.soft_speed_mps,
+                       *b.soft_at_height_m));
+    } else if (b.min_touchdown_speed_mps) {
+      fail(fmt::format("declared cannot_brake{}, but {} touches down at {:.3f} m/s <= {:.2f} m/s", at, from,
+                       *b.min_touchdown_speed_mps, soft));
+    } else {
+      fail(fmt::format("declared cannot_brake{}, but {} gives no certificate (neither braked nor down within "
+                       "the time cap)", at, from));
+    }
+    return v;
+  }
+  if (!f.declared_at_s) {
+    fail("declared cannot_brake without a time");
+  } else {
+    const double t = *f.declared_at_s;
+    if (t < b.t_fault_s) {
+      fail(fmt::format("declared cannot_brake at {:.2f} s, before the propulsion fault at {:.2f} s", t, b.t_fault_s));
+    } else if (t > b.t_fault_s + c.cannot_brake_declare_within_s) {
+      fail(fmt::format("declared cannot_brake at {:.2f} s, more than {:.2f} s after the propulsion fault at {:.2f} s",
+                       t, c.cannot_brake_declare_within_s, b.t_fault_s));
+    }
+    if (f.touchdown_t_s && !(t < *f.touchdown_t_s)) {
+      fail(fmt::format("declared cannot_brake at {:.2f} s, not before the touchdown at {:.2f} s", t, *f.touchdown_t_s));
+    }
+  }
+  if (!f.safe_action || *f.safe_action != "vertical_landing") {
+    fail("cannot_brake: safe action " + f.safe_action.value_or("none") + ", expected vertical_landing");
+  }
+  // The vehicle lands vertically where it can: landing error and pad are not judged.
+  if (!f.touched_down || !f.touchdown_vz_mps || !f.tilt_deg || !f.rate_norm_dps) {
+    fail("cannot_brake: no touchdown");
+  } else {
+    const double limit = *b.min_touchdown_speed_mps + c.cannot_brake_speed_margin_mps;
+    if (*f.touchdown_vz_mps > limit) {
+      fail(fmt::format("cannot_brake: touchdown vertical speed {:.3f} m/s > the ideal-braking bound {:.3f} + "
+                       "{:.2f} m/s", *f.touchdown_vz_mps, *b.min_touchdown_speed_mps, c.cannot_brake_speed_margin_mps));
+    }
+    if (*f.tilt_deg > c.tilt_max_deg) {
+      fail(fmt::format("cannot_brake: tilt at touchdown {:.2f} deg > {:.2f} deg", *f.tilt_deg, c.tilt_max_deg));
+    }
+    if (*f.rate_norm_dps > c.rate_norm_max_dps) {
+      fail(fmt::format("cannot_brake: angular rate norm at touchdown {:.2f} deg/s > {:.2f} deg/s", *f.rate_norm_dps,
+                       c.rate_norm_max_dps));
+    }
+  }
+  v.pass = v.failures.empty();
+  if (v.pass) v.declared_infeasibility = "cannot_brake";
+  return v;
+}
+
+}  // namespace
+
 Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
+  if (c.expect == ExpectedOutcome::kLanding && c.allow_cannot_brake && f.declared_infeasibility &&
+      *f.declared_infeasibility == "cannot_brake") {
+    return EvaluateCannotBrake(c, f);
+  }
   Verdict v;
   auto fail = [&v](std::string s) { v.failures.push_back(std::move(s)); };
   if (c.expect == ExpectedOutcome::kDeclaredInfeasible) {
@@ -169,6 +267,15 @@ Verdict Evaluate(const PassCriteria& c, const FlightFacts& f) {
     fail(f.emergency ? "unexpected emergency landing"
                      : "pad declared unreachable (the min-landing-error plan missed it)");
   }
+  // Not declared although the truth certifies that no soft landing existed: the reviewer's hint that
+  // this is the flight software's detection failure, not a guidance or control one.
+  if (c.expect == ExpectedOutcome::kLanding && c.allow_cannot_brake && !v.failures.empty() &&
+      !f.declared_infeasibility && f.braking_bound && Certified(c, *f.braking_bound)) {
+    const run::BrakingBoundFacts& b = *f.braking_bound;
+    fail(fmt::format("the truth certifies no soft landing existed after the propulsion fault at {:.2f} s (ideal "
+                     "braking from {} touches down at {:.3f} m/s) and cannot_brake was not declared",
+                     b.t_fault_s, FaultState(b), *b.min_touchdown_speed_mps));
+  }
   v.pass = v.failures.empty();
   return v;
 }
@@ -208,6 +315,7 @@ FlightFacts JoinFacts(const PassCriteria& c, const std::vector<PadParams>& pads,
   f.declared_infeasibility = fsw.declared_infeasibility;
   f.declared_at_s = fsw.declared_at_s;
   f.safe_action = fsw.safe_action;
+  f.braking_bound = sim.braking_bound;
   return f;
 }
 
@@ -254,7 +362,12 @@ nlohmann::json ToJson(const PassCriteria& c) {
           {"ground_altitude_max_m", c.ground_altitude_max_m},
           {"infeasibility", c.infeasibility.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.infeasibility)},
           {"declare_by_s", c.declare_by_s ? nlohmann::json(*c.declare_by_s) : nlohmann::json(nullptr)},
-          {"safe_touchdown", c.safe_touchdown}};
+          {"safe_touchdown", c.safe_touchdown},
+          {"allow_cannot_brake", c.allow_cannot_brake},
+          {"cannot_brake_declare_within_s",
+           c.allow_cannot_brake ? nlohmann::json(c.cannot_brake_declare_within_s) : nlohmann::json(nullptr)},
+          {"cannot_brake_speed_margin_mps",
+           c.allow_cannot_brake ? nlohmann::json(c.cannot_brake_speed_margin_mps) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace fsvf::facility

@@ -40,6 +40,12 @@ struct PassCriteria {
   /// kDeclaredInfeasible: the safe action is a landing that must succeed (fuel_short: declared while
   /// the fuel covers a vertical landing): a touchdown within touchdown_vz +/- tol, tilt and rate.
   bool safe_touchdown = false;
+  /// kLanding: "a landing on the pad, or, when the truth certifies that no soft landing existed after
+  /// the propulsion fault (the simulator's braking bound), the flight software's `cannot_brake`
+  /// declaration and its safe action" (docs/missions.md, "Pass criteria").
+  bool allow_cannot_brake = false;
+  double cannot_brake_declare_within_s = 1.0;   ///< declared at most this long after the fault
+  double cannot_brake_speed_margin_mps = 1.0;   ///< touchdown speed <= the bound + this (detection, control)
 };
 
 [[nodiscard]] PassCriteria ParsePassCriteria(ConfigNode& criteria);

@@ -311,3 +311,178 @@ TEST_CASE("Declared infeasibility with safe_touchdown: the safe landing must be 
   CHECK_THROWS_WITH(Parse("expect: landing\nsafe_touchdown: true\n"),
                     Catch::Contains("criteria.yaml:2:17: safe_touchdown: only with expect: declared_infeasible"));
 }
+
+namespace {
+
+// The truth's certificate of a late thrust loss: from 3 m at 4 m/s, ideal braking hits at 2.5 m/s.
+fsvf::run::BrakingBoundFacts HardBound() {
+  fsvf::run::BrakingBoundFacts b;
+  b.t_fault_s = 30.0;
+  b.fault_kind = "thrust_range";
+  b.height_m = 3.0;
+  b.v_up_mps = -4.0;
+  b.mass_kg = 60.0;
+  b.thrust_N = 500.0;
+  b.thrust_max_N = 620.0;
+  b.weight_N = 588.4;
+  b.soft_speed_mps = 0.6;
+  b.min_touchdown_speed_mps = 2.5;
+  return b;
+}
+
+// The flight declared cannot_brake 0.4 s after the fault and landed vertically at 3.1 m/s, 9 m off the pad.
+FlightFacts DeclaredCannotBrake() {
+  FlightFacts f = GoodLanding();
+  f.braking_bound = HardBound();
+  f.declared_infeasibility = "cannot_brake";
+  f.declared_at_s = 30.4;
+  f.safe_action = "vertical_landing";
+  f.touchdown_t_s = 31.5;
+  f.touchdown_vz_mps = 3.1;
+  f.landing_error_m = 9.0;
+  f.touchdown_pad = "abort";
+  return f;
+}
+
+bool FailsWith(const Verdict& v, const std::string& text) {
+  if (v.pass) return false;
+  for (const auto& s : v.failures) {
+    if (s.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("cannot_brake: allow_cannot_brake only with expect: landing, its figures only with it",
+          "[verdict][pass_criteria][cannot_brake]") {
+  const PassCriteria c = Parse("expect: landing\nallow_cannot_brake: true\n");
+  CHECK(c.allow_cannot_brake);
+  CHECK(c.cannot_brake_declare_within_s == 1.0);
+  CHECK(c.cannot_brake_speed_margin_mps == 1.0);
+  const PassCriteria d =
+      Parse("expect: landing\nallow_cannot_brake: true\ncannot_brake_declare_within_s: 0.5\n"
+            "cannot_brake_speed_margin_mps: 0.25\n");
+  CHECK(d.cannot_brake_declare_within_s == 0.5);
+  CHECK(d.cannot_brake_speed_margin_mps == 0.25);
+  CHECK_FALSE(Parse("expect: landing\n").allow_cannot_brake);
+  CHECK_THROWS_WITH(Parse("expect: emergency_landing\nallow_cannot_brake: true\n"),
+                    Catch::Contains("criteria.yaml:2:") && Catch::Contains("allow_cannot_brake: only with expect: landing"));
+  CHECK_THROWS_WITH(Parse("expect: landing\ncannot_brake_speed_margin_mps: 1\n"),
+                    Catch::Contains("cannot_brake_speed_margin_mps: only with allow_cannot_brake: true"));
+  CHECK_THROWS_WITH(Parse("expect: declared_infeasible\ninfeasibility: fuel_short\nallow_cannot_brake: false\n"),
+                    Catch::Contains("only with expect: landing"));
+  CHECK_THROWS_AS(Parse("expect: landing\nallow_cannot_brake: true\ncannot_brake_declare_within_s: 0\n"), ConfigError);
+  CHECK_THROWS_AS(Parse("expect: landing\nallow_cannot_brake: yes please\n"), ConfigError);
+}
+
+TEST_CASE("cannot_brake: accepted only when the truth certifies it, in time, handled",
+          "[verdict][pass_criteria][cannot_brake]") {
+  const PassCriteria c = Parse("expect: landing\nallow_cannot_brake: true\n");
+  // Certified, declared 0.4 s after the fault, vertical landing at 3.1 <= 2.5 + 1 m/s: pass, and the
+  // outcome is the declared infeasibility (the pad and the landing error are not judged).
+  const Verdict ok = Evaluate(c, DeclaredCannotBrake());
+  CHECK(ok.pass);
+  REQUIRE(ok.declared_infeasibility);
+  CHECK(*ok.declared_infeasibility == "cannot_brake");
+
+  // Key absent: any unexpected declaration fails, as before.
+  CHECK(FailsWith(Evaluate(Parse("expect: landing\n"), DeclaredCannotBrake()), "declared infeasible (cannot_brake)"));
+  // No propulsion fault: no certificate to lean on.
+  FlightFacts nf = DeclaredCannotBrake();
+  nf.braking_bound.reset();
+  CHECK(FailsWith(Evaluate(c, nf), "declared cannot_brake at 30.40 s without a propulsion fault"));
+  // The truth says it could brake: the declaration is a false alarm, named with the figures.
+  FlightFacts could = DeclaredCannotBrake();
+  could.braking_bound->min_touchdown_speed_mps.reset();
+  could.braking_bound->height_m = 12.0;
+  could.braking_bound->soft_at_height_m = 4.25;
+  CHECK(FailsWith(Evaluate(c, could), "declared cannot_brake at 30.40 s, but ideal braking from the fault state "
+                                      "(12.00 m, -4.00 m/s) reaches 0.60 m/s at 4.25 m"));
+  // A bound within the soft speed (0.5 + 0.1 = 0.6, inclusive) is no certificate either; just above it is.
+  FlightFacts edge = DeclaredCannotBrake();
+  edge.braking_bound->min_touchdown_speed_mps = 0.6;
+  edge.touchdown_vz_mps = 1.0;
+  CHECK(FailsWith(Evaluate(c, edge), "touches down at 0.600 m/s <= 0.60 m/s"));
+  edge.braking_bound->min_touchdown_speed_mps = 0.61;
+  CHECK(Evaluate(c, edge).pass);
+  // A capped bound (neither event): no certificate.
+  FlightFacts capped = DeclaredCannotBrake();
+  capped.braking_bound->min_touchdown_speed_mps.reset();
+  capped.braking_bound->capped = true;
+  CHECK(FailsWith(Evaluate(c, capped), "gives no certificate"));
+}
+
+TEST_CASE("cannot_brake: timing, safe action, touchdown speed margin, tilt and rate each fail on their own",
+          "[verdict][pass_criteria][cannot_brake]") {
+  const PassCriteria c = Parse("expect: landing\nallow_cannot_brake: true\n");
+  auto fails_once = [&](auto mutate, const std::string& text) {
+    FlightFacts f = DeclaredCannotBrake();
+    mutate(f);
+    const Verdict v = Evaluate(c, f);
+    return !v.pass && v.failures.size() == 1 && FailsWith(v, text);
+  };
+  // Declared at the fault (30.0) and at fault + 1.0 s pass (inclusive); before it or later fail.
+  FlightFacts at = DeclaredCannotBrake();
+  at.declared_at_s = 30.0;
+  CHECK(Evaluate(c, at).pass);
+  at.declared_at_s = 31.0;
+  CHECK(Evaluate(c, at).pass);
+  CHECK(fails_once([](FlightFacts& f) { f.declared_at_s = 29.99; }, "before the propulsion fault at 30.00 s"));
+  CHECK(fails_once([](FlightFacts& f) { f.declared_at_s = 31.01; }, "more than 1.00 s after the propulsion fault"));
+  CHECK(fails_once([](FlightFacts& f) { f.declared_at_s = 30.8; f.touchdown_t_s = 30.8; },
+                   "not before the touchdown at 30.80 s"));
+  CHECK(fails_once([](FlightFacts& f) { f.safe_action = "flight_termination"; },
+                   "safe action flight_termination, expected vertical_landing"));
+  CHECK(fails_once([](FlightFacts& f) { f.safe_action.reset(); }, "safe action none"));
+  // Speed: 2.5 + 1.0 = 3.5 m/s passes (inclusive), 3.51 fails.
+  FlightFacts sp = DeclaredCannotBrake();
+  sp.touchdown_vz_mps = 3.5;
+  CHECK(Evaluate(c, sp).pass);
+  CHECK(fails_once([](FlightFacts& f) { f.touchdown_vz_mps = 3.51; }, "> the ideal-braking bound 2.500 + 1.00 m/s"));
+  CHECK(fails_once([](FlightFacts& f) { f.tilt_deg = 5.1; }, "cannot_brake: tilt at touchdown 5.10 deg"));
+  CHECK(fails_once([](FlightFacts& f) { f.rate_norm_dps = 10.5; }, "cannot_brake: angular rate norm"));
+  CHECK(fails_once([](FlightFacts& f) { f.touched_down = false; }, "cannot_brake: no touchdown"));
+  // The margin is a key.
+  const PassCriteria tight = Parse("expect: landing\nallow_cannot_brake: true\ncannot_brake_speed_margin_mps: 0.5\n");
+  CHECK(FailsWith(Evaluate(tight, DeclaredCannotBrake()), "> the ideal-braking bound 2.500 + 0.50 m/s"));
+  const PassCriteria quick = Parse("expect: landing\nallow_cannot_brake: true\ncannot_brake_declare_within_s: 0.3\n");
+  CHECK(FailsWith(Evaluate(quick, DeclaredCannotBrake()), "more than 0.30 s after"));
+}
+
+TEST_CASE("cannot_brake: not declared although certified fails on the landing and says so",
+          "[verdict][pass_criteria][cannot_brake]") {
+  const PassCriteria c = Parse("expect: landing\nallow_cannot_brake: true\n");
+  FlightFacts f = GoodLanding();
+  f.braking_bound = HardBound();
+  f.touchdown_vz_mps = 3.1;
+  const Verdict v = Evaluate(c, f);
+  CHECK_FALSE(v.pass);
+  REQUIRE(v.failures.size() == 2);
+  CHECK_THAT(v.failures[0], Catch::StartsWith("touchdown vertical speed 3.100 m/s"));
+  CHECK(v.failures[1] ==
+        "the truth certifies no soft landing existed after the propulsion fault at 30.00 s (ideal braking from "
+        "(3.00 m, -4.00 m/s) touches down at 2.500 m/s) and cannot_brake was not declared");
+  // Without the key, the landing checks alone (the verdict of every other row does not change).
+  const Verdict plain = Evaluate(Parse("expect: landing\n"), f);
+  CHECK(plain.failures.size() == 1);
+  // A bound that could brake adds nothing; a good landing stays a pass even with a certificate.
+  FlightFacts soft = f;
+  soft.braking_bound->min_touchdown_speed_mps.reset();
+  soft.braking_bound->soft_at_height_m = 1.0;
+  CHECK(Evaluate(c, soft).failures.size() == 1);
+  FlightFacts good = GoodLanding();
+  good.braking_bound = HardBound();
+  CHECK(Evaluate(c, good).pass);
+}
+
+TEST_CASE("cannot_brake: JoinFacts carries the simulator's certificate", "[verdict][cannot_brake]") {
+  const PassCriteria c = Parse("expect: landing\nallow_cannot_brake: true\n");
+  fsvf::run::SimFacts sim;
+  sim.ever_airborne = true;
+  sim.braking_bound = HardBound();
+  const FlightFacts f = JoinFacts(c, {}, sim, fsvf::run::FswFacts{});
+  REQUIRE(f.braking_bound);
+  CHECK(f.braking_bound->min_touchdown_speed_mps == 2.5);
+  CHECK_FALSE(JoinFacts(c, {}, fsvf::run::SimFacts{}, fsvf::run::FswFacts{}).braking_bound);
+}
