@@ -23,6 +23,7 @@ requirements:
   - {id: REQ-LAND-005, criterion: rate, text: "angular-rate norm at touchdown <= 10 deg/s"}
   - {id: REQ-GNC-001, criterion: plans, text: "the required optimal plans applied (first plan, phase change, retarget)"}
   - {id: REQ-MVM-001, criterion: outcome, text: "the expected outcome: a normal landing, or the declared safe action"}
+  - {id: REQ-MVM-002, criterion: cannot_brake, text: "a propulsion fault that leaves no soft landing (truth certificate) is declared cannot_brake within 1 s and the vehicle lands vertically, upright, at most 1 m/s above the ideal-braking bound"}
 
 classes:
   - class: 1D
@@ -145,3 +146,7 @@ variants:
     # weight (min_thrust_above_weight), before the touchdown; the row expects `declared_infeasible`
     # with that reason by the fault time (or liftoff) + 1 s, and a safe action (docs/flight_sw.md).
     infeasible: {every: 17, kinds: [thrust_below_weight, min_thrust_above_weight]}
+    # A thrust loss in the last seconds of a fast descent can leave no soft landing at all: the landing
+    # rows also pass on a `cannot_brake` declaration that the simulator's braking certificate confirms
+    # (declared within 1 s of the fault, vertical landing <= bound + 1 m/s; docs/missions.md).
+    landing_criteria: {allow_cannot_brake: true}

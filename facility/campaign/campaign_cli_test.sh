@@ -21,6 +21,10 @@ py "r={f['id']: f['reason'] for f in s['failures']}; assert 'signal 11' in r['$c
 py "assert s['errored'] == 2, s['errored']"
 grep -q "^$crash,1D,nominal,single,.*,errored," "$out/runs.csv" || fail "crash row not errored in runs.csv"
 [ "$(grep -c '<testcase ' "$out/junit.xml")" -eq 18 ] || fail "junit.xml must hold 18 testcases"
+# The braking certificate's columns and the cannot_brake coverage counts.
+head -1 "$out/runs.csv" | grep -q ',d\..*,fault_t_s,fault_h_m,fault_v_up_mps,fault_twr,braking_bound_mps,braking_soft_at_m$' \
+  || fail "runs.csv lacks the braking-bound columns"
+py "c=s['coverage']['cannot_brake']; assert set(c) == {'declared_certified', 'declared_not_certified', 'certified_not_declared'}, c"
 
 # A corrupt result file is an errored row with its reason.
 echo '{"id": "broken' > "$out/results/$corrupt.json"

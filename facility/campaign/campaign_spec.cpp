@@ -94,7 +94,7 @@ const std::vector<std::string>& KnownVariantParams() {
 
 const std::vector<std::string>& KnownCriteria() {
   static const std::vector<std::string> k = {"landing_error", "touchdown_pad", "touchdown_vz", "tilt",
-                                             "rate",          "plans",         "outcome"};
+                                             "rate",          "plans",         "outcome",       "cannot_brake"};
   return k;
 }
 
@@ -184,6 +184,10 @@ CampaignSpec LoadCampaign(const std::string& path) {
       vs.infeasible.kinds = inf->Strings("kinds", {"thrust_below_weight", "min_thrust_above_weight"});
       if (vs.infeasible.kinds.empty()) inf->Fail("kinds", "empty list");
       inf->Finish();
+    }
+    if (auto lc = v.OptionalChild("landing_criteria")) {
+      vs.allow_cannot_brake = lc->Bool("allow_cannot_brake", false);
+      lc->Finish();
     }
     v.Finish();
     s.variants.push_back(vs);

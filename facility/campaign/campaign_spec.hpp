@@ -61,6 +61,9 @@ struct VariantSpec {
   std::vector<DispersionSpec> dispersions;
   std::map<std::string, FaultKindSpec> fault_kinds;
   InfeasibleSpec infeasible;
+  /// `landing_criteria: {allow_cannot_brake: true}`: the variant's landing rows also accept a
+  /// `cannot_brake` declaration the truth's braking certificate confirms (pass_criteria.allow_cannot_brake).
+  bool allow_cannot_brake = false;
 };
 
 struct Requirement {

@@ -1,6 +1,7 @@
 // Campaign engine: statistics against published values, the plan's counts, ids and seeds.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "facility/campaign/campaign_spec.hpp"
 #include "facility/campaign/csv.hpp"
+#include "facility/campaign/merge.hpp"
 #include "facility/campaign/plan.hpp"
 #include "facility/campaign/result.hpp"
 #include "facility/campaign/stats.hpp"
@@ -265,4 +267,62 @@ TEST_CASE("plan: a base file over the loader's limits is refused at planning, na
   fs::remove_all(dir);
   CHECK(error.find("1d.yaml:") != std::string::npos);
   CHECK(error.find("more than 1000000 nodes with aliases expanded") != std::string::npos);
+}
+
+TEST_CASE("test_plan: every fault-variant landing row allows a certified cannot_brake, no other row", "[campaign]") {
+  const std::vector<Scenario> plan = Plan(LoadCampaign("config/campaigns/test_plan.yaml"));
+  const std::string key = "pass_criteria.allow_cannot_brake=true";
+  int allowed = 0, fault_landing = 0;
+  for (const Scenario& s : plan) {
+    const bool has = std::find(s.overrides.begin(), s.overrides.end(), key) != s.overrides.end();
+    const bool landing = s.expected.rfind("landing:", 0) == 0;
+    if (s.variant == "fault" && landing) ++fault_landing;
+    CHECK(has == (s.variant == "fault" && landing));
+    allowed += has ? 1 : 0;
+    if (has) CHECK_THAT(RerunCommand(s), Catch::Contains("--set pass_criteria.allow_cannot_brake=true"));
+  }
+  CHECK(allowed == fault_landing);
+  CHECK(allowed == 2 * (147 + 172 + 109) - 48);  // 808: the fault rows minus the 48 infeasible ones
+  // The requirement that judges it.
+  const CampaignSpec spec = LoadCampaign("config/campaigns/test_plan.yaml");
+  CHECK(std::any_of(spec.requirements.begin(), spec.requirements.end(),
+                    [](const Requirement& r) { return r.id == "REQ-MVM-002" && r.criterion == "cannot_brake"; }));
+}
+
+TEST_CASE("braking-bound columns: the simulator's certificate (null without a propulsion fault)", "[campaign]") {
+  Scenario s;
+  s.id = "1D-fault-single-0013";
+  fsvf::facility::FesResult r;
+  r.record.valid = true;
+  r.record.sim.emplace();
+  const auto none = FlownResult(s, r, 0.1, "fes")["metrics"];
+  for (const char* k : {"fault_t_s", "fault_h_m", "fault_v_up_mps", "fault_twr", "braking_bound_mps", "braking_soft_at_m"}) {
+    CHECK(none[k].is_null());
+  }
+  fsvf::run::BrakingBoundFacts b;
+  b.t_fault_s = 30.5;
+  b.height_m = 2.5;
+  b.v_up_mps = -4.0;
+  b.thrust_max_N = 550.0;
+  b.weight_N = 500.0;
+  b.min_touchdown_speed_mps = 3.25;
+  r.record.sim->braking_bound = b;
+  const auto m = FlownResult(s, r, 0.1, "fes")["metrics"];
+  CHECK(m["fault_t_s"] == 30.5);
+  CHECK(m["fault_h_m"] == 2.5);
+  CHECK(m["fault_v_up_mps"] == -4.0);
+  CHECK(m["fault_twr"] == 1.1);
+  CHECK(m["braking_bound_mps"] == 3.25);
+  CHECK(m["braking_soft_at_m"].is_null());
+}
+
+TEST_CASE("the cannot_brake sentences break requirement criterion cannot_brake", "[campaign]") {
+  CHECK(CriteriaOfFailure("declared cannot_brake at 30.40 s without a propulsion fault") ==
+        std::vector<std::string>{"cannot_brake"});
+  CHECK(CriteriaOfFailure("cannot_brake: tilt at touchdown 5.10 deg > 5.00 deg") == std::vector<std::string>{"cannot_brake"});
+  CHECK(CriteriaOfFailure("the truth certifies no soft landing existed after the propulsion fault at 30.00 s (ideal "
+                          "braking from (3.00 m, -4.00 m/s) touches down at 2.500 m/s) and cannot_brake was not "
+                          "declared") == std::vector<std::string>{"cannot_brake"});
+  CHECK(CriteriaOfFailure("touchdown vertical speed 3.100 m/s outside 0.50 +/- 0.10 m/s") ==
+        std::vector<std::string>{"touchdown_vz"});
 }

@@ -103,6 +103,7 @@ std::string RunsLine(const Scenario& s, const nlohmann::json& r, const std::stri
     const auto it = std::find_if(s.dispersed.begin(), s.dispersed.end(), [&](const auto& p) { return p.first == d; });
     f.push_back(it == s.dispersed.end() ? "" : FormatShortest(it->second));
   }
+  for (const std::string& k : RunsTailColumns()) f.push_back(Cell(metric(k.c_str())));
   return CsvLine(f);
 }
 
@@ -119,8 +120,16 @@ const std::vector<std::string>& RunsColumns() {
   return k;
 }
 
+const std::vector<std::string>& RunsTailColumns() {
+  static const std::vector<std::string> k = {"fault_t_s",         "fault_h_m",        "fault_v_up_mps",
+                                             "fault_twr",         "braking_bound_mps", "braking_soft_at_m"};
+  return k;
+}
+
 std::vector<std::string> CriteriaOfFailure(const std::string& s) {
   auto starts = [&](const char* p) { return s.rfind(p, 0) == 0; };
+  // Every sentence of the cannot_brake rule names it (declaration, certificate, safe action, handling).
+  if (s.find("cannot_brake") != std::string::npos) return {"cannot_brake"};
   if (starts("no touchdown")) return {"landing_error", "touchdown_pad", "touchdown_vz", "tilt", "rate"};
   if (starts("touched down nearest pad")) return {"touchdown_pad"};
   if (starts("landing error")) return {"landing_error"};
@@ -176,6 +185,7 @@ nlohmann::json Merge(const std::string& dir) {
   const std::vector<std::string> dnames = DispersedNames(rows);
   std::vector<std::string> header = RunsColumns();
   for (const std::string& d : dnames) header.push_back("d." + d);
+  for (const std::string& k : RunsTailColumns()) header.push_back(k);
   std::string runs_csv = CsvLine(header);
   std::string solves_csv = CsvLine({"id", "facility", "index", "reason", "kind", "status", "iterations", "solve_ms"});
 
@@ -189,6 +199,7 @@ nlohmann::json Merge(const std::string& dir) {
   std::map<std::string, int> mode_runs, transition_runs, reason_runs;
   std::map<std::string, Group> req;
   int emergency = 0, min_error = 0, infeasible = 0;
+  int cannot_brake_certified = 0, cannot_brake_uncertified = 0, certified_undeclared = 0;
   nlohmann::json failures = nlohmann::json::array();
   std::map<std::string, std::vector<std::string>> junit;  // class.variant -> testcases
   std::map<std::string, std::array<int, 3>> junit_counts;  // tests, failures, errors
@@ -240,6 +251,11 @@ nlohmann::json Merge(const std::string& dir) {
       if (metric("emergency") == 1) ++emergency;
       if (metric("min_error") == 1) ++min_error;
       if (!metric("infeasibility").is_null()) ++infeasible;
+      // cannot_brake declarations, with or without the truth's certificate; certified rows not declared.
+      // (the test plan's soft speed: touchdown_vz 0.5 + tol 0.1; the verdict uses the row's own criteria)
+      const bool certified = metric("braking_bound_mps").is_number() && metric("braking_bound_mps").get<double>() > 0.6;
+      if (metric("infeasibility") == "cannot_brake") ++(certified ? cannot_brake_certified : cannot_brake_uncertified);
+      else if (certified) ++certified_undeclared;
     }
     // Requirements this row verifies: failed when one of the verdict's sentences breaks its criterion.
     std::set<std::string> broken;
@@ -380,6 +396,9 @@ nlohmann::json Merge(const std::string& dir) {
   cov["emergency_landings"] = emergency;
   cov["min_error_landings"] = min_error;
   cov["declared_infeasible"] = infeasible;
+  cov["cannot_brake"] = {{"declared_certified", cannot_brake_certified},
+                         {"declared_not_certified", cannot_brake_uncertified},
+                         {"certified_not_declared", certified_undeclared}};
   std::vector<std::string> never;
   for (int i = 0; i < mvm::kModeCount; ++i) {
     const std::string name = mvm::ModeName(mvm::ModeFromIndex(i));

@@ -13,6 +13,9 @@ namespace fsvf::campaign {
 
 /// The columns of runs.csv before the d.NAME columns (the report's contract: append only).
 [[nodiscard]] const std::vector<std::string>& RunsColumns();
+/// The columns after the `d.NAME` ones (appended later: columns are never inserted): the truth's
+/// braking certificate of the first propulsion fault in flight, empty without one.
+[[nodiscard]] const std::vector<std::string>& RunsTailColumns();
 
 /// Requirement criteria a verdict failure sentence breaks ("no touchdown" breaks every landing one).
 [[nodiscard]] std::vector<std::string> CriteriaOfFailure(const std::string& sentence);

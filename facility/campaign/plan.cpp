@@ -334,6 +334,8 @@ std::vector<Scenario> Plan(const CampaignSpec& spec) {
             set("pass_criteria.min_plans_applied", "1");
             set("pass_criteria.required_plan_reasons", "[first_plan]");
           }
+          // A landing row of such a variant may instead declare cannot_brake, when the truth certifies it.
+          if (vs.allow_cannot_brake && infeasible.empty()) set("pass_criteria.allow_cannot_brake", "true");
           // Truth-model dispersions (the flight software's design model stays nominal).
           for (const DispersionSpec& d : vs.dispersions) {
             if (!d.enabled) continue;

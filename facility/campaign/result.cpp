@@ -57,6 +57,15 @@ nlohmann::json FlownResult(const Scenario& s, const facility::FesResult& r, doub
   // The flight software's declared infeasibility (summary.json `declared_infeasibility`), null if none.
   m["infeasibility"] = rec.fsw ? Opt(rec.fsw->declared_infeasibility) : nlohmann::json(nullptr);
   m["command_digest"] = Opt(rec.command_digest);
+  // The truth's braking certificate of the first propulsion fault in flight (null: no such fault;
+  // braking_bound_mps null with a fault: ideal braking still reaches the soft speed, at braking_soft_at_m).
+  const run::BrakingBoundFacts* b = rec.sim && rec.sim->braking_bound ? &*rec.sim->braking_bound : nullptr;
+  m["fault_t_s"] = b ? nlohmann::json(b->t_fault_s) : nlohmann::json(nullptr);
+  m["fault_h_m"] = b ? nlohmann::json(b->height_m) : nlohmann::json(nullptr);
+  m["fault_v_up_mps"] = b ? nlohmann::json(b->v_up_mps) : nlohmann::json(nullptr);
+  m["fault_twr"] = b ? nlohmann::json(b->thrust_max_N / b->weight_N) : nlohmann::json(nullptr);
+  m["braking_bound_mps"] = b ? Opt(b->min_touchdown_speed_mps) : nlohmann::json(nullptr);
+  m["braking_soft_at_m"] = b ? Opt(b->soft_at_height_m) : nlohmann::json(nullptr);
   std::vector<double> it, ms;
   nlohmann::json solves = nlohmann::json::array();
   std::vector<std::string> reasons_requested;
