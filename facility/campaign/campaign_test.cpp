@@ -326,3 +326,16 @@ TEST_CASE("the cannot_brake sentences break requirement criterion cannot_brake",
   CHECK(CriteriaOfFailure("touchdown vertical speed 3.100 m/s outside 0.50 +/- 0.10 m/s") ==
         std::vector<std::string>{"touchdown_vz"});
 }
+
+TEST_CASE("coverage.cannot_brake: a row with another declaration is not 'certified, not declared'",
+          "[campaign]") {
+  using nlohmann::json;
+  CHECK(CannotBrakeCoverageKey("cannot_brake", 1.4) == "declared_certified");
+  CHECK(CannotBrakeCoverageKey("cannot_brake", 0.6) == "declared_not_certified");
+  CHECK(CannotBrakeCoverageKey("cannot_brake", json()) == "declared_not_certified");
+  CHECK(CannotBrakeCoverageKey(json(), 2.2) == "certified_not_declared");
+  // Below the weight the bound is large too, but thrust_below_weight was declared (full plan: 14 rows).
+  CHECK(CannotBrakeCoverageKey("thrust_below_weight", 11.7) == "");
+  CHECK(CannotBrakeCoverageKey(json(), 0.5) == "");
+  CHECK(CannotBrakeCoverageKey(json(), json()) == "");
+}

@@ -159,6 +159,15 @@ void WriteSelection(const std::string& out_dir, const std::vector<Scenario>& row
   WriteAtomic(out_dir + "/selection.txt", text);
 }
 
+std::string CannotBrakeCoverageKey(const nlohmann::json& infeasibility,
+                                   const nlohmann::json& braking_bound_mps) {
+  const bool certified = braking_bound_mps.is_number() && braking_bound_mps.get<double>() > 0.6;
+  if (infeasibility == "cannot_brake") return certified ? "declared_certified" : "declared_not_certified";
+  // Another declaration (thrust_below_weight: below the weight) is no missing cannot_brake.
+  if (certified && infeasibility.is_null()) return "certified_not_declared";
+  return "";
+}
+
 nlohmann::json Merge(const std::string& dir) {
   namespace fs = std::filesystem;
   const std::vector<Scenario> manifest = ReadManifest(dir + "/manifest.csv");
@@ -253,9 +262,10 @@ nlohmann::json Merge(const std::string& dir) {
       if (!metric("infeasibility").is_null()) ++infeasible;
       // cannot_brake declarations, with or without the truth's certificate; certified rows not declared.
       // (the test plan's soft speed: touchdown_vz 0.5 + tol 0.1; the verdict uses the row's own criteria)
-      const bool certified = metric("braking_bound_mps").is_number() && metric("braking_bound_mps").get<double>() > 0.6;
-      if (metric("infeasibility") == "cannot_brake") ++(certified ? cannot_brake_certified : cannot_brake_uncertified);
-      else if (certified) ++certified_undeclared;
+      const std::string cb = CannotBrakeCoverageKey(metric("infeasibility"), metric("braking_bound_mps"));
+      if (cb == "declared_certified") ++cannot_brake_certified;
+      if (cb == "declared_not_certified") ++cannot_brake_uncertified;
+      if (cb == "certified_not_declared") ++certified_undeclared;
     }
     // Requirements this row verifies: failed when one of the verdict's sentences breaks its criterion.
     std::set<std::string> broken;

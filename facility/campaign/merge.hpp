@@ -20,6 +20,12 @@ namespace fsvf::campaign {
 /// Requirement criteria a verdict failure sentence breaks ("no touchdown" breaks every landing one).
 [[nodiscard]] std::vector<std::string> CriteriaOfFailure(const std::string& sentence);
 
+/// The summary's coverage.cannot_brake key a row counts in, from its `infeasibility` and
+/// `braking_bound_mps` metrics (certified: bound > 0.6 m/s): "declared_certified",
+/// "declared_not_certified", "certified_not_declared" (nothing declared at all), or "" (none).
+[[nodiscard]] std::string CannotBrakeCoverageKey(const nlohmann::json& infeasibility,
+                                                 const nlohmann::json& braking_bound_mps);
+
 /// campaign.json: what merge needs of the campaign file (name, seed, requirements).
 void WriteCampaignMeta(const std::string& out_dir, const CampaignSpec& spec);
 /// The selection run last (selection.txt: ids) or every manifest row.

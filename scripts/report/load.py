@@ -13,6 +13,10 @@ RUN_COLUMNS = [
     "solve_ms_max", "solve_ms_min", "replan_reasons", "modes", "emergency", "min_error", "infeasibility",
     "command_digest", "wall_s", "facility", "requirements", "factor", "rerun", "touchdown_r_east_m",
     "touchdown_r_north_m", "pad_east_m", "pad_north_m"]
+# After the d.NAME columns (appended later, in this order; older files end at the d.NAME columns):
+# the truth's braking certificate at the first propulsion fault in flight (docs/campaign.md).
+RUN_TAIL_COLUMNS = ["fault_t_s", "fault_h_m", "fault_v_up_mps", "fault_twr", "braking_bound_mps",
+                    "braking_soft_at_m"]
 SOLVE_COLUMNS = ["id", "facility", "index", "reason", "kind", "status", "iterations", "solve_ms"]
 
 ENUMS = {"status": ("passed", "failed", "errored"), "class": ("1D", "3D", "RTG"),
@@ -23,7 +27,7 @@ INTS = ("index", "seed", "plans_applied", "solves", "iterations_max")
 FLOATS = ("landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg",
           "flight_time_s", "iterations_median", "solve_ms_median", "solve_ms_mean", "solve_ms_max",
           "solve_ms_min", "wall_s", "touchdown_r_east_m", "touchdown_r_north_m", "pad_east_m",
-          "pad_north_m")
+          "pad_north_m") + tuple(RUN_TAIL_COLUMNS)
 LISTS = ("replan_reasons", "modes", "requirements")
 CLASSES = ENUMS["class"]
 
@@ -39,7 +43,7 @@ def _number(path, cell, name, kind):
     return v
 
 
-def _table(path, expected, allow_dispersed):
+def _table(path, expected, allow_dispersed, tail=()):
     records = csvpos.read(path)
     if not records:
         raise InputError(path, 1, 1, None, "empty file: no header row")
@@ -50,9 +54,11 @@ def _table(path, expected, allow_dispersed):
         if header[k] != name:
             raise InputError(path, 1, records[0][k][2], header[k], f"column {k + 1} must be '{name}'")
     extra = header[len(expected):]
-    for k, name in enumerate(extra, len(expected)):
+    n_tail = len(tail) if tail and extra[-len(tail):] == list(tail) else 0
+    for k, name in enumerate(extra[:len(extra) - n_tail], len(expected)):
         if not allow_dispersed or not name.startswith("d.") or len(name) < 3:
-            raise InputError(path, 1, records[0][k][2], name, "unexpected column (only d.NAME may follow)")
+            what = "d.NAME, then " + ", ".join(tail) if tail else "d.NAME"
+            raise InputError(path, 1, records[0][k][2], name, f"unexpected column (only {what} may follow)")
     if len(set(header)) != len(header):
         dup = next(h for h in header if header.count(h) > 1)
         raise InputError(path, 1, records[0][header.index(dup)][2], dup, "duplicate column")
@@ -67,7 +73,7 @@ def _table(path, expected, allow_dispersed):
 
 def read_runs(path):
     """Rows as dicts: numbers as int/float, empty cells None, lists split on ';', d.* as float."""
-    header, raw = _table(path, RUN_COLUMNS, True)
+    header, raw = _table(path, RUN_COLUMNS, True, RUN_TAIL_COLUMNS)
     dispersed = [h for h in header if h.startswith("d.")]
     rows, seen = [], set()
     for r in raw:
@@ -165,6 +171,7 @@ _SUMMARY_SCHEMA = [
 # present. A '?' step may be absent.
 _SUMMARY_SCHEMA += [
     (("requirements", "#", "?criterion"), str), (("requirements", "#", "?errored"), int),
+    (("coverage", "?cannot_brake"), dict), (("coverage", "?cannot_brake", "*"), int),
     (("?svf_lockstep",), dict), (("?svf_lockstep", "rows"), int), (("?svf_lockstep", "same"), int),
     (("?svf_lockstep", "mismatches"), list), (("?svf_lockstep", "mismatches", "#", "id"), str),
     (("?svf_lockstep", "mismatches", "#", "why"), str),

@@ -106,6 +106,13 @@ def _coverage(s):
                              ("min_error_landings", "min-error landings"),
                              ("declared_infeasible", "declared infeasible"))]
     out.append(_table(["landing", "runs"], rows))
+    if "cannot_brake" in c:
+        labels = {"declared_certified": "cannot_brake declared, the truth's bound certifies it",
+                  "declared_not_certified": "cannot_brake declared, not certified (fails the row)",
+                  "certified_not_declared": "certified (bound > 0.6 m/s), nothing declared"}
+        rows = [f'<td class="t">{esc(labels.get(k, k))}</td>' + td(v, f"coverage.cannot_brake.{k}")
+                for k, v in c["cannot_brake"].items()]
+        out.append(_table(["cannot_brake (braking certificate)", "runs"], rows))
     never = c["never_exercised"]
     items = "".join(f'<li data-key="coverage.never_exercised.{k}">{esc(n)}</li>' for k, n in enumerate(never))
     out.append(f"<p>Never exercised ({len(never)}):</p><ul>{items}</ul>" if never

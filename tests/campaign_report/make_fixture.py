@@ -15,7 +15,7 @@ import random
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-from report.load import RUN_COLUMNS, SOLVE_COLUMNS  # noqa: E402  (the column order is the format)
+from report.load import RUN_COLUMNS, RUN_TAIL_COLUMNS, SOLVE_COLUMNS  # noqa: E402  (the column order is the format)
 
 DISPERSED = ["d.initial.mass_kg", "d.dispersions.drag_scale", "d.sensors.noise_scale"]
 REQS = [("REQ-LAND-001", "landing error <= 1 m"), ("REQ-LAND-002", "touchdown speed 0.5 +- 0.1 m/s"),
@@ -92,6 +92,12 @@ def make(folder):
                   "iterations_max": max(iters), "solve_ms_median": sorted(ms)[n_solves // 2],
                   "solve_ms_mean": round(sum(ms) / n_solves, 3), "solve_ms_max": max(ms), "solve_ms_min": min(ms)})
         r.update(d)
+        # The braking certificate after the d.* columns: fault rows only (empty otherwise).
+        r.update({c: "" for c in RUN_TAIL_COLUMNS})
+        if variant == "fault" and touched:
+            r.update({"fault_t_s": round(rng.uniform(10, 30), 3), "fault_h_m": round(rng.uniform(5, 80), 3),
+                      "fault_v_up_mps": round(rng.uniform(-10, 5), 3), "fault_twr": round(rng.uniform(1.05, 1.4), 3),
+                      "braking_bound_mps": "", "braking_soft_at_m": round(rng.uniform(1, 40), 3)})
         reasons = ["first_plan", "phase_change", "retarget"]
         for k in range(n_solves):
             solves.append({"id": rid, "facility": facility, "index": k, "reason": reasons[k], "kind": "min_fuel",
@@ -122,7 +128,7 @@ def make(folder):
         rows.append(src)
         solves.extend(dict(s, facility="svf-lockstep") for s in list(solves) if s["id"] == src["id"] and s["facility"] == "fes")
 
-    header = RUN_COLUMNS + DISPERSED
+    header = RUN_COLUMNS + DISPERSED + RUN_TAIL_COLUMNS
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "runs.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=header, extrasaction="ignore", lineterminator="\n")
@@ -178,6 +184,7 @@ def make(folder):
                                      "optimal->emergency": 0},
                      "replan_reasons": {"first_plan": len(fes), "retarget": 36, "propulsion_fault": 0},
                      "emergency_landings": 0, "min_error_landings": 3, "declared_infeasible": 0,
+                     "cannot_brake": {"declared_certified": 0, "declared_not_certified": 0, "certified_not_declared": 0},
                      "never_exercised": ["mode emergency", "transition optimal->emergency",
                                          "replan propulsion_fault"]},
         "failures": [{"id": r["id"], "status": r["status"], "reason": r["reason"], "rerun": r["rerun"]}

@@ -51,6 +51,17 @@ def expect_2(work, name, edit, message):
     check(rc == 2 and message in err, f"{name}: exit {rc}, stderr {err!r} (want 2 and {message!r})")
 
 
+def expect_0(work, name, edit):
+    rc, err = report(broken(work, name, edit))
+    check(rc == 0, f"{name}: exit {rc}, stderr {err!r} (want 0)")
+
+
+def drop_tail(text):
+    """runs.csv without the 6 braking columns (the format before they were appended)."""
+    lines = text.split("\n")
+    return "\n".join(",".join(l.split(",")[:-6]) if l else l for l in lines)
+
+
 def csv_cell_col(line, field):
     """1-based column of field number `field` (0-based) on an unquoted CSV line (hand count)."""
     return sum(len(c) + 1 for c in line.split(",")[:field]) + 1
@@ -120,10 +131,16 @@ def main(work):
              "runs.csv:1:")
     expect_2(work, "runs_extra_column",
              lambda d: rewrite(os.path.join(d, "runs.csv"), lambda t: t.replace("d.sensors.noise_scale", "noise", 1)),
-             "noise: unexpected column (only d.NAME may follow)")
+             "noise: unexpected column (only d.NAME, then fault_t_s, fault_h_m, fault_v_up_mps, fault_twr, braking_bound_mps, braking_soft_at_m may follow)")
+    # The braking columns are the tail, in order: swapped, they are no tail (and no d.NAME).
+    expect_2(work, "runs_tail_order",
+             lambda d: rewrite(os.path.join(d, "runs.csv"), lambda t: t.replace("fault_h_m,fault_v_up_mps", "fault_v_up_mps,fault_h_m", 1)),
+             "fault_t_s: unexpected column")
+    # An older runs.csv without the tail columns is still read (columns are only appended).
+    expect_0(work, "runs_without_tail", lambda d: rewrite(os.path.join(d, "runs.csv"), drop_tail))
     expect_2(work, "runs_field_count",
              lambda d: rewrite(os.path.join(d, "runs.csv"), lambda t: t.replace(rl[7], rl[7] + ",1", 1)),
-             "runs.csv:8:1: 43 fields, the header has 42")
+             "runs.csv:8:1: 49 fields, the header has 48")
     expect_2(work, "runs_empty_id",
              lambda d: rewrite(os.path.join(d, "runs.csv"), lambda t: t.replace(rl[2], "," + rl[2].split(",", 1)[1], 1)),
              "runs.csv:3:1: id: empty (required)")
