@@ -71,6 +71,32 @@ TouchdownAttitudeParams ParseTouchdown(ConfigNode& parent, const TouchdownAttitu
   return t;
 }
 
+TouchdownGateParams ParseGate(ConfigNode& parent, const TouchdownGateParams& d) {
+  TouchdownGateParams g = d;
+  if (auto n = parent.OptionalChild("touchdown_gate")) {
+    auto deg = [&](const char* key, double d_rad, double max_deg) {
+      return n->Number(key, d_rad * kRadToDeg, Range{0.0, max_deg, true, false}) * kDegToRad;
+    };
+    g.enabled = n->Bool("enabled", d.enabled);
+    g.height_m = n->Number("height_m", d.height_m, Range::Between(0.0, 20.0));
+    g.commit_height_m = n->Number("commit_height_m", d.commit_height_m, Range::Between(0.0, 20.0));
+    g.tilt_close_rad = deg("tilt_close_deg", d.tilt_close_rad, 30.0);
+    g.tilt_open_rad = deg("tilt_open_deg", d.tilt_open_rad, 30.0);
+    g.rate_close_radps = deg("rate_close_dps", d.rate_close_radps, 180.0);
+    g.rate_open_radps = deg("rate_open_dps", d.rate_open_radps, 180.0);
+    g.offset_close_m = n->Number("offset_close_m", d.offset_close_m, Range{0.0, 100.0, true, false});
+    g.offset_open_m = n->Number("offset_open_m", d.offset_open_m, Range{0.0, 100.0, true, false});
+    g.speed_close_mps = n->Number("speed_close_mps", d.speed_close_mps, Range{0.0, 20.0, true, false});
+    g.speed_open_mps = n->Number("speed_open_mps", d.speed_open_mps, Range{0.0, 20.0, true, false});
+    g.recover_s = n->Number("recover_s", d.recover_s, Range::Between(0.0, 60.0));
+    g.hold_max_s = n->Number("hold_max_s", d.hold_max_s, Range::Between(0.0, 600.0));
+    g.climb_rate_mps = n->Number("climb_rate_mps", d.climb_rate_mps, Range::Between(0.0, 2.0));
+    g.climb_below_m = n->Number("climb_below_m", d.climb_below_m, Range::Between(0.0, 20.0));
+    n->Finish();
+  }
+  return g;
+}
+
 }  // namespace
 
 ControlParams ParseControlParams(ConfigNode& node) {
@@ -92,6 +118,7 @@ ControlParams ParseControlParams(ConfigNode& node) {
   p.gravity_mps2 = node.Number("gravity_mps2", p.gravity_mps2, Range::Positive());
   p.disturbance_observer = ParseObserver(node, p.disturbance_observer);
   p.touchdown_attitude = ParseTouchdown(node, p.touchdown_attitude);
+  p.touchdown_gate = ParseGate(node, p.touchdown_gate);
   node.Finish();
   return p;
 }
@@ -134,6 +161,24 @@ void ValidateControlParams(const ControlParams& p) {
   }
   for (const double b : {t.height_m, t.ramp_rad_per_m, t.offset_m, t.offset_ramp_rad_per_m}) {
     if (!(std::isfinite(b) && b >= 0.0)) fail("touchdown_attitude heights, offsets, ramps must be >= 0");
+  }
+  const TouchdownGateParams& g = p.touchdown_gate;
+  for (const double b : {g.height_m, g.commit_height_m, g.recover_s, g.hold_max_s, g.climb_rate_mps, g.climb_below_m}) {
+    if (!(std::isfinite(b) && b >= 0.0)) fail("touchdown_gate heights, times, climb must be >= 0");
+  }
+  // Hysteresis: a gate that could reopen at once at its close level would chatter.
+  if (!(g.tilt_open_rad > 0.0 && g.tilt_open_rad <= g.tilt_close_rad) ||
+      !(g.rate_open_radps > 0.0 && g.rate_open_radps <= g.rate_close_radps) ||
+      !(g.offset_open_m > 0.0 && g.offset_open_m <= g.offset_close_m) ||
+      !(g.speed_open_mps > 0.0 && g.speed_open_mps <= g.speed_close_mps)) {
+    fail("touchdown_gate: each *_open threshold must be in (0, its *_close threshold]");
+  }
+  if (g.enabled && !(g.commit_height_m < g.height_m)) {
+    fail("touchdown_gate.commit_height_m must be < height_m");
+  }
+  // A climb up to the gate's height would end the hold by leaving the gate.
+  if (g.enabled && g.climb_rate_mps > 0.0 && !(g.climb_below_m < g.height_m)) {
+    fail("touchdown_gate.climb_below_m must be < height_m");
   }
 }
 

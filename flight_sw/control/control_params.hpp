@@ -61,6 +61,32 @@ struct TouchdownAttitudeParams {
   double offset_ramp_rad_per_m = 10.0 * kDegToRad;  ///< growth per metre of error beyond offset_m
 };
 
+/// Touchdown gate (docs/control.md, touchdown_gate.hpp): below height_m above the pad, the descent
+/// stops while the vehicle is pushed (any of tilt, angular rate, horizontal position error and
+/// horizontal speed above its *_close threshold) and resumes after recover_s with all of them below
+/// their *_open thresholds (hysteresis); no hold starts below commit_height_m; at most hold_max_s of holds per landing (fuel), then it
+/// lands anyway. While holding, the touchdown tilt cap is evaluated at height_m (the vehicle may
+/// lean into the gust: it is not touching down) and below climb_below_m it climbs at climb_rate_mps.
+struct TouchdownGateParams {
+  bool enabled = true;
+  double height_m = 2.0;                         ///< the gate acts below this height above the pad
+  /// No hold starts below this height (the landing is committed): stopping a 0.5 m/s descent takes
+  /// ~0.2 m, a hold begun lower touches down slowly and leaning.
+  double commit_height_m = 0.5;
+  double tilt_close_rad = 10.0 * kDegToRad;
+  double tilt_open_rad = 7.0 * kDegToRad;
+  double rate_close_radps = 10.0 * kDegToRad;
+  double rate_open_radps = 5.0 * kDegToRad;
+  double offset_close_m = 0.5;
+  double offset_open_m = 0.3;
+  double speed_close_mps = 0.4;
+  double speed_open_mps = 0.2;
+  double recover_s = 1.0;                        ///< steady this long before the descent resumes
+  double hold_max_s = 10.0;                      ///< total hold time of one landing
+  double climb_rate_mps = 0.3;                   ///< climb while holding below climb_below_m
+  double climb_below_m = 1.0;
+};
+
 struct ControlParams {
   double period_s = 0.01;   ///< G&C period (set by the caller from the top-level gnc_rate_hz)
   PositionLqrScales horizontal{1.0, 1.0, 1.0};   ///< East and North axes
@@ -78,6 +104,7 @@ struct ControlParams {
   double air_density_kgpm3 = 1.225;              ///< for the drag prediction
   DisturbanceObserverParams disturbance_observer;
   TouchdownAttitudeParams touchdown_attitude;
+  TouchdownGateParams touchdown_gate;
   double gravity_mps2 = 9.80665;                 ///< g acts along -Up
 };
 

@@ -19,6 +19,7 @@ struct ControlOutput {
   bool thrust_limited = false;         ///< thrust magnitude clamped to [min, max]
   bool vanes_limited = false;          ///< vane deflection limit reached (torque not fully produced)
   bool touchdown_tilt_limited = false; ///< body tilt capped for touchdown (also sets tilt_limited)
+  bool touchdown_gate_holding = false; ///< the touchdown gate stopped the descent (vehicle pushed)
   bool invalid_input = false;          ///< non-finite reference/state/limits: safe command (hover
                                        ///< thrust of the design mass, vanes centred) was output
   Vec3 drag_pred_I_N = Vec3::Zero();   ///< predicted aero + ram drag compensated in force_des_I_N

@@ -47,9 +47,46 @@ void Controller::ResetDisturbanceEstimate(bool airborne) {
   thrust_gain_ = ThrustGainState{};
 }
 
-ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+void Controller::ResetTouchdownGate() { gate_ = TouchdownGateState{}; }
+
+ControlOutput Controller::Step(const gnc::PositionReference& ref_in, const gnc::NavState& nav,
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                std::optional<double> height_above_pad_m) {
+  // Touchdown gate: while the vehicle is pushed near the pad the descent stops (and the touchdown
+  // tilt cap is taken at the gate's height: it is not touching down, it may lean into the gust).
+  gnc::PositionReference ref = ref_in;
+  if (Finite(ref_in, nav, limits, wind_est_I_mps)) {
+    gate_ = UpdateTouchdownGate(params_.touchdown_gate, gate_,
+                                GateInput(ref_in, nav, height_above_pad_m), params_.period_s);
+  } else {
+    gate_.holding = false;
+  }
+  if (gate_.holding && height_above_pad_m) {
+    ref.v_I_mps.x() = TouchdownGateHoldVerticalSpeed(params_.touchdown_gate, *height_above_pad_m);
+    height_above_pad_m = std::max(*height_above_pad_m, params_.touchdown_gate.height_m);
+  }
+  ControlOutput out = StepWithEstimator(ref, nav, limits, wind_est_I_mps, height_above_pad_m);
+  out.touchdown_gate_holding = gate_.holding;
+  return out;
+}
+
+TouchdownGateInput Controller::GateInput(const gnc::PositionReference& ref, const gnc::NavState& nav,
+                                         std::optional<double> height_above_pad_m) {
+  TouchdownGateInput in;
+  in.height_above_pad_m = height_above_pad_m;
+  const Vec3 x_B_I = DcmBodyToInertial(nav.q_BI) * Vec3::UnitX();
+  in.tilt_rad = std::acos(std::clamp(x_B_I.x() / x_B_I.norm(), -1.0, 1.0));
+  in.rate_radps = nav.w_B_radps.norm();
+  in.offset_m = std::hypot(ref.r_I_m.y() - nav.r_I_m.y(), ref.r_I_m.z() - nav.r_I_m.z());
+  in.speed_mps = std::hypot(nav.v_I_mps.y(), nav.v_I_mps.z());
+  return in;
+}
+
+ControlOutput Controller::StepWithEstimator(const gnc::PositionReference& ref,
+                                            const gnc::NavState& nav,
+                                            const gnc::EngineLimits& limits,
+                                            const Vec3& wind_est_I_mps,
+                                            std::optional<double> height_above_pad_m) {
   if (!params_.disturbance_observer.enabled || !Finite(ref, nav, limits, wind_est_I_mps)) {
     return Evaluate(ref, nav, limits, wind_est_I_mps, Vec3::Zero(), height_above_pad_m, 1.0);
   }
@@ -69,12 +106,18 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::Nav
   return out;
 }
 
-ControlOutput Controller::Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
+ControlOutput Controller::Step(const gnc::PositionReference& ref_in, const gnc::NavState& nav,
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                std::optional<double> height_above_pad_m) const {
+  gnc::PositionReference ref = ref_in;  // the gate as it is (not updated)
+  if (gate_.holding && height_above_pad_m && Finite(ref_in, nav, limits, wind_est_I_mps)) {
+    ref.v_I_mps.x() = TouchdownGateHoldVerticalSpeed(params_.touchdown_gate, *height_above_pad_m);
+    height_above_pad_m = std::max(*height_above_pad_m, params_.touchdown_gate.height_m);
+  }
   ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2,
                                height_above_pad_m, thrust_gain_.gain);
   out.disturbance_est_active = estimate_.airborne;
+  out.touchdown_gate_holding = gate_.holding && height_above_pad_m.has_value();
   return out;
 }
 

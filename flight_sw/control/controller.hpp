@@ -11,6 +11,7 @@
 #include "flight_sw/control/disturbance_observer.hpp"
 #include "flight_sw/gnc_types/gnc_types.hpp"
 #include "flight_sw/control/position_controller.hpp"
+#include "flight_sw/control/touchdown_gate.hpp"
 
 namespace fsvf::control {
 
@@ -31,7 +32,9 @@ class Controller {
   /// its estimate, then predicts the observer over the period with the force the command produces.
   /// Call once per period, with consecutive nav.t_ns (a gap restarts the estimate).
   /// height_above_pad_m: the vehicle's height above the landing pad while landing guidance is
-  /// active (null otherwise); near the pad it caps the body tilt (TouchdownTiltCap).
+  /// active (null otherwise); near the pad it caps the body tilt (TouchdownTiltCap) and gates the
+  /// descent (UpdateTouchdownGate: while the vehicle is pushed, the vertical speed reference is the
+  /// gate's hold speed; a null height resets the gate).
   [[nodiscard]] ControlOutput Step(const gnc::PositionReference& ref, const gnc::NavState& nav,
                                    const gnc::EngineLimits& limits,
                                    const Vec3& wind_est_I_mps = Vec3::Zero(),
@@ -48,6 +51,10 @@ class Controller {
   /// instead of waiting for liftoff_height_m of climb.
   void ResetDisturbanceEstimate(bool airborne);
 
+  /// Forgets the touchdown gate's state (hold-time account included).
+  void ResetTouchdownGate();
+
+  [[nodiscard]] const TouchdownGateState& TouchdownGate() const { return gate_; }
   [[nodiscard]] const DisturbanceObserverState& DisturbanceEstimate() const { return estimate_; }
   [[nodiscard]] const ThrustGainState& ThrustGainEstimate() const { return thrust_gain_; }
   [[nodiscard]] const DisturbanceObserver& Observer() const { return observer_; }
@@ -61,6 +68,15 @@ class Controller {
                                        const Vec3& disturbance_I_mps2,
                                        std::optional<double> height_above_pad_m,
                                        double thrust_gain) const;
+  /// The non-const Step after the touchdown gate: observer update, command, observer prediction.
+  [[nodiscard]] ControlOutput StepWithEstimator(const gnc::PositionReference& ref,
+                                                const gnc::NavState& nav,
+                                                const gnc::EngineLimits& limits,
+                                                const Vec3& wind_est_I_mps,
+                                                std::optional<double> height_above_pad_m);
+  [[nodiscard]] static TouchdownGateInput GateInput(const gnc::PositionReference& ref,
+                                                    const gnc::NavState& nav,
+                                                    std::optional<double> height_above_pad_m);
   /// Acceleration of the force the command produces over the period (observer input).
   [[nodiscard]] Vec3 ModelAcceleration(const gnc::NavState& nav, const ControlOutput& out) const;
 
@@ -71,6 +87,7 @@ class Controller {
   DisturbanceObserver observer_;
   DisturbanceObserverState estimate_;
   ThrustGainState thrust_gain_;
+  TouchdownGateState gate_;
 };
 
 }  // namespace fsvf::control
