@@ -130,6 +130,12 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
     mp.confirm_s = m->Number("confirm_s", mp.confirm_s, Range::NonNegative());
     mp.fuel_reserve_factor =
         m->Number("fuel_reserve_factor", mp.fuel_reserve_factor, Range::NonNegative());
+    mp.cannot_brake_speed_tol_mps =
+        m->Number("cannot_brake_speed_tol_mps", mp.cannot_brake_speed_tol_mps, Range::NonNegative());
+    mp.cannot_brake_confirm_s =
+        m->Number("cannot_brake_confirm_s", mp.cannot_brake_confirm_s, Range::NonNegative());
+    mp.cannot_brake_window_s =
+        m->Number("cannot_brake_window_s", mp.cannot_brake_window_s, Range::NonNegative());
     m->Finish();
   }
 

@@ -105,6 +105,14 @@ struct MonitorParams {
   /// makes the reserve shrink faster than the fuel in a steady descent, so a flight that is above it
   /// stays above it. 0 disables the check.
   double fuel_reserve_factor = 1.5;
+  /// cannot_brake: the soft speed is landing.descent_rate_mps + this (the touchdown tolerance).
+  double cannot_brake_speed_tol_mps = 0.1;
+  /// cannot_brake is urgent (each 0.1 s at 10 m/s is a metre): its own, shorter confirmation.
+  double cannot_brake_confirm_s = 0.03;
+  /// cannot_brake is judged during this long after a thrust loss is first reported (the question is
+  /// whether a soft landing exists from where the loss found the vehicle; later, the braking
+  /// descent's own profile answers it).
+  double cannot_brake_window_s = 1.0;
 };
 
 struct FlightSwParams {

@@ -87,6 +87,8 @@ const char* MvmEventKindName(MvmEventKind k) {
     case MvmEventKind::kPadStatus: return "pad_status";
     case MvmEventKind::kRetarget: return "retarget";
     case MvmEventKind::kInfeasible: return "infeasible";
+    case MvmEventKind::kBraking: return "braking";
+    case MvmEventKind::kTouchdownGate: return "touchdown_gate";
   }
   return "?";
 }

@@ -67,6 +67,8 @@ enum class MvmEventKind : std::uint8_t {
   kPadStatus,      ///< a descent plan reached the pad or not (what: reached/unreachable, value: miss [m])
   kRetarget,       ///< a retarget command (what: accepted/rejected/divert_done, detail: reason)
   kInfeasible,     ///< declared infeasibility (what: reason, detail: safe action)
+  kBraking,        ///< descent handed to landing guidance after a thrust loss (what: handover, value: drop [m])
+  kTouchdownGate,  ///< the touchdown gate stopped (what: hold) or resumed (what: resume) the descent (value: height [m])
 };
 [[nodiscard]] const char* MvmEventKindName(MvmEventKind k);
 

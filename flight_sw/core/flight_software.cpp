@@ -1,9 +1,11 @@
 #include "flight_sw/core/flight_software.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "common/math/rotation.hpp"
+#include "flight_sw/guidance/takeoff_landing/braking_descent.hpp"
 
 namespace fsvf::fsw {
 namespace {
@@ -63,6 +65,7 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
   const gnc::EngineLimits lim = ReadFrame(f);
   HandleDueResult(f.t_ns);  // a plan due now is switched in (or fails / is discarded)
   MonitorFeasibility(f);    // thrust range against the weight: declared once, in any mode
+  CheckBrakingHandover(f);  // a thrust loss the descent plan cannot brake with: land now
   RunModeLogic(f);          // guards -> transitions -> actions
   if (modes_.Current() == mvm::Mode::kLanding) UpdateLanding(f.t_ns);  // retargets, divert
 
@@ -88,6 +91,15 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
     cmd.vane_pitch_rad = out.vane_pitch_rad;
     cmd.vane_yaw_rad = out.vane_yaw_rad;
     cmd.vane_roll_rad = out.vane_roll_rad;
+  }
+  if (out.touchdown_gate_holding != gate_holding_) {
+    // The touchdown gate (control) stopped or resumed the descent: an event with the height.
+    gate_holding_ = out.touchdown_gate_holding;
+    if (gate_holding_) ++counters_.touchdown_gate_holds;
+    MvmEvent e = MakeMvmEvent(f.t_ns, MvmEventKind::kTouchdownGate, ModeCode(), ModeCode(),
+                              gate_holding_ ? "hold" : "resume", "", LandingPad());
+    e.value = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
+    Event(e);
   }
   if (mode == mvm::Mode::kOptimal && active_.valid) Replan(f.t_ns);
   WriteLog(f, cmd, g, out);
@@ -131,8 +143,10 @@ mvm::GuardInputs FlightSoftware::GuardInputsOf(const msg::SensorFrame& f) const 
   if (in.descent_plan_active) {
     in.plan_end_ns = active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
   }
+  in.brake_now = brake_now_;
   in.infeasible_land = declared_ == mvm::Declared::kThrustBelowWeight ||
-                       declared_ == mvm::Declared::kFuelShort;
+                       declared_ == mvm::Declared::kFuelShort ||
+                       declared_ == mvm::Declared::kCannotBrake;
   in.infeasible_terminate = declared_ == mvm::Declared::kMinThrustAboveWeight;
   return in;
 }
@@ -160,6 +174,19 @@ void FlightSoftware::RunModeLogic(const msg::SensorFrame& f) {
                        LandingPad()));
     Perform(tr->effects, t);
     if (tr->event.action == mvm::Action::kBeginLanding) {
+      if (brake_now_) {
+        // Early hand-over: no plan can reach the landing box any more; the one being solved is moot.
+        ++counters_.braking_handovers;
+        outstanding_.active = false;
+        outbox_.reset();
+        have_result_ = false;
+        MvmEvent e = MakeMvmEvent(t, MvmEventKind::kBraking, ModeCode(), ModeCode(), "handover",
+                                  "landing_box_unreachable", LandingPad());
+        e.value = brake_drop_m_;
+        Event(e);
+        brake_now_ = false;
+        braking_descent_ = true;
+      }
       targets_.BeginLanding(nav_.r_I_m);
       if (targets_.Diverting()) {
         ++counters_.diverts;
@@ -237,6 +264,21 @@ FlightSoftware::ModeGuidance FlightSoftware::Guide(mvm::Mode mode, const msg::Se
         guidance::LandingParams fast = landing_;
         fast.descent_rate_mps = params_.landing.emergency_descent_rate_mps;
         g.ref = guidance::LandingReference(fast, targets_.LandingPad_I_m(), nav_, targets_.PadReachable());
+      } else if (braking_descent_) {
+        // After a thrust loss (hand-over or cannot_brake): brake along the profile, then touch down.
+        guidance::BrakingDescentParams bp;
+        bp.touchdown_speed_mps = params_.landing.descent_rate_mps;
+        bp.gravity_mps2 = params_.control.gravity_mps2;
+        bp.engine_lag_s = vehicle_.engine.time_constant_s;
+        const double a_now = nav_.mass_kg > 0.0 && nav_.thrust_N > 0.0
+                                 ? nav_.thrust_N / nav_.mass_kg - bp.gravity_mps2
+                                 : 0.0;
+        const guidance::BrakingDescent b = guidance::BrakingDescentReference(
+            bp, *g.height_above_pad_m, nav_.v_I_mps.x(), nav_.mass_kg, lim.thrust_max_N, a_now);
+        g.ref = guidance::LandingReference(landing_, targets_.LandingPad_I_m(), nav_,
+                                           targets_.PadReachable());
+        g.ref.v_I_mps.x() = -b.v_down_ref_mps;
+        g.ref.a_I_mps2.x() = b.a_up_ref_mps2;
       } else if (targets_.Diverting()) {
         // Hover-taxi to the pad (velocity reference, slowing within 2 s of it), then land.
         const Vec3& pad = targets_.LandingPad_I_m();
@@ -277,6 +319,8 @@ const char* SafeAction(mvm::Declared why, mvm::Mode m) {
       return on_ground ? "engine_shutdown" : "flight_termination";
     case Declared::kUnreachable:
       return "min_error_landing";
+    case Declared::kCannotBrake:
+      return "vertical_landing";  // full braking where the vehicle is (landing guidance, 0.5 m/s)
     case Declared::kNone:
       break;
   }
@@ -288,6 +332,7 @@ void FlightSoftware::Declare(mvm::Declared why, TimeNs t_ns, const char* safe_ac
   if (declared_ != mvm::Declared::kNone && declared_ != mvm::Declared::kUnreachable) return;
   if (why == mvm::Declared::kUnreachable && declared_ == mvm::Declared::kUnreachable) return;
   declared_ = why;
+  if (why == mvm::Declared::kCannotBrake) braking_descent_ = true;
   const bool stop_plans = why != mvm::Declared::kUnreachable;  // a min-error plan is still flown
   if (stop_plans) {
     targets_.DeclareInfeasible();
@@ -310,8 +355,77 @@ void FlightSoftware::MonitorFeasibility(const msg::SensorFrame& f) {
   in.in_flight = m == mvm::Mode::kTakeoff || m == mvm::Mode::kOptimal || m == mvm::Mode::kLanding;
   in.height_m = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
   in.v_up_mps = nav_.v_I_mps.x();
+  const bool descending = (m == mvm::Mode::kOptimal && active_.valid &&
+                           active_.spec.phase == mvm::Phase::kDescent) ||
+                          m == mvm::Mode::kLanding;
+  const bool loss = ThrustLossReported();
+  if (loss && thrust_loss_since_ns_ < 0) thrust_loss_since_ns_ = f.t_ns;
+  // Judged from the state the loss found (a soft landing exists or not), not later along the
+  // braking descent, whose own profile is the answer then.
+  in.braking_judged = descending && loss &&
+                      f.t_ns - thrust_loss_since_ns_ <= SecondsToNs(params_.monitor.cannot_brake_window_s);
+  in.braking = BrakingModel();
+  in.thrust_now_N = nav_.thrust_N;
   const mvm::Declared why = monitor_.Update(in);
   if (why != mvm::Declared::kNone) Declare(why, f.t_ns);
+}
+
+bool FlightSoftware::ThrustLossReported() const {
+  // The engine status reports a maximum below the design one (a thrust-range, efficiency or
+  // engine-out fault); a hidden loss is the thrust-gain estimate's business, not this check's.
+  return limits_.thrust_max_N > 0.0 &&
+         limits_.thrust_max_N < vehicle_.engine.thrust_max_N * (1.0 - params_.replan.thrust_change_fraction);
+}
+
+void FlightSoftware::CheckBrakingHandover(const msg::SensorFrame& f) {
+  brake_now_ = false;
+  if (modes_.Current() != mvm::Mode::kOptimal || !active_.valid ||
+      active_.spec.phase != mvm::Phase::kDescent || declared_ != mvm::Declared::kNone ||
+      f.engine_state != msg::EngineState::kRunning || !ThrustLossReported()) {
+    return;
+  }
+  // Only a plan that asks, from now on, for more thrust than there is (a replan after the fault
+  // respects the new range; a plan that kept a thrust reserve may still be flown as it is).
+  const double t_plan_s = NsToSeconds(f.t_ns - active_.t0_ns);
+  double plan_max_N = 0.0;
+  const auto& pts = active_.result.trajectory.points;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool ahead = pts[i].t_s >= t_plan_s || (i + 1 < pts.size() && pts[i + 1].t_s > t_plan_s);
+    if (ahead) plan_max_N = std::max(plan_max_N, pts[i].thrust_I_N.norm());
+  }
+  if (!(plan_max_N > limits_.thrust_max_N * (1.0 + params_.replan.thrust_change_fraction))) return;
+  // (a) No replan will come (the target manager's rule): the plan in use cannot be trusted.
+  const TimeNs plan_end_ns =
+      active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
+  const bool no_replan = plan_end_ns - f.t_ns <= SecondsToNs(params_.replan.min_remaining_s);
+  // (b) No plan reaches the landing box: braking at once with the thrust a plan may use (vane-loss
+  // and altitude derated, as the guidance problem does; the plan model has no engine lag) falls
+  // below the box before it is slow enough. Ideal braking, so a certificate that no plan exists: with
+  // the engine's lag it also handed over descents a replan could still fly (fig9c: 19.5 m of drop
+  // for 19.3 m, while the propulsion-fault plan flew it).
+  const double h_m = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
+  const double plan_thrust_N = (1.0 - vehicle_.engine.nu_D) *
+                               (1.0 - vehicle_.engine.beta_per_m * std::max(nav_.r_I_m.x(), 0.0)) *
+                               limits_.thrust_max_N;
+  mvm::BrakingModel ideal;
+  ideal.gravity_mps2 = params_.control.gravity_mps2;
+  ideal.engine_tau_s = 0.0;
+  const double drop_m = mvm::BrakingDrop_m(ideal, nav_.mass_kg, nav_.v_I_mps.x(), plan_thrust_N,
+                                           plan_thrust_N, params_.landing.descent_rate_mps);
+  if (no_replan || drop_m > h_m - params_.landing.start_altitude_m) {
+    brake_now_ = true;
+    brake_drop_m_ = drop_m;
+  }
+}
+
+mvm::BrakingModel FlightSoftware::BrakingModel() const {
+  mvm::BrakingModel m = mvm::BrakingModelOf(vehicle_, params_.control.gravity_mps2);
+  // A range scaled as a whole (efficiency, engine out) scales the spool rate of produced thrust
+  // too; a range cut (thrust_range) leaves the engine's own rate.
+  const double r_max = limits_.thrust_max_N / vehicle_.engine.thrust_max_N;
+  const double r_min = vehicle_.engine.thrust_min_N > 0.0 ? limits_.thrust_min_N / vehicle_.engine.thrust_min_N : r_max;
+  if (r_max > 0.0 && r_max < 1.0 && std::fabs(r_min - r_max) <= 0.01 * r_max) m.thrust_rate_max_Nps *= r_max;
+  return m;
 }
 
 void FlightSoftware::UpdateLanding(TimeNs t_ns) {

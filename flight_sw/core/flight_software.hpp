@@ -46,6 +46,8 @@ struct FlightSwCounters {
   std::uint64_t retargets_accepted = 0;  ///< in landing guidance: flown as a divert
   std::uint64_t retargets_rejected = 0;  ///< in landing guidance: too low, too far, fuel, emergency
   std::uint64_t diverts = 0;             ///< landing diverts begun (accepted retargets, late replans)
+  std::uint64_t braking_handovers = 0;   ///< descents handed to landing guidance after a thrust loss
+  std::uint64_t touchdown_gate_holds = 0;  ///< descents stopped near the pad while the vehicle was pushed
 };
 
 class FlightSoftware {
@@ -112,6 +114,12 @@ class FlightSoftware {
                                    const gnc::EngineLimits& lim) const;
   void Replan(TimeNs t_ns);
   void MonitorFeasibility(const msg::SensorFrame& f);
+  /// A thrust loss the descent plan in use was not made for: true when braking at full thrust can
+  /// no longer reach landing guidance's start (landing.start_altitude_m at landing.descent_rate_mps).
+  void CheckBrakingHandover(const msg::SensorFrame& f);
+  [[nodiscard]] bool ThrustLossReported() const;
+  /// The design engine's braking response, its spool rate scaled with a uniformly scaled range.
+  [[nodiscard]] mvm::BrakingModel BrakingModel() const;
   /// safe_action: the event's words when they differ from the declaration's default (SafeAction).
   void Declare(mvm::Declared why, TimeNs t_ns, const char* safe_action = nullptr);
   void UpdateLanding(TimeNs t_ns);
@@ -148,6 +156,11 @@ class FlightSoftware {
   bool first_plan_ready_ = false;
   bool solver_failure_ = false;   // raised this period (failed result or injection)
   bool abort_to_pad_ = false;     // the descent target is beyond range: emergency landing (Replan)
+  bool brake_now_ = false;        // hand the descent to landing guidance now (CheckBrakingHandover)
+  double brake_drop_m_ = 0.0;     // the braking drop that raised brake_now_ (event value)
+  TimeNs thrust_loss_since_ns_ = -1;  // first frame reporting a thrust loss (cannot_brake window)
+  bool gate_holding_ = false;     // the controller's touchdown gate held the descent last period
+  bool braking_descent_ = false;  // landing guidance flies the braking profile (hand-over, cannot_brake)
 
   gnc::NavState nav_;
   gnc::EngineLimits limits_;

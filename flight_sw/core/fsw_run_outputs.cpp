@@ -64,7 +64,9 @@ nlohmann::json ToJson(const FlightSwCounters& c) {
           {"non_monotonic_frames", c.non_monotonic_frames},
           {"retargets_accepted", c.retargets_accepted},
           {"retargets_rejected", c.retargets_rejected},
-          {"diverts", c.diverts}};
+          {"diverts", c.diverts},
+          {"braking_handovers", c.braking_handovers},
+          {"touchdown_gate_holds", c.touchdown_gate_holds}};
 }
 
 void WriteFlightSwOutputs(const std::filesystem::path& dir, const std::string& mission_name,

@@ -13,5 +13,5 @@ fsvf_add_test(mode_selector_test
   DEPS fsvf_mode_selector)
 
 fsvf_add_test(target_manager_test
-  SOURCES target_manager_test.cpp
+  SOURCES target_manager_test.cpp feasibility_monitor_test.cpp
   DEPS fsvf_mvm fsvf_fsw_fixture)

@@ -7,6 +7,9 @@
 //   fuel_short               in flight, fuel left < fuel_reserve_factor x the fuel of a vertical
 //                            landing from here (VerticalLandingFuel_kg): declared while that landing
 //                            can still be flown, never after the tank ran dry
+//   cannot_brake             in a descent after a reported thrust loss, full thrust from now (the
+//                            design engine's lag and spool rate, BrakingDrop_m) cannot slow the
+//                            descent to the soft speed before the ground: no soft landing exists
 // A condition must hold for confirm_s (mass noise) before it is declared; it is declared once.
 #include <cstdint>
 
@@ -24,8 +27,10 @@ enum class Declared : std::uint8_t {
   kMinThrustAboveWeight,
   kFuelShort,
   kUnreachable,
+  kCannotBrake,
 };
-/// "none", "thrust_below_weight", "min_thrust_above_weight", "fuel_short", "unreachable".
+/// "none", "thrust_below_weight", "min_thrust_above_weight", "fuel_short", "unreachable",
+/// "cannot_brake".
 [[nodiscard]] const char* DeclaredName(Declared d);
 
 /// What the vertical landing of a fuel_short declaration costs: the design model's fuel law
@@ -49,6 +54,23 @@ struct LandingFuelModel {
 [[nodiscard]] double VerticalLandingFuel_kg(const LandingFuelModel& m, double mass_kg,
                                             double height_m, double v_up_mps);
 
+/// Vertical braking at full thrust with the design engine (first-order lag, spool-rate limit).
+struct BrakingModel {
+  double gravity_mps2 = 9.80665;
+  double engine_tau_s = 0.35;          ///< design engine time constant
+  double thrust_rate_max_Nps = 1e9;    ///< design spool-rate limit
+};
+[[nodiscard]] BrakingModel BrakingModelOf(const VehicleParams& design_model, double gravity_mps2);
+
+/// Height [m] the vehicle loses from now until its descent speed is down to `v_end_mps` (> 0) when
+/// the engine is commanded to `thrust_max_N` at once, starting from the measured `thrust_now_N`
+/// (the lag and the rate limit of the model; upright, no drag, constant mass: the mass falls and the
+/// drag brakes, so the figure is slightly long). 0 when already slower; +infinity when the thrust
+/// never exceeds the weight or the speed is not reached within 120 s. Fixed 5 ms steps (the lag is
+/// integrated exactly over a step, the kinematics by the trapezoid rule), at most 24,000 of them.
+[[nodiscard]] double BrakingDrop_m(const BrakingModel& m, double mass_kg, double v_up_mps,
+                                   double thrust_now_N, double thrust_max_N, double v_end_mps);
+
 struct MonitorInput {
   TimeNs t_ns = 0;
   bool engine_running = false;  ///< the frame's engine state is kRunning (its ranges are valid)
@@ -57,6 +79,11 @@ struct MonitorInput {
   bool in_flight = false;       ///< takeoff, optimal or landing guidance (fuel_short is judged only then)
   double height_m = 0.0;        ///< above the ground under the vehicle (the landing pad's altitude)
   double v_up_mps = 0.0;        ///< vertical velocity estimate (up positive)
+  /// cannot_brake is judged only when true: descending under guidance (optimal guidance's descent
+  /// or landing guidance) with a thrust loss reported (limits below the design thrust range).
+  bool braking_judged = false;
+  double thrust_now_N = 0.0;    ///< measured thrust (<= 0: unknown, taken as the weight)
+  BrakingModel braking{};       ///< the engine's braking response now (spool rate of the derated engine)
 };
 
 class FeasibilityMonitor {
@@ -72,7 +99,9 @@ class FeasibilityMonitor {
   /// the flight software uses).
   FeasibilityMonitor(const VehicleParams& design_model, const fsw::FlightSwParams& params)
       : FeasibilityMonitor(params.monitor, params.control.gravity_mps2,
-                           LandingFuelModelOf(design_model, params)) {}
+                           LandingFuelModelOf(design_model, params)) {
+    soft_speed_mps_ = params.landing.descent_rate_mps + params.monitor.cannot_brake_speed_tol_mps;
+  }
 
   /// One period; returns the reason on the period it is first confirmed, kNone otherwise.
   [[nodiscard]] Declared Update(const MonitorInput& in);
@@ -84,14 +113,20 @@ class FeasibilityMonitor {
   [[nodiscard]] bool FuelShort(const MonitorInput& in) const;
   /// fuel_reserve_factor x VerticalLandingFuel_kg for this frame (0 without a fuel model).
   [[nodiscard]] double Reserve_kg(const MonitorInput& in) const;
+  /// braking_judged, descending, and BrakingDrop_m to the soft speed (landing.descent_rate_mps +
+  /// monitor.cannot_brake_speed_tol_mps), with in.braking, longer than the height above the pad.
+  [[nodiscard]] bool CannotBrake(const MonitorInput& in) const;
+  /// The soft speed (tests set it; the flight software's comes from its params).
+  void SetSoftSpeed(double soft_speed_mps) { soft_speed_mps_ = soft_speed_mps; }
 
  private:
   fsw::MonitorParams params_;
   double g_mps2_;
   LandingFuelModel fuel_{};
   bool has_fuel_model_ = false;
-  bool below_ = false, above_ = false, fuel_short_ = false;
-  TimeNs below_since_ns_ = 0, above_since_ns_ = 0, fuel_short_since_ns_ = 0;
+  double soft_speed_mps_ = 0.6;
+  bool below_ = false, above_ = false, fuel_short_ = false, cannot_brake_ = false;
+  TimeNs below_since_ns_ = 0, above_since_ns_ = 0, fuel_short_since_ns_ = 0, cannot_brake_since_ns_ = 0;
   bool declared_ = false;
 };
 

@@ -89,7 +89,8 @@ bool ModeManager::Holds(Signal signal, const GuardInputs& in) {
     case Signal::kLandingAltitudeReached: {
       if (m != Mode::kOptimal || !in.descent_plan_active) return false;
       const double h_m = in.r_up_m - in.landing_pad_up_m;
-      return h_m <= params_.landing_start_altitude_m || t >= in.plan_end_ns;
+      // brake_now: the plan can no longer be braked to its end box (a thrust loss): land now.
+      return h_m <= params_.landing_start_altitude_m || t >= in.plan_end_ns || in.brake_now;
     }
     case Signal::kTouchdown:
       // Only believed once the vehicle has been airborne (not the weight on the legs before takeoff).

@@ -45,7 +45,8 @@ struct GuardInputs {
   bool solver_failure = false;       ///< a solve failed in this period, or the forced failure
   bool descent_plan_active = false;  ///< a plan of the descent phase is being flown
   TimeNs plan_end_ns = 0;            ///< its end (valid if descent_plan_active)
-  bool infeasible_land = false;      ///< declared: thrust below weight, fuel short (FeasibilityMonitor)
+  bool brake_now = false;            ///< a thrust loss: full braking cannot reach the landing box
+  bool infeasible_land = false;      ///< declared: thrust below weight, fuel short, cannot brake
   bool infeasible_terminate = false; ///< declared: minimum thrust above weight
 };
 

@@ -145,3 +145,36 @@ TEST_CASE("Each action's effects", "[mode_manager]") {
     CHECK_FALSE((e.request_first_plan || e.anchor_first_plan || e.emergency_landing));
   }
 }
+
+TEST_CASE("Braking hand-over: brake_now begins landing guidance high above the landing altitude",
+          "[mode_manager]") {
+  ModeManager m(Params());
+  GuardInputs in;
+  ToTakeoff(m, in);
+  in.on_ground = false;
+  in.r_up_m = 10.0;
+  in.t_ns += 10 * kNsPerMs;
+  Period(m, in);
+  REQUIRE(m.Current() == Mode::kOptimal);
+  // A descent plan at 40 m, far from its end: no landing guidance without brake_now ...
+  in.r_up_m = 40.0;
+  in.descent_plan_active = true;
+  in.plan_end_ns = in.t_ns + 20 * kNsPerSecond;
+  in.t_ns += 10 * kNsPerMs;
+  CHECK_FALSE(m.Holds(Signal::kLandingAltitudeReached, in));
+  Period(m, in);
+  CHECK(m.Current() == Mode::kOptimal);
+  // ... and with it (a thrust loss that full braking cannot stop above the landing box), at once.
+  in.brake_now = true;
+  CHECK(m.Holds(Signal::kLandingAltitudeReached, in));
+  in.t_ns += 10 * kNsPerMs;
+  Period(m, in);
+  CHECK(m.Current() == Mode::kLanding);
+  // brake_now never acts outside a descent plan flown by optimal guidance.
+  ModeManager climb(Params());
+  GuardInputs c;
+  ToTakeoff(climb, c);
+  c.brake_now = true;
+  c.descent_plan_active = true;
+  CHECK_FALSE(climb.Holds(Signal::kLandingAltitudeReached, c));  // still in takeoff guidance
+}

@@ -20,7 +20,10 @@ set(FSVF_MISSIONS
   wind_w_triple
   wind_sw_triple
   wind_gust_landing_single
-  wind_gust_landing_triple)
+  wind_gust_landing_triple
+  # issue 13: a thrust loss in the descent that the plan cannot brake (braking hand-over, braking descent)
+  late_thrust_loss_single
+  late_efficiency_loss_single)
 
 foreach(mission IN LISTS FSVF_MISSIONS)
   set(file ${CMAKE_SOURCE_DIR}/config/missions/${mission}.yaml)

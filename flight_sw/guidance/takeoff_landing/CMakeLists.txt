@@ -4,5 +4,5 @@ fsvf_add_library(fsvf_takeoff_landing
   DEPS fsvf_gnc_types)
 
 fsvf_add_test(takeoff_landing_test
-  SOURCES takeoff_landing_test.cpp
+  SOURCES takeoff_landing_test.cpp braking_descent_test.cpp
   DEPS fsvf_takeoff_landing fsvf_control fsvf_control_fixture)
