@@ -78,7 +78,10 @@ TouchdownGateInput Controller::GateInput(const gnc::PositionReference& ref, cons
   in.tilt_rad = std::acos(std::clamp(x_B_I.x() / x_B_I.norm(), -1.0, 1.0));
   in.rate_radps = nav.w_B_radps.norm();
   in.offset_m = std::hypot(ref.r_I_m.y() - nav.r_I_m.y(), ref.r_I_m.z() - nav.r_I_m.z());
-  in.speed_mps = std::hypot(nav.v_I_mps.y(), nav.v_I_mps.z());
+  // Against the reference: a divert's hover-taxi moves on purpose (RTG-fault-single-0105 chattered
+  // hold/resume at 2 m while taxiing at 1.5 m/s).
+  in.speed_mps = std::hypot(nav.v_I_mps.y() - ref.v_I_mps.y(), nav.v_I_mps.z() - ref.v_I_mps.z());
+  in.ref_speed_mps = std::hypot(ref.v_I_mps.y(), ref.v_I_mps.z());
   return in;
 }
 

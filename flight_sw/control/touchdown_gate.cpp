@@ -24,15 +24,18 @@ TouchdownGateState UpdateTouchdownGate(const TouchdownGateParams& p, const Touch
                                        const TouchdownGateInput& in, double dt_s) {
   if (!p.enabled || !in.height_above_pad_m) return TouchdownGateState{};
   TouchdownGateState s = state;
-  // Above the gate (and when its height is not a number) the descent is not gated; the hold-time
-  // account stays with the landing.
-  if (!(*in.height_above_pad_m < p.height_m) || s.exhausted) {
+  // A height that is not a number, or the hold time used up: the descent is not gated; the
+  // hold-time account stays with the landing.
+  if (!std::isfinite(*in.height_above_pad_m) || s.exhausted) {
     s.holding = false;
     s.steady_s = 0.0;
     return s;
   }
   if (!s.holding) {
-    if (*in.height_above_pad_m >= p.commit_height_m && TouchdownGateDisturbed(p, in)) {
+    // A hold starts only within the gate; once begun it goes on above height_m (a hover at v = 0
+    // drifts across it: ending the hold there chattered hold/resume every 10-30 ms, RTG-fault-single-0105).
+    if (*in.height_above_pad_m < p.height_m && *in.height_above_pad_m >= p.commit_height_m &&
+        in.ref_speed_mps < p.speed_open_mps && TouchdownGateDisturbed(p, in)) {
       s.holding = true;
       s.steady_s = 0.0;
       ++s.holds;

@@ -19,7 +19,8 @@ struct TouchdownGateInput {
   double tilt_rad = 0.0;                     ///< body x axis from Up (measured attitude)
   double rate_radps = 0.0;                   ///< |omega_B| (measured)
   double offset_m = 0.0;                     ///< horizontal position error to the reference
-  double speed_mps = 0.0;                    ///< horizontal speed (measured)
+  double speed_mps = 0.0;                    ///< horizontal speed error to the reference (measured)
+  double ref_speed_mps = 0.0;                ///< horizontal speed of the reference (a divert's taxi)
 };
 
 struct TouchdownGateState {
@@ -37,9 +38,10 @@ struct TouchdownGateState {
 [[nodiscard]] bool TouchdownGateSteady(const TouchdownGateParams& params,
                                        const TouchdownGateInput& in);
 
-/// One period of dt_s. Not landing or disabled: the initial state. Above height_m: not holding (the
-/// hold-time account is kept for the landing). A hold starts between commit_height_m and height_m
-/// when TouchdownGateDisturbed. Holding: held_total_s grows by dt_s; the hold ends
+/// One period of dt_s. Not landing or disabled: the initial state. A hold starts between
+/// commit_height_m and height_m when TouchdownGateDisturbed and the reference is not moving
+/// sideways (ref_speed_mps below speed_open_mps: a divert's taxi is no touchdown), and goes on at any height (a hover
+/// drifts across height_m) until it ends; a non-finite height ends it (the account is kept). Holding: held_total_s grows by dt_s; the hold ends
 /// after recover_s steady or when held_total_s reaches hold_max_s (then exhausted).
 [[nodiscard]] TouchdownGateState UpdateTouchdownGate(const TouchdownGateParams& params,
                                                      const TouchdownGateState& state,

@@ -169,7 +169,7 @@ TEST_CASE("controller: the gate stops the descent while the vehicle is pushed, e
   Controller with_gate(vp, ControlParams{});
   Controller without(vp, off_params);
   for (int k = 0; k < 5; ++k) {
-    nav.t_ns = k * 10'000'000;
+    nav.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     const ControlOutput a = with_gate.Step(ref, nav, lim, Vec3::Zero(), 1.2);
     const ControlOutput b = without.Step(ref, nav, lim, Vec3::Zero(), 1.2);
     CHECK_FALSE(a.touchdown_gate_holding);
@@ -184,7 +184,7 @@ TEST_CASE("controller: the gate stops the descent while the vehicle is pushed, e
   Controller gated(vp, ControlParams{});
   Controller plain(vp, off_params);
   for (int k = 0; k < 5; ++k) {
-    nav.t_ns = k * 10'000'000;
+    nav.t_ns = static_cast<TimeNs>(k) * 10 * kNsPerMs;
     const ControlOutput a = gated.Step(ref, nav, lim, Vec3::Zero(), 1.2);
     // The gate's height (2 m) for the cap while holding: the same command as the plain law
     // asked for v_up = 0 at 2 m.
@@ -194,4 +194,44 @@ TEST_CASE("controller: the gate stops the descent while the vehicle is pushed, e
     CHECK(a.thrust_cmd_N == b.thrust_cmd_N);
   }
   CHECK(gated.TouchdownGate().holds == 1u);
+}
+
+TEST_CASE("touchdown gate: a hold goes on when the vehicle drifts above the gate's height",
+          "[control][touchdown_gate]") {
+  // RTG-fault-single-0105: a hold begun at 1.997 m ended at 2.06 m, the descent resumed, and the
+  // gate closed again 10-30 ms later: 47 hold/resume pairs in 1.1 s.
+  const TouchdownGateParams p;  // height 2 m
+  TouchdownGateInput pushed = Calm();
+  pushed.speed_mps = 1.0;
+  pushed.height_above_pad_m = 1.99;
+  TouchdownGateState s = UpdateTouchdownGate(p, TouchdownGateState{}, pushed, kDt);
+  REQUIRE(s.holding);
+  pushed.height_above_pad_m = 2.06;
+  s = UpdateTouchdownGate(p, s, pushed, kDt);
+  CHECK(s.holding);
+  CHECK(s.holds == 1u);
+  // It ends on recovery, as below the gate.
+  TouchdownGateInput calm = Calm();
+  calm.height_above_pad_m = 2.06;
+  for (int k = 0; k < 101; ++k) s = UpdateTouchdownGate(p, s, calm, kDt);
+  CHECK_FALSE(s.holding);
+  // A non-finite height ends it.
+  pushed.height_above_pad_m = 1.5;
+  s = UpdateTouchdownGate(p, TouchdownGateState{}, pushed, kDt);
+  REQUIRE(s.holding);
+  pushed.height_above_pad_m = std::nan("");
+  CHECK_FALSE(UpdateTouchdownGate(p, s, pushed, kDt).holding);
+}
+
+TEST_CASE("touchdown gate: no hold starts while the reference taxis sideways (a divert)",
+          "[control][touchdown_gate]") {
+  const TouchdownGateParams p;  // speed_open 0.2 m/s
+  TouchdownGateInput pushed = Calm();
+  pushed.rate_radps = 20.0 * kDegToRad;
+  pushed.ref_speed_mps = 1.5;  // divert_speed_mps
+  CHECK_FALSE(UpdateTouchdownGate(p, TouchdownGateState{}, pushed, kDt).holding);
+  pushed.ref_speed_mps = std::nextafter(p.speed_open_mps, 0.0);
+  CHECK(UpdateTouchdownGate(p, TouchdownGateState{}, pushed, kDt).holding);
+  pushed.ref_speed_mps = std::nan("");  // not a number: no hold starts either
+  CHECK_FALSE(UpdateTouchdownGate(p, TouchdownGateState{}, pushed, kDt).holding);
 }

@@ -264,6 +264,7 @@ std::optional<RetargetDecision> TargetManager::UpdateLanding(TimeNs t_ns, const 
     d.pad = rts[static_cast<std::size_t>(next_retarget_)].pad_index;
     const Vec3& pad = params_.targets.pads[static_cast<std::size_t>(d.pad)].r_I_m;
     d.distance_m = Horizontal(pad, r_I_m);
+    const double divert_left_m = diverting_ ? Horizontal(LandingPad_I_m(), r_I_m) : 0.0;
     const double h_m = r_I_m.x() - pad.x();
     // Fuel of the divert at hover (taxi at divert speed, 2 s to settle, the descent), 50 % margin.
     const double g0 = params_.control.gravity_mps2;
@@ -275,7 +276,8 @@ std::optional<RetargetDecision> TargetManager::UpdateLanding(TimeNs t_ns, const 
       d.reason = "declared_infeasible";
     } else if (!(h_m > l.divert_min_height_m)) {
       d.reason = "too_low";
-    } else if (d.distance_m > l.divert_max_distance_m) {
+    } else if (d.distance_m > std::max(l.divert_max_distance_m, divert_left_m)) {
+      // A pad no farther than the divert being flown is no longer a taxi than going on.
       d.reason = "too_far";
     } else if (mass_kg - vehicle_.mass.mass_dry_kg < need_kg) {
       d.reason = "fuel";

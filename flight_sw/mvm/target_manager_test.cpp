@@ -315,6 +315,33 @@ TEST_CASE("Retargets in landing guidance: accepted as a divert when feasible, el
   CHECK(tm.LandingPadIndex() == 3);
 }
 
+TEST_CASE("Landing divert: a retarget no farther than the divert being flown is accepted beyond 30 m",
+          "[mvm][target_manager]") {
+  // Campaign row RTG-fault-single-0105: landing guidance began 111 m short of its pad (a T/W 1.08
+  // vehicle could not follow its plan) and diverted there; 76 m from it, the retarget to a pad 59 m
+  // away was rejected as too far, and the vehicle taxied on to the farther pad.
+  fsw::FlightSwParams p = ThreePadParams();
+  // Pads (Up, East, North): 0 takeoff [0,0,0], 1 landing [0,-100,50], 2 [0,-40,-40], 3 [0,30,0].
+  p.targets.retargets = {{20 * kNsPerSecond, 2}, {21 * kNsPerSecond, 3}};
+  p.landing.divert_max_distance_m = 30.0;
+  TargetManager tm(DtvVehicle(), p);
+  const double m = DtvVehicle().mass.mass_wet_kg;
+  const Vec3 r(4, -40, 20);  // 67.1 m from pad 1 (diverting), 60 m from pad 2, 72.8 m from pad 3
+  tm.BeginLanding(r);
+  REQUIRE(tm.Diverting());
+  auto d = tm.UpdateLanding(20 * kNsPerSecond, r, m);
+  REQUIRE(d.has_value());
+  CHECK(d->accepted);
+  CHECK(d->distance_m == Approx(60.0));
+  CHECK(tm.LandingPadIndex() == 2);
+  // Now diverting 60 m to pad 2: pad 3 (72.8 m) is farther than that, and beyond 30 m.
+  d = tm.UpdateLanding(21 * kNsPerSecond, r, m);
+  REQUIRE(d.has_value());
+  CHECK_FALSE(d->accepted);
+  CHECK(std::string(d->reason) == "too_far");
+  CHECK(tm.LandingPadIndex() == 2);
+}
+
 TEST_CASE("Landing divert: refused without the fuel, or after a declaration", "[mvm][target_manager]") {
   fsw::FlightSwParams p = ThreePadParams();
   p.targets.retargets = {{20 * kNsPerSecond, 3}, {21 * kNsPerSecond, 2}};
