@@ -2,7 +2,8 @@
 # A stratified sample through a batch backend equals a local `campaign run` of the same sample, row
 # for row (timing columns aside), with the same merge exit code.
 #   sample_equivalence.sh slurm|parallel CAMPAIGN_BIN CAMPAIGN_FILE SAMPLE WORK_DIR
-# Exit 77 (ctest SKIP_RETURN_CODE) when the campaign executable is not built yet or Slurm cannot start.
+# Exit 77 (ctest SKIP_RETURN_CODE) when the campaign executable is not built yet or Slurm cannot start
+# (exit 1 instead with FSVF_REQUIRE_SLURM=1, as CI sets it).
 set -euo pipefail
 backend=$1 bin=$2 plan=$3 sample=$4 work=$5
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -14,7 +15,10 @@ if [ "$backend" = slurm ]; then
   # Its own Slurm (state folder and ports) so that a developer's slurm-local is left alone.
   export FSVF_SLURM_DIR=$work/slurm-state FSVF_SLURM_PORT=${FSVF_SLURM_PORT:-6827} FSVF_POLL_S=1
   if ! "$repo/scripts/slurm-local" up; then
-    echo "sample_equivalence: SKIP: Slurm could not start here"; "$repo/scripts/slurm-local" down || true; exit 77
+    "$repo/scripts/slurm-local" down || true
+    # CI sets FSVF_REQUIRE_SLURM=1: there the Slurm sample is a requirement, not an option.
+    if [ "${FSVF_REQUIRE_SLURM:-0}" = 1 ]; then echo "sample_equivalence: FAIL: Slurm could not start"; exit 1; fi
+    echo "sample_equivalence: SKIP: Slurm could not start here"; exit 77
   fi
   started=1
   eval "$("$repo/scripts/slurm-local" env)"
