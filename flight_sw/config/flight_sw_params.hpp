@@ -112,7 +112,7 @@ struct MonitorParams {
   /// cannot_brake is judged during this long after a thrust loss is first reported (the question is
   /// whether a soft landing exists from where the loss found the vehicle; later, the braking
   /// descent's own profile answers it).
-  double cannot_brake_window_s = 1.0;
+  double cannot_brake_window_s = 0.25;
 };
 
 struct FlightSwParams {
