@@ -61,13 +61,17 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref_in, const gnc::
   } else {
     gate_.holding = false;
   }
-  if (gate_.holding && height_above_pad_m) {
-    ref.v_I_mps.x() = TouchdownGateHoldVerticalSpeed(params_.touchdown_gate, *height_above_pad_m);
-    height_above_pad_m = std::max(*height_above_pad_m, params_.touchdown_gate.height_m);
-  }
+  if (gate_.holding) ApplyGateHold(ref, height_above_pad_m);
   ControlOutput out = StepWithEstimator(ref, nav, limits, wind_est_I_mps, height_above_pad_m);
   out.touchdown_gate_holding = gate_.holding;
   return out;
+}
+
+void Controller::ApplyGateHold(gnc::PositionReference& ref,
+                               std::optional<double>& height_above_pad_m) const {
+  if (!height_above_pad_m) return;
+  ref.v_I_mps.x() = TouchdownGateHoldVerticalSpeed(params_.touchdown_gate, *height_above_pad_m);
+  height_above_pad_m = std::max(*height_above_pad_m, params_.touchdown_gate.height_m);
 }
 
 TouchdownGateInput Controller::GateInput(const gnc::PositionReference& ref, const gnc::NavState& nav,
@@ -113,10 +117,7 @@ ControlOutput Controller::Step(const gnc::PositionReference& ref_in, const gnc::
                                const gnc::EngineLimits& limits, const Vec3& wind_est_I_mps,
                                std::optional<double> height_above_pad_m) const {
   gnc::PositionReference ref = ref_in;  // the gate as it is (not updated)
-  if (gate_.holding && height_above_pad_m && Finite(ref_in, nav, limits, wind_est_I_mps)) {
-    ref.v_I_mps.x() = TouchdownGateHoldVerticalSpeed(params_.touchdown_gate, *height_above_pad_m);
-    height_above_pad_m = std::max(*height_above_pad_m, params_.touchdown_gate.height_m);
-  }
+  if (gate_.holding && Finite(ref_in, nav, limits, wind_est_I_mps)) ApplyGateHold(ref, height_above_pad_m);
   ControlOutput out = Evaluate(ref, nav, limits, wind_est_I_mps, estimate_.d_I_mps2,
                                height_above_pad_m, thrust_gain_.gain);
   out.disturbance_est_active = estimate_.airborne;

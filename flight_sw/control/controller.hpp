@@ -74,6 +74,9 @@ class Controller {
                                                 const gnc::EngineLimits& limits,
                                                 const Vec3& wind_est_I_mps,
                                                 std::optional<double> height_above_pad_m);
+  /// While the gate holds: the vertical speed reference is the hold speed and the tilt cap's height
+  /// at least the gate's (no-op without a height).
+  void ApplyGateHold(gnc::PositionReference& ref, std::optional<double>& height_above_pad_m) const;
   [[nodiscard]] static TouchdownGateInput GateInput(const gnc::PositionReference& ref,
                                                     const gnc::NavState& nav,
                                                     std::optional<double> height_above_pad_m);

@@ -141,7 +141,7 @@ mvm::GuardInputs FlightSoftware::GuardInputsOf(const msg::SensorFrame& f) const 
   in.solver_failure = solver_failure_ || abort_to_pad_;
   in.descent_plan_active = active_.valid && active_.spec.phase == mvm::Phase::kDescent;
   if (in.descent_plan_active) {
-    in.plan_end_ns = active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
+    in.plan_end_ns = ActivePlanEnd_ns();
   }
   in.brake_now = brake_now_;
   in.infeasible_land = declared_ == mvm::Declared::kThrustBelowWeight ||
@@ -364,7 +364,7 @@ void FlightSoftware::MonitorFeasibility(const msg::SensorFrame& f) {
   // braking descent, whose own profile is the answer then.
   in.braking_judged = descending && loss &&
                       f.t_ns - thrust_loss_since_ns_ <= SecondsToNs(params_.monitor.cannot_brake_window_s);
-  in.braking = BrakingModel();
+  in.braking = BrakingModelNow();
   in.thrust_now_N = nav_.thrust_N;
   const mvm::Declared why = monitor_.Update(in);
   if (why != mvm::Declared::kNone) Declare(why, f.t_ns);
@@ -375,6 +375,10 @@ bool FlightSoftware::ThrustLossReported() const {
   // engine-out fault); a hidden loss is the thrust-gain estimate's business, not this check's.
   return limits_.thrust_max_N > 0.0 &&
          limits_.thrust_max_N < vehicle_.engine.thrust_max_N * (1.0 - params_.replan.thrust_change_fraction);
+}
+
+TimeNs FlightSoftware::ActivePlanEnd_ns() const {
+  return active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
 }
 
 void FlightSoftware::CheckBrakingHandover(const msg::SensorFrame& f) {
@@ -395,9 +399,7 @@ void FlightSoftware::CheckBrakingHandover(const msg::SensorFrame& f) {
   }
   if (!(plan_max_N > limits_.thrust_max_N * (1.0 + params_.replan.thrust_change_fraction))) return;
   // (a) No replan will come (the target manager's rule): the plan in use cannot be trusted.
-  const TimeNs plan_end_ns =
-      active_.t0_ns + SecondsToNs(active_.result.trajectory.points.back().t_s);
-  const bool no_replan = plan_end_ns - f.t_ns <= SecondsToNs(params_.replan.min_remaining_s);
+  const bool no_replan = ActivePlanEnd_ns() - f.t_ns <= SecondsToNs(params_.replan.min_remaining_s);
   // (b) No plan reaches the landing box: braking at once with the thrust a plan may use (vane-loss
   // and altitude derated, as the guidance problem does; the plan model has no engine lag) falls
   // below the box before it is slow enough. Ideal braking, so a certificate that no plan exists: with
@@ -407,18 +409,16 @@ void FlightSoftware::CheckBrakingHandover(const msg::SensorFrame& f) {
   const double plan_thrust_N = (1.0 - vehicle_.engine.nu_D) *
                                (1.0 - vehicle_.engine.beta_per_m * std::max(nav_.r_I_m.x(), 0.0)) *
                                limits_.thrust_max_N;
-  mvm::BrakingModel ideal;
-  ideal.gravity_mps2 = params_.control.gravity_mps2;
-  ideal.engine_tau_s = 0.0;
-  const double drop_m = mvm::BrakingDrop_m(ideal, nav_.mass_kg, nav_.v_I_mps.x(), plan_thrust_N,
-                                           plan_thrust_N, params_.landing.descent_rate_mps);
+  const double drop_m = mvm::IdealBrakingDrop_m(params_.control.gravity_mps2, nav_.mass_kg,
+                                                nav_.v_I_mps.x(), plan_thrust_N,
+                                                params_.landing.descent_rate_mps);
   if (no_replan || drop_m > h_m - params_.landing.start_altitude_m) {
     brake_now_ = true;
     brake_drop_m_ = drop_m;
   }
 }
 
-mvm::BrakingModel FlightSoftware::BrakingModel() const {
+mvm::BrakingModel FlightSoftware::BrakingModelNow() const {
   mvm::BrakingModel m = mvm::BrakingModelOf(vehicle_, params_.control.gravity_mps2);
   // A range scaled as a whole (efficiency, engine out) scales the spool rate of produced thrust
   // too; a range cut (thrust_range) leaves the engine's own rate.

@@ -119,7 +119,9 @@ class FlightSoftware {
   void CheckBrakingHandover(const msg::SensorFrame& f);
   [[nodiscard]] bool ThrustLossReported() const;
   /// The design engine's braking response, its spool rate scaled with a uniformly scaled range.
-  [[nodiscard]] mvm::BrakingModel BrakingModel() const;
+  [[nodiscard]] mvm::BrakingModel BrakingModelNow() const;
+  /// The end of the plan being flown (active_ valid, non-empty trajectory).
+  [[nodiscard]] TimeNs ActivePlanEnd_ns() const;
   /// safe_action: the event's words when they differ from the declaration's default (SafeAction).
   void Declare(mvm::Declared why, TimeNs t_ns, const char* safe_action = nullptr);
   void UpdateLanding(TimeNs t_ns);

@@ -71,6 +71,17 @@ double BrakingDrop_m(const BrakingModel& m, double mass_kg, double v_up_mps, dou
   return kInf;
 }
 
+double IdealBrakingDrop_m(double gravity_mps2, double mass_kg, double v_up_mps, double thrust_N,
+                          double v_end_mps) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!(mass_kg > 0.0) || !(v_end_mps > 0.0)) return kInf;
+  if (v_up_mps >= -v_end_mps) return 0.0;
+  const double a = thrust_N / mass_kg - gravity_mps2;
+  if (!(a > 0.0)) return kInf;
+  if ((-v_up_mps - v_end_mps) / a > 120.0) return kInf;  // as BrakingDrop_m's step cap
+  return (v_up_mps * v_up_mps - v_end_mps * v_end_mps) / (2.0 * a);
+}
+
 double VerticalLandingFuel_kg(const LandingFuelModel& m, double mass_kg, double height_m,
                               double v_up_mps) {
   double h_m = std::max(height_m, 0.0);

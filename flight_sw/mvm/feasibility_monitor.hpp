@@ -71,6 +71,11 @@ struct BrakingModel {
 [[nodiscard]] double BrakingDrop_m(const BrakingModel& m, double mass_kg, double v_up_mps,
                                    double thrust_now_N, double thrust_max_N, double v_end_mps);
 
+/// BrakingDrop_m without lag or rate limit at a constant thrust_N (the plan model's braking):
+/// (v^2 - v_end^2) / 2a, a = thrust_N / m - g; the same 0 / +infinity cases (the 120 s cap included).
+[[nodiscard]] double IdealBrakingDrop_m(double gravity_mps2, double mass_kg, double v_up_mps,
+                                        double thrust_N, double v_end_mps);
+
 struct MonitorInput {
   TimeNs t_ns = 0;
   bool engine_running = false;  ///< the frame's engine state is kRunning (its ranges are valid)

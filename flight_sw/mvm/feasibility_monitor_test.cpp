@@ -44,6 +44,25 @@ TEST_CASE("Braking drop: constant full thrust matches (v0^2 - v_end^2) / 2a", "[
   CHECK(BrakingDrop_m(bm, m, v0, T, T, v_end) == Approx(expected).margin(1e-9));
 }
 
+TEST_CASE("Ideal braking drop: the closed form equals the stepped model without lag", "[mvm][feasibility]") {
+  BrakingModel bm;
+  bm.gravity_mps2 = kG;
+  bm.engine_tau_s = 0.0;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const double v0 : {-2.0, -8.0, -15.0}) {
+    for (const double T : {620.0, 700.0, 900.0}) {
+      INFO("v0 " << v0 << " T " << T);
+      CHECK(IdealBrakingDrop_m(kG, 60.0, v0, T, 0.5) ==
+            Approx(BrakingDrop_m(bm, 60.0, v0, T, T, 0.5)).margin(1e-9));
+    }
+  }
+  CHECK(IdealBrakingDrop_m(kG, 60.0, -0.4, 700.0, 0.5) == 0.0);
+  CHECK(IdealBrakingDrop_m(kG, 60.0, -5.0, 60.0 * kG, 0.5) == kInf);
+  // Past 120 s of braking, as the stepped model: 0.001 m/s^2 from 5 m/s.
+  CHECK(IdealBrakingDrop_m(kG, 60.0, -5.0, 60.0 * (kG + 1e-3), 0.6) == kInf);
+  CHECK(BrakingDrop_m(bm, 60.0, -5.0, 60.0 * (kG + 1e-3), 60.0 * (kG + 1e-3), 0.6) == kInf);
+}
+
 TEST_CASE("Braking drop: first-order engine lag matches the closed form", "[mvm][feasibility][check_case]") {
   BrakingModel bm;
   bm.gravity_mps2 = kG;
