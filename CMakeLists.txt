@@ -8,7 +8,6 @@ include(cmake/dependencies.cmake)
 
 enable_testing()
 include(CTest)
-include(Catch)
 
 # Order follows the dependency graph: common <- link, vehicle_sim, flight_sw <- apps/tests.
 add_subdirectory(tests)   # catch main first; cross-module tests are added at the end

@@ -79,11 +79,31 @@ function(fsvf_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE fsvf_catch_main ${ARG_DEPS})
   fsvf_target_defaults(${name})
-  set(props "")
-  if(ARG_LABELS)
-    set(props PROPERTIES LABELS "${ARG_LABELS}")
-  endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} ${props})
+  fsvf_discover_catch_tests(${name} PREFIX "${name}:" WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} LABELS ${ARG_LABELS})
+endfunction()
+
+# One ctest entry per Catch2 test case, written after every build of the executable by
+# cmake/catch_add_tests.cmake (instead of Catch2's CatchAddTests.cmake: it split names at ';' into
+# entries that ran nothing and passed). Every entry fails when its spec selects no test case.
+function(fsvf_discover_catch_tests target)
+  cmake_parse_arguments(ARG "" "PREFIX;WORKING_DIRECTORY" "LABELS" ${ARGN})
+  set(tests_file "${CMAKE_CURRENT_BINARY_DIR}/${target}_catch_tests.cmake")
+  set(include_file "${CMAKE_CURRENT_BINARY_DIR}/${target}_catch_include.cmake")
+  get_property(emulator TARGET ${target} PROPERTY CROSSCOMPILING_EMULATOR)
+  list(JOIN ARG_LABELS "," labels)
+  add_custom_command(
+    TARGET ${target} POST_BUILD
+    BYPRODUCTS "${tests_file}"
+    COMMAND "${CMAKE_COMMAND}" -D "TEST_EXECUTABLE=$<TARGET_FILE:${target}>" -D "TEST_EXECUTOR=${emulator}"
+            -D "TEST_WORKING_DIR=${ARG_WORKING_DIRECTORY}" -D "TEST_PREFIX=${ARG_PREFIX}"
+            -D "TEST_LABELS=${labels}" -D "CTEST_FILE=${tests_file}"
+            -P "${FSVF_CMAKE_DIR}/catch_add_tests.cmake"
+    VERBATIM)
+  # Not built yet: one entry that fails (the executable is missing), never a silent pass.
+  file(WRITE "${include_file}"
+       "if(EXISTS \"${tests_file}\")\n  include(\"${tests_file}\")\nelse()\n"
+       "  add_test(${target}:NOT_BUILT ${target}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${include_file}")
 endfunction()
 
 # Called once, as the last line of the top CMakeLists.txt: writes the module manifest
