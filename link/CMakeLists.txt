@@ -13,7 +13,8 @@ fsvf_add_library(fsvf_link
     link_endpoint.cpp
     icd.cpp
     link_stats_json.cpp
-  DEPS fsvf_common Boost::system fmt::fmt Threads::Threads nlohmann_json::nlohmann_json)
+    realtime_health.cpp
+  DEPS fsvf_common fsvf_run_record Boost::system fmt::fmt Threads::Threads nlohmann_json::nlohmann_json)
 
 fsvf_add_test(link_codec_test SOURCES codec_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_channel_test SOURCES channel_test.cpp DEPS fsvf_link)
@@ -21,6 +22,7 @@ fsvf_add_test(link_schema_test SOURCES schema_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_transport_test SOURCES transport_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_icd_test SOURCES icd_test.cpp DEPS fsvf_link)
 fsvf_add_test(link_health_test SOURCES realtime_health_test.cpp DEPS fsvf_link)
+fsvf_add_test(link_sequence_test SOURCES sequence_tracker_test.cpp frame_freshness_test.cpp DEPS fsvf_link)
 fsvf_add_executable(link_icd SOURCES tools/link_icd.cpp DEPS fsvf_link)
 fsvf_add_executable(link_ping SOURCES tools/link_ping.cpp DEPS fsvf_link nlohmann_json::nlohmann_json)
 

@@ -19,6 +19,7 @@
 
 #include "link/frame_codec.hpp"
 #include "link/message_codec.hpp"
+#include "link/sequence_tracker.hpp"
 #include "link/test_messages.hpp"
 
 using namespace fsvf;
@@ -39,6 +40,9 @@ struct Tally {
   std::uint64_t sent = 0, intact = 0, rejected = 0, lost = 0;
   std::uint64_t accepted = 0, corrupted_accepted = 0, garbage_bytes = 0;
   DecoderCounters dec;
+  SequenceTracker seq;  ///< fed every accepted frame, as the endpoint does
+  SequenceCounters seq_counters;
+  std::uint64_t inferred_lost = 0;
 };
 
 // Golden frame i: regenerated on demand from the index (a stored copy would be ~150 MB).
@@ -85,6 +89,7 @@ Tally RunChannel(std::uint64_t n_frames, const ChannelParams& p, std::uint64_t s
                           std::memcmp(f.payload.data(), golden + kHeaderSize, f.payload.size()) == 0 &&
                           DecodeMessage(f, m) == MessageStatus::kOk;
           if (!ok) ++t.corrupted_accepted;
+          (void)t.seq.OnFrame(f.seq);
           last_index = idx;
         }
       }
@@ -142,8 +147,9 @@ Tally RunChannel(std::uint64_t n_frames, const ChannelParams& p, std::uint64_t s
   }
   drain();
   t.dec = dec.Counters();
+  t.seq_counters = t.seq.Counters();
   // Frames after the last accepted one are missing too, but no later sequence number reveals them.
-  t.dec.frames_lost += n_frames - 1 - static_cast<std::uint64_t>(last_index);
+  t.inferred_lost = t.seq_counters.Lost() + (n_frames - 1 - static_cast<std::uint64_t>(last_index));
   return t;
 }
 
@@ -156,19 +162,21 @@ void CheckReconciles(const Tally& t, std::uint64_t n, const char* what) {
               static_cast<unsigned long long>(t.dec.crc_failures),
               static_cast<unsigned long long>(t.dec.bad_length), static_cast<unsigned long long>(t.dec.resyncs),
               static_cast<unsigned long long>(t.dec.bytes_discarded),
-              static_cast<unsigned long long>(t.dec.sequence_gaps),
-              static_cast<unsigned long long>(t.dec.frames_lost));
+              static_cast<unsigned long long>(t.seq_counters.gaps),
+              static_cast<unsigned long long>(t.inferred_lost));
   INFO("sent " << t.sent << " intact " << t.intact << " rejected " << t.rejected << " lost " << t.lost
                << " accepted " << t.accepted << " crc " << t.dec.crc_failures << " bad_len "
                << t.dec.bad_length << " discarded " << t.dec.bytes_discarded << " gaps "
-               << t.dec.sequence_gaps << " inferred lost " << t.dec.frames_lost);
+               << t.seq_counters.gaps << " inferred lost " << t.inferred_lost);
   CHECK(t.sent == n);
   CHECK(t.corrupted_accepted == 0);
   CHECK(t.sent == t.accepted + t.rejected + t.lost);
   CHECK(t.accepted == t.intact);
   CHECK(t.dec.frames_accepted == t.accepted);
-  CHECK(t.dec.frames_lost == t.rejected + t.lost);
-  CHECK(t.dec.sequence_resets == 0);
+  CHECK(t.inferred_lost == t.rejected + t.lost);
+  CHECK(t.seq_counters.resets == 0);
+  CHECK(t.seq_counters.duplicates == 0);
+  CHECK(t.seq_counters.late == 0);
   CHECK(t.dec.bytes_in == t.dec.bytes_accepted + t.dec.bytes_discarded);  // nothing left buffered
   // Damaged frames whose header survived are rejected by CRC or length check: never more rejects
   // than discarded bytes, and at least some at these rates.

@@ -146,7 +146,7 @@ TEST_CASE("decoder gives the same frames for 1-byte and random chunking", "[link
     for (std::size_t i = 0; i < sent.size(); ++i) REQUIRE(testing::BitEqual(c.messages[i], sent[i]));
     CHECK(c.statuses.empty());
     CHECK(dec.Counters().bytes_discarded == 0);
-    CHECK(dec.Counters().frames_lost == 0);
+    for (std::size_t i = 0; i < c.seqs.size(); ++i) CHECK(c.seqs[i] == static_cast<std::uint16_t>(i));
     CHECK(dec.Counters().bytes_accepted == stream.size());
   }
 }
@@ -177,7 +177,7 @@ TEST_CASE("decoder resynchronises after garbage, including fake sync words", "[l
   CHECK(k.bytes_discarded == garbage);
   CHECK(k.bytes_in == k.bytes_accepted + k.bytes_discarded + dec.Buffered());
   CHECK(k.resyncs > 0);
-  CHECK(k.frames_lost == 0);
+  for (std::size_t i = 0; i < c.seqs.size(); ++i) CHECK(c.seqs[i] == static_cast<std::uint16_t>(i));
 }
 
 TEST_CASE("decoder statuses: bad length, bad version, unknown id, wrong length for the id",
@@ -231,21 +231,6 @@ TEST_CASE("decoder statuses: bad length, bad version, unknown id, wrong length f
     CHECK(DecodeMessage(f, m, &bad) == MessageStatus::kBadValue);
     CHECK(DescOf<msg::ActuatorCommand>().fields[bad].name == "engine");
   }
-}
-
-TEST_CASE("sequence gaps count lost frames; a restart is not a loss", "[link][codec]") {
-  FrameDecoder dec(MessageIdTable());
-  std::vector<std::uint8_t> stream;
-  msg::ActuatorCommand a;
-  for (const int s : {65534, 65535, 0, 3, 4, 10, 2}) {  // wraps, gaps 2 and 5, then back
-    const auto f = Encode(a, static_cast<std::uint16_t>(s));
-    stream.insert(stream.end(), f.begin(), f.end());
-  }
-  const Collected c = DecodeAll(dec, stream, [] { return std::size_t{100}; });
-  CHECK(c.messages.size() == 7);
-  CHECK(dec.Counters().sequence_gaps == 2);
-  CHECK(dec.Counters().frames_lost == 7);
-  CHECK(dec.Counters().sequence_resets == 1);
 }
 
 TEST_CASE("encoder refuses oversize payloads and short buffers", "[link][codec]") {

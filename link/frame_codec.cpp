@@ -113,17 +113,6 @@ DecodeStatus FrameDecoder::Next(Frame& out) {
     return DecodeStatus::kBadLength;
   }
   const std::uint16_t seq = Rd16(p + 4);
-  if (have_seq_) {
-    const auto gap = static_cast<std::uint16_t>(seq - last_seq_ - 1U);
-    if (gap >= 0x8000U) {
-      ++counters_.sequence_resets;  // went back or repeated: a restarted peer, not a loss
-    } else if (gap > 0) {
-      ++counters_.sequence_gaps;
-      counters_.frames_lost += gap;
-    }
-  }
-  have_seq_ = true;
-  last_seq_ = seq;
   out.version = p[2];
   out.id = p[3];
   out.seq = seq;

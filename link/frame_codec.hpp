@@ -6,7 +6,8 @@
 //   8 .. 8+len-1 payload | 8+len .. 8+len+3 CRC-32C over bytes 2 .. 8+len-1 (header after sync + payload)
 // The streaming decoder accepts arbitrary chunks, resynchronises after garbage by rescanning from the
 // byte after a rejected sync (so a good frame hidden behind a corrupted header is still found) and
-// reports one status per event. Sequence gaps infer the number of frames lost on the way.
+// reports one status per event. What the sequence numbers say is the endpoint's to judge, after the
+// message's values are checked too (link/sequence_tracker.hpp).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -59,9 +60,6 @@ struct DecoderCounters {
   std::uint64_t bad_version = 0;
   std::uint64_t unknown_id = 0;
   std::uint64_t resyncs = 0;           ///< times the decoder lost sync (start of a discard run)
-  std::uint64_t sequence_gaps = 0;     ///< gap events (seq jumped forward by more than one)
-  std::uint64_t frames_lost = 0;       ///< frames missing according to the sequence numbers
-  std::uint64_t sequence_resets = 0;   ///< seq went back (peer restarted, duplicate): not counted as loss
 };
 
 class FrameDecoder {
@@ -77,8 +75,6 @@ class FrameDecoder {
 
   [[nodiscard]] const DecoderCounters& Counters() const { return counters_; }
   [[nodiscard]] std::size_t Buffered() const { return tail_ - head_; }
-  /// Forget the sequence history (e.g. after a handshake) without touching counters.
-  void ResetSequence() { have_seq_ = false; }
 
  private:
   void Discard(std::size_t n);
@@ -88,8 +84,6 @@ class FrameDecoder {
   std::size_t head_ = 0;
   std::size_t tail_ = 0;
   bool in_sync_ = true;
-  bool have_seq_ = false;
-  std::uint16_t last_seq_ = 0;
   DecoderCounters counters_;
 };
 

@@ -20,6 +20,13 @@ const char* PollStatusName(PollStatus s) {
   return "?";
 }
 
+Invalidity LinkEndInvalidity(PollStatus s) {
+  const run::InvalidKind kind = s == PollStatus::kPeerLost     ? run::InvalidKind::kPeerLost
+                                : s == PollStatus::kPeerClosed ? run::InvalidKind::kPeerClosed
+                                                               : run::InvalidKind::kLinkError;
+  return Invalidity{kind, std::string("link: ") + PollStatusName(s)};
+}
+
 LinkEndpoint::LinkEndpoint(std::unique_ptr<Transport> transport, const EndpointParams& params)
     : transport_(std::move(transport)),
       params_(params),
@@ -60,18 +67,25 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
       if (ds != DecodeStatus::kFrame) continue;  // counted by the decoder
       AnyMessage m;
       if (DecodeMessage(f, m) != MessageStatus::kOk) {
-        ++bad_value_;
+        ++bad_value_;  // before the sequence is looked at: a rejected frame says nothing of it
         continue;
       }
+      if (!Delivered(sequence_.OnFrame(f.seq))) continue;  // a duplicate or an implausible jump
       monitor_.OnValidFrame(MonotonicNowNs());
       ++frames_in_;
       if (agreed_) {
         if (const auto* hs = std::get_if<msg::Handshake>(&m)) {
-          if (hs->reserved[0] == 0) {  // the peer has not got ours yet
+          // The peer has not got ours yet: answer, at most once per kHandshakeReplyInterval (a flood
+          // of Handshakes must not make this endpoint send as many).
+          const TimeNs now = MonotonicNowNs();
+          if (hs->reserved[0] == 0 &&
+              (handshake_replies_ == 0 || now - last_handshake_reply_ns_ >= kHandshakeReplyIntervalNs)) {
             msg::Handshake h = local_hs_;
-            h.t_ns = MonotonicNowNs();
+            h.t_ns = now;
             h.reserved[0] = 1;
             Send(h);
+            ++handshake_replies_;
+            last_handshake_reply_ns_ = now;
           }
           continue;
         }
@@ -89,6 +103,7 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
     const PeerState before = monitor_.State();
     const PeerState ps = monitor_.Check(now);
     if (ps == PeerState::kLost && before == PeerState::kAlive) {
+      sequence_.Reset();  // a peer that comes back may have restarted: its numbers start anew
       r.status = PollStatus::kPeerLost;  // the transition, reported once at the moment it happens
       return r;
     }
@@ -131,33 +146,51 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
   }
 }
 
-DrainResult LinkEndpoint::DrainLatest() {
+namespace {
+/// Keeps `m` in `slot` if its step is the highest so far (not above max_step); counts the others.
+template <class Msg>
+void KeepNewest(std::optional<Msg>& slot, const Msg& m, std::uint32_t max_step, DrainResult& d) {
+  if (m.step > max_step) {
+    ++d.beyond_step;
+  } else if (!slot) {
+    slot = m;
+  } else if (m.step > slot->step) {
+    slot = m;
+    ++d.superseded;
+  } else {
+    ++d.out_of_order;  // the same step again, or an older one: the kept one stays
+  }
+}
+}  // namespace
+
+DrainResult LinkEndpoint::DrainLatest(std::uint32_t max_step) {
   DrainResult d;
+  const auto finish = [&](PollStatus status) {
+    d.status = status;
+    superseded_ += d.superseded;
+    drain_out_of_order_ += d.out_of_order;
+    drain_beyond_step_ += d.beyond_step;
+    return d;
+  };
   // Bounded like Poll: a peer sending valid messages faster than they are decoded cannot keep the
   // caller here (1024 messages is 100 s of frames at 10 ms).
   for (int n = 0;; ++n) {
     if (n == 1024) {
       ++drain_budget_hits_;
-      d.status = (d.frame || d.command) ? PollStatus::kMessage : PollStatus::kTimeout;
-      return d;
+      return finish((d.frame || d.command) ? PollStatus::kMessage : PollStatus::kTimeout);
     }
     const PollResult r = Poll(0);
     if (r.status != PollStatus::kMessage) {
       const bool any = d.frame.has_value() || d.command.has_value();
-      d.status = (r.status == PollStatus::kTimeout && any) ? PollStatus::kMessage : r.status;
-      return d;
+      return finish((r.status == PollStatus::kTimeout && any) ? PollStatus::kMessage : r.status);
     }
-    bool replaced = false;
     if (const auto* f = std::get_if<msg::SensorFrame>(&r.message)) {
-      replaced = d.frame.has_value();
-      d.frame = *f;
+      KeepNewest(d.frame, *f, max_step, d);
+      if (f->end_of_run != 0 && f->step <= max_step && (!d.end_of_run_step || f->step > *d.end_of_run_step)) {
+        d.end_of_run_step = f->step;
+      }
     } else if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
-      replaced = d.command.has_value();
-      d.command = *c;
-    }
-    if (replaced) {
-      ++d.superseded;
-      ++superseded_;
+      KeepNewest(d.command, *c, max_step, d);
     }
   }
 }
@@ -192,7 +225,7 @@ HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const ms
   o.reason = hm.Reason();
   o.peer = hm.Peer();
   agreed_ = o.Ok();
-  if (agreed_) decoder_->ResetSequence();
+  if (agreed_) sequence_.Reset();
   return o;
 }
 
@@ -211,9 +244,17 @@ LinkStats LinkEndpoint::Stats() const {
   s.bad_value = bad_value_;
   s.resyncs = d.resyncs;
   s.bytes_discarded = d.bytes_discarded;
-  s.sequence_gaps = d.sequence_gaps;
-  s.frames_lost = d.frames_lost;
-  s.sequence_resets = d.sequence_resets;
+  const SequenceCounters& q = sequence_.Counters();
+  s.sequence_gaps = q.gaps;
+  s.frames_lost = q.Lost();
+  s.sequence_resets = q.resets;
+  s.frames_received = q.received;
+  s.frames_late = q.late;
+  s.frames_duplicate = q.duplicates;
+  s.frames_implausible = q.implausible;
+  s.drain_out_of_order = drain_out_of_order_;
+  s.drain_beyond_step = drain_beyond_step_;
+  s.handshake_replies = handshake_replies_;
   s.frames_dropped_out = t.frames_dropped;
   s.write_errors = t.write_errors;
   s.read_errors = t.read_errors;

@@ -10,6 +10,7 @@
 // port, device). Peer Handshakes arriving after agreement are answered here, never surfaced.
 // One thread owns an endpoint (the G&C task or the simulator loop): it is not thread-safe.
 #include <array>
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -22,6 +23,8 @@
 #include "link/link_monitor.hpp"
 #include "link/message_codec.hpp"
 #include "link/link_recording.hpp"
+#include "link/realtime_health.hpp"
+#include "link/sequence_tracker.hpp"
 #include "link/transport.hpp"
 
 namespace fsvf::link {
@@ -35,6 +38,9 @@ struct EndpointParams {
   std::size_t drain_budget_bytes = std::size_t{64} * 1024;
 };
 
+/// After the agreement a peer's Handshake that says it has not got ours is answered at most this often.
+inline constexpr TimeNs kHandshakeReplyIntervalNs = 100 * kNsPerMs;
+
 enum class PollStatus : std::uint8_t {
   kMessage,     ///< `message` holds a valid message
   kTimeout,     ///< nothing valid within the timeout
@@ -44,21 +50,31 @@ enum class PollStatus : std::uint8_t {
   kError,       ///< OS error on the transport (counted)
 };
 [[nodiscard]] const char* PollStatusName(PollStatus s);
+/// The invalid-run kind and sentence of a poll status that ends a run (kPeerLost, kPeerClosed,
+/// kError; anything else reads as a link error).
+[[nodiscard]] Invalidity LinkEndInvalidity(PollStatus s);
 
 struct PollResult {
   PollStatus status = PollStatus::kTimeout;
   AnyMessage message;  ///< valid iff status == kMessage
 };
 
-/// Latest wins: what one DrainLatest found.
+/// Latest wins: what one DrainLatest found. "Newest" is by step (the period a message belongs to),
+/// not by arrival: a message that arrives after one of a later step (a replay, a reordered datagram)
+/// never replaces it.
 struct DrainResult {
   /// kMessage: at least one valid message was taken; otherwise what ended the drain (kTimeout: the
   /// transport is empty; kPeerLost, kPeerClosed, kError as in Poll). Messages found before a
   /// kPeerClosed/kError are still returned (status is then the fault).
   PollStatus status = PollStatus::kTimeout;
-  std::optional<msg::SensorFrame> frame;        ///< the newest SensorFrame of this drain
-  std::optional<msg::ActuatorCommand> command;  ///< the newest ActuatorCommand of this drain
-  std::uint32_t superseded = 0;                 ///< valid messages replaced by a newer one here
+  std::optional<msg::SensorFrame> frame;        ///< the SensorFrame of the highest step (<= max_step)
+  std::optional<msg::ActuatorCommand> command;  ///< the ActuatorCommand of the highest step (<= max_step)
+  /// The highest step of an end_of_run SensorFrame (<= max_step) in this drain, even when a frame of
+  /// a higher step came too: the end of the run is never lost behind another frame.
+  std::optional<std::uint32_t> end_of_run_step;
+  std::uint32_t superseded = 0;    ///< valid messages replaced by one of a higher step here
+  std::uint32_t out_of_order = 0;  ///< valid messages of a lower step than one already taken here
+  std::uint32_t beyond_step = 0;   ///< valid messages of a step above max_step: not taken
 };
 
 struct HandshakeOutcome {
@@ -81,9 +97,16 @@ struct LinkStats {
   std::uint64_t bad_value = 0;          ///< valid CRC, an enum/flag out of range
   std::uint64_t resyncs = 0;
   std::uint64_t bytes_discarded = 0;
-  std::uint64_t sequence_gaps = 0;
-  std::uint64_t frames_lost = 0;        ///< inferred from sequence numbers
-  std::uint64_t sequence_resets = 0;
+  std::uint64_t sequence_gaps = 0;      ///< forward sequence steps by more than one
+  std::uint64_t frames_lost = 0;        ///< never arrived (sequence numbers; late arrivals do not count)
+  std::uint64_t sequence_resets = 0;    ///< the sequence count started again (two frames after a jump)
+  std::uint64_t frames_received = 0;    ///< distinct sequence numbers that arrived (loss denominator)
+  std::uint64_t frames_late = 0;        ///< arrived behind a newer frame (reordered on the way): delivered
+  std::uint64_t frames_duplicate = 0;   ///< a sequence number seen before (replayed, duplicated): dropped
+  std::uint64_t frames_implausible = 0; ///< a sequence jump beyond the window (forged, stale): dropped
+  std::uint64_t drain_out_of_order = 0; ///< DrainLatest: a lower step than one already taken (not kept)
+  std::uint64_t drain_beyond_step = 0;  ///< DrainLatest: a step above the caller's bound (not kept)
+  std::uint64_t handshake_replies = 0;  ///< answers to the peer's Handshakes after the agreement
   std::uint64_t frames_dropped_out = 0; ///< outbound frames dropped (queue or socket buffer full)
   std::uint64_t write_errors = 0;
   std::uint64_t read_errors = 0;
@@ -111,9 +134,10 @@ class LinkEndpoint {
   PollResult Poll(TimeNs timeout_ns);
 
   /// Latest wins, once per period: reads everything the transport holds now (never waits; at most
-  /// drain_budget_bytes), keeps the newest SensorFrame and the newest ActuatorCommand and counts the
-  /// ones they superseded. Handshakes are answered as in Poll.
-  DrainResult DrainLatest();
+  /// drain_budget_bytes), keeps the SensorFrame and the ActuatorCommand of the highest step not above
+  /// `max_step` (a message of a later step than the caller can have asked for is not genuine) and
+  /// counts the others. Handshakes are answered as in Poll.
+  DrainResult DrainLatest(std::uint32_t max_step = UINT32_MAX);
 
   /// Records every chunk of received bytes with its time (see link_recording.hpp); nullptr: off.
   /// The recorder must outlive the endpoint's use.
@@ -138,6 +162,7 @@ class LinkEndpoint {
   std::unique_ptr<Transport> transport_;
   EndpointParams params_;
   std::unique_ptr<FrameDecoder> decoder_;  // 1 kB of buffers: on the heap once, not per call
+  SequenceTracker sequence_;
   LinkMonitor monitor_;
   std::array<std::uint8_t, kMaxFrameSize> tx_{};
   std::array<std::uint8_t, 2048> rx_{};
@@ -150,6 +175,10 @@ class LinkEndpoint {
   std::uint64_t peer_closed_events_ = 0;
   std::uint64_t superseded_ = 0;
   std::uint64_t drain_budget_hits_ = 0;
+  std::uint64_t drain_out_of_order_ = 0;
+  std::uint64_t drain_beyond_step_ = 0;
+  std::uint64_t handshake_replies_ = 0;
+  TimeNs last_handshake_reply_ns_ = 0;
   LinkRecordWriter* recorder_ = nullptr;
   bool agreed_ = false;
   msg::Handshake local_hs_{};

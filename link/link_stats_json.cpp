@@ -19,6 +19,13 @@ nlohmann::json ToJson(const LinkStats& s) {
           {"sequence_gaps", s.sequence_gaps},
           {"frames_lost", s.frames_lost},
           {"sequence_resets", s.sequence_resets},
+          {"frames_received", s.frames_received},
+          {"frames_late", s.frames_late},
+          {"frames_duplicate", s.frames_duplicate},
+          {"frames_implausible", s.frames_implausible},
+          {"drain_out_of_order", s.drain_out_of_order},
+          {"drain_beyond_step", s.drain_beyond_step},
+          {"handshake_replies", s.handshake_replies},
           {"frames_dropped_out", s.frames_dropped_out},
           {"write_errors", s.write_errors},
           {"read_errors", s.read_errors},
@@ -33,10 +40,11 @@ nlohmann::json ToJson(const LinkStats& s) {
 
 std::string SummaryLine(const LinkStats& s) {
   return fmt::format(
-      "link: {} frames in ({} superseded, {} lost), rejected: {} crc, {} length, {} version, {} id, {} value; "
-      "{} resyncs, {} bytes discarded, {} foreign datagrams",
-      s.frames_in, s.frames_superseded, s.frames_lost, s.crc_errors, s.bad_length, s.bad_version, s.unknown_id,
-      s.bad_value, s.resyncs, s.bytes_discarded, s.foreign_datagrams);
+      "link: {} frames in ({} superseded, {} late, {} lost), rejected: {} crc, {} length, {} version, {} id, "
+      "{} value, {} duplicate, {} implausible sequence; {} resyncs, {} bytes discarded, {} foreign datagrams",
+      s.frames_in, s.frames_superseded, s.frames_late, s.frames_lost, s.crc_errors, s.bad_length, s.bad_version,
+      s.unknown_id, s.bad_value, s.frames_duplicate, s.frames_implausible, s.resyncs, s.bytes_discarded,
+      s.foreign_datagrams);
 }
 
 }  // namespace fsvf::link

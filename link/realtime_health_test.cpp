@@ -23,23 +23,24 @@ TEST_CASE("command age: on time, late, stale never applied, the held command age
   for (std::uint32_t k = 0; k < 30; ++k) CHECK(t.OnRelease(k, std::nullopt) == CommandDecision::kNone);
   CHECK_FALSE(t.Exceeded());
   CHECK(t.Stats().held == 0);
-  CHECK(t.OnRelease(30, 30) == CommandDecision::kApply);   // age 0
-  CHECK(t.OnRelease(31, 30) == CommandDecision::kApply);   // age 1: nominal
-  CHECK(t.OnRelease(32, 30) == CommandDecision::kApplyLate);  // age 2: late, applied
-  CHECK(t.OnRelease(33, 30) == CommandDecision::kApplyLate);  // age 3: late, applied
-  CHECK(t.OnRelease(34, 30) == CommandDecision::kStale);   // age 4: stale, held instead
-  CHECK(t.OnRelease(35, 40) == CommandDecision::kStale);   // from the future (corrupt step): never applied
-  CHECK(t.AgePeriods() == 5);                              // the command of step 30 is still in effect
+  CHECK(t.Stats().periods == 0);
+  CHECK(t.OnRelease(30, 30) == CommandDecision::kApply);      // age 0
+  CHECK(t.OnRelease(32, 31) == CommandDecision::kApply);      // age 1: on time
+  CHECK(t.OnRelease(35, 33) == CommandDecision::kApplyLate);  // age 2: late, applied
+  CHECK(t.OnRelease(39, 36) == CommandDecision::kApplyLate);  // age 3: late, applied
+  CHECK(t.OnRelease(44, 40) == CommandDecision::kStale);      // age 4: stale, held instead
+  CHECK(t.OnRelease(45, 50) == CommandDecision::kStale);      // from the future (corrupt step): never applied
+  CHECK(t.AgePeriods() == 9);                                 // the command of step 36 is still in effect
   CHECK(t.Stats().late == 2);
   CHECK(t.Stats().stale == 2);
   CHECK(t.Stats().held == 2);
-  for (std::uint32_t k = 36; k <= 40; ++k) t.OnRelease(k, std::nullopt);
+  t.OnRelease(46, std::nullopt);
   CHECK(t.AgePeriods() == 10);
-  CHECK_FALSE(t.Exceeded());                               // 10 is the limit itself
-  t.OnRelease(41, std::nullopt);
-  CHECK(t.Exceeded());                                     // 11 > 10: run invalid
+  CHECK_FALSE(t.Exceeded());                                  // 10 is the limit itself
+  t.OnRelease(47, std::nullopt);
+  CHECK(t.Exceeded());                                        // 11 > 10: run invalid
   CHECK(t.Stats().max_age_periods == 11);
-  CHECK(t.OnRelease(42, 41) == CommandDecision::kApply);   // a fresh one resets the age
+  CHECK(t.OnRelease(48, 47) == CommandDecision::kApply);      // a fresh one resets the age
   CHECK_FALSE(t.Exceeded());
   // Quantiles of the applied ages {0, 1, 2, 3, 1}: nearest rank.
   CHECK(t.Stats().applied == 5);
@@ -49,12 +50,170 @@ TEST_CASE("command age: on time, late, stale never applied, the held command age
   CHECK_FALSE(CommandAgeStats{}.Quantile(0.5).has_value());  // no command: null, never 0
 }
 
+TEST_CASE("a command not newer than the one in effect is never applied (replay, reordering)",
+          "[link][health]") {
+  CommandAgeTracker t(ValidityLimits{});
+  CHECK(t.OnRelease(100, 99) == CommandDecision::kApply);
+  CHECK(t.OnRelease(101, 100) == CommandDecision::kApply);
+  // The command answering step 98 arrives after the one for 100 (a replay 20 ms old, or a datagram
+  // overtaken on the way): its age (3) would be acceptable, its order is not.
+  CHECK(t.OnRelease(102, 98) == CommandDecision::kOld);
+  CHECK(t.OnRelease(103, 100) == CommandDecision::kOld);  // the one in effect, again
+  CHECK(t.AppliedStep() == 100u);
+  CHECK(t.AgePeriods() == 3);
+  CHECK(t.OnRelease(104, 101) == CommandDecision::kApplyLate);  // newer: applied (age 3)
+  CHECK(t.Stats().old == 2);
+  CHECK(t.Stats().held == 2);
+  CHECK(t.Stats().applied == 3);
+}
+
 TEST_CASE("frame loss fraction: judged from 100 frames on", "[link][health]") {
   const ValidityLimits lim;
   CHECK_FALSE(FrameLossFraction(50, 49, lim).has_value());
   CHECK(FrameLossFraction(95, 4, lim) == std::nullopt);
   CHECK(*FrameLossFraction(95, 5, lim) == Approx(0.05));
   CHECK(*FrameLossFraction(1000, 0, lim) == 0.0);
+}
+
+namespace {
+/// The simulator's view after `periods` releases with one command each, `held` of them (from the
+/// start) flown on a command `hold` periods old.
+HealthObservation SimObservation(const CommandAgeTracker& t, std::uint32_t k) {
+  HealthObservation o;
+  o.loop_name = "the simulator loop";
+  o.inbound_name = "commands";
+  o.commands = &t;
+  o.step = k;
+  o.since_fresh_command_ns = 0;
+  return o;
+}
+/// Releases with holds of `hold` periods (hold - 1 periods without a fresh command, then one) until
+/// `held_old` periods flew on a command older than kHeldAgePeriods, then on-time commands up to `total`.
+std::uint32_t Fly(CommandAgeTracker& t, std::uint32_t hold, std::uint64_t held_old, std::uint32_t total) {
+  std::uint32_t k = 0;
+  t.OnRelease(k, k);
+  while (t.Stats().held_old < held_old) {
+    ++k;
+    t.OnRelease(k, (k % hold == 0) ? std::optional<std::uint32_t>(k) : std::nullopt);
+  }
+  while (t.Stats().periods < total) {
+    ++k;
+    t.OnRelease(k, k);
+  }
+  return k;
+}
+}  // namespace
+
+TEST_CASE("validity: the stall limit is 500 ms by default, 500 valid and 501 invalid", "[link][health]") {
+  const ValidityLimits lim;
+  HealthObservation o;
+  o.loop_name = "the G&C task";
+  o.max_wakeup_late_ns = 500 * kNsPerMs;
+  CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+  o.max_wakeup_late_ns = 501 * kNsPerMs;
+  const auto inv = JudgeRealtimeHealth(o, lim);
+  REQUIRE(inv.has_value());
+  CHECK(inv->kind == run::InvalidKind::kStalled);
+  CHECK(inv->reason == "stalled: the G&C task woke 501 ms late (limit 500 ms)");
+  // The own stall comes first: it is the cause of whatever the link then saw.
+  o.peer = PeerEnd::kLost;
+  CHECK(JudgeRealtimeHealth(o, lim)->kind == run::InvalidKind::kStalled);
+  o.max_wakeup_late_ns = 0;
+  CHECK(JudgeRealtimeHealth(o, lim)->kind == run::InvalidKind::kPeerLost);
+}
+
+TEST_CASE("validity: frame loss limit 5 % of the expected frames, judged at the end", "[link][health]") {
+  const ValidityLimits lim;
+  HealthObservation o;
+  o.inbound_name = "sensor frames";
+  o.frames_received = 950;
+  o.frames_lost = 50;  // 5.0 %: the limit itself
+  o.whole_run = true;
+  CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+  o.frames_received = 940;
+  o.frames_lost = 60;  // 6 %
+  const auto inv = JudgeRealtimeHealth(o, lim);
+  REQUIRE(inv.has_value());
+  CHECK(inv->kind == run::InvalidKind::kFrameLoss);
+  CHECK(inv->reason == "link: 6.0 % of the sensor frames lost (limit 5.0 %)");
+  o.whole_run = false;  // during the run the fraction is not judged yet
+  CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+  o.whole_run = true;
+  o.frames_received = 90;  // 99 frames: not judged at all
+  o.frames_lost = 9;
+  CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+}
+
+TEST_CASE("validity: periods on a held command, at most 5 % of the run and 50 of any 100", "[link][health]") {
+  const ValidityLimits lim;
+  SECTION("whole run: 5 % valid, 6 % invalid") {
+    CommandAgeTracker t(lim);
+    std::uint32_t k = Fly(t, 5, 50, 1000);  // holds of 5 periods: 2 of each flown on a 3- and 4-period old command
+    CHECK(t.Stats().held_old == 50);
+    CHECK(t.Stats().periods == 1000);
+    HealthObservation o = SimObservation(t, k);
+    CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+    o.whole_run = true;
+    CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+    CommandAgeTracker u(lim);
+    k = Fly(u, 5, 60, 1000);
+    o = SimObservation(u, k);
+    CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());  // not judged before the end
+    o.whole_run = true;
+    const auto inv = JudgeRealtimeHealth(o, lim);
+    REQUIRE(inv.has_value());
+    CHECK(inv->kind == run::InvalidKind::kCommandsHeld);
+    CHECK(inv->reason == "commands held: 6.0 % of the periods flown on a command older than 2 periods "
+                         "(60 of 1000; limit 5.0 %)");
+  }
+  SECTION("window: 50 of 100 valid, 51 invalid at once") {
+    // Holds of 10 periods (each under the command-age limit): 7 periods of every 10 on a command
+    // 3..9 periods old.
+    CommandAgeTracker t(lim);
+    std::uint32_t k = Fly(t, 10, 50, 0);
+    CHECK(t.Stats().held_old_max_in_window == 50);
+    CHECK_FALSE(JudgeRealtimeHealth(SimObservation(t, k), lim).has_value());
+    while (t.Stats().held_old_max_in_window == 50) {
+      ++k;
+      t.OnRelease(k, (k % 10 == 0) ? std::optional<std::uint32_t>(k) : std::nullopt);
+    }
+    REQUIRE(t.Stats().held_old_max_in_window == 51);
+    const auto inv = JudgeRealtimeHealth(SimObservation(t, k), lim);
+    REQUIRE(inv.has_value());
+    CHECK(inv->kind == run::InvalidKind::kCommandsHeld);
+  }
+  SECTION("a one-period hold is release jitter, never counted") {
+    CommandAgeTracker t(lim);
+    for (std::uint32_t k = 0; k < 1000; ++k) t.OnRelease(k, (k % 2 == 0) ? std::optional<std::uint32_t>(k) : std::nullopt);
+    CHECK(t.Stats().held == 500);
+    CHECK(t.Stats().held_old == 0);
+    HealthObservation o = SimObservation(t, 999);
+    o.whole_run = true;
+    CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+  }
+}
+
+TEST_CASE("validity: command age over 10 periods, and no command for the peer timeout", "[link][health]") {
+  const ValidityLimits lim;
+  CommandAgeTracker t(lim);
+  t.OnRelease(0, 0);
+  for (std::uint32_t k = 1; k <= 10; ++k) t.OnRelease(k, std::nullopt);
+  HealthObservation o = SimObservation(t, 10);
+  CHECK_FALSE(JudgeRealtimeHealth(o, lim).has_value());
+  t.OnRelease(11, std::nullopt);
+  o.step = 11;
+  const auto inv = JudgeRealtimeHealth(o, lim);
+  REQUIRE(inv.has_value());
+  CHECK(inv->kind == run::InvalidKind::kCommandAge);
+  CHECK(inv->reason == "command age 11 periods at step 11 (limit 10): no fresh command from flight_sw in time");
+  CommandAgeTracker u(lim);
+  o = SimObservation(u, 0);
+  o.peer_timeout_ns = 30 * kNsPerSecond;
+  o.since_fresh_command_ns = 30 * kNsPerSecond + 1;
+  const auto none = JudgeRealtimeHealth(o, lim);
+  REQUIRE(none.has_value());
+  CHECK(none->kind == run::InvalidKind::kNoCommand);
+  CHECK(none->reason == "link: no command for 30 s");
 }
 
 TEST_CASE("a link recording replays its bytes exactly, bad files are clear errors", "[link][recording]") {

@@ -483,3 +483,117 @@ TEST_CASE("UDP: DrainLatest keeps the newest frame, counts the superseded ones, 
   CHECK(drains > 1);
   CHECK(fsw.Stats().drain_budget_hits > 0);
 }
+
+TEST_CASE("UDP: DrainLatest keeps the highest step, not the last arrival; replays and steps beyond the bound lose",
+          "[link][transport][udp][latest]") {
+  UdpPair p = MakeUdpPair();
+  UdpTransport& peer = *p.a;
+  LinkEndpoint sim(std::move(p.b), {.role = Role::kVehicleSim});
+  std::uint8_t frame[kMaxFrameSize];
+  auto command = [&](std::uint32_t step, std::uint16_t seq) {
+    msg::ActuatorCommand c;
+    c.step = step;
+    c.thrust_cmd_N = step;
+    return std::vector<std::uint8_t>(frame, frame + EncodeMessage(c, seq, frame));
+  };
+  // The command of step 813, then the one of step 811 re-sent with its own (old) sequence number,
+  // then again re-encoded with a fresh one, then one for a frame not sent yet (step 900).
+  const auto c811 = command(811, 1);
+  peer.Write(command(812, 2));
+  peer.Write(command(813, 3));
+  peer.Write(c811);               // an exact replay: its sequence number is behind, not seen here
+  peer.Write(command(811, 4));    // re-sequenced: a new number, an old step
+  peer.Write(command(900, 5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const DrainResult d = sim.DrainLatest(820);
+  REQUIRE(d.command.has_value());
+  CHECK(d.command->step == 813);
+  CHECK(d.superseded == 1);    // 812 by 813
+  CHECK(d.out_of_order == 2);  // the two 811s
+  CHECK(d.beyond_step == 1);   // 900
+  // The same bytes once more: the sequence number was seen, dropped before any step is looked at.
+  peer.Write(command(813, 3));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const DrainResult again = sim.DrainLatest(820);
+  CHECK_FALSE(again.command.has_value());
+  const LinkStats s = sim.Stats();
+  CHECK(s.frames_duplicate == 1);
+  CHECK(s.frames_late == 1);  // sequence 1 after 3: reordered, delivered, not lost
+  CHECK(s.frames_lost == 0);
+  CHECK(s.drain_out_of_order == 2);
+  CHECK(s.drain_beyond_step == 1);
+}
+
+TEST_CASE("UDP: the end of the run survives a later frame in the same drain", "[link][transport][udp][latest]") {
+  UdpPair p = MakeUdpPair();
+  UdpTransport& peer = *p.a;
+  LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
+  std::uint8_t frame[kMaxFrameSize];
+  msg::SensorFrame end;
+  end.step = 3001;
+  end.end_of_run = 1;
+  peer.Write({frame, EncodeMessage(end, 1, frame)});
+  msg::SensorFrame later;
+  later.step = 3400;  // a frame of another run, behind the end
+  peer.Write({frame, EncodeMessage(later, 2, frame)});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const DrainResult d = fsw.DrainLatest();
+  REQUIRE(d.end_of_run_step.has_value());
+  CHECK(*d.end_of_run_step == 3001);
+  REQUIRE(d.frame.has_value());
+  CHECK(d.frame->step == 3400);
+}
+
+TEST_CASE("a frame rejected for a bad value does not move the sequence count", "[link][transport][udp]") {
+  UdpPair p = MakeUdpPair();
+  UdpTransport& peer = *p.a;
+  LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
+  std::uint8_t frame[kMaxFrameSize];
+  msg::SensorFrame s;
+  for (std::uint16_t q = 0; q < 3; ++q) peer.Write({frame, EncodeMessage(s, q, frame)});
+  // A command with engine request 9 (no such request), a valid CRC and sequence number 100.
+  msg::ActuatorCommand c;
+  const std::size_t n = EncodeMessage(c, 100, frame);
+  frame[kHeaderSize + 40] = 9;  // the engine field: after t_ns and four doubles
+  REQUIRE(FixUpCrc({frame, n}));
+  peer.Write({frame, n});
+  for (std::uint16_t q = 3; q < 6; ++q) peer.Write({frame, EncodeMessage(s, q, frame)});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  (void)fsw.DrainLatest();
+  const LinkStats st = fsw.Stats();
+  CHECK(st.bad_value == 1);
+  CHECK(st.frames_in == 6);
+  CHECK(st.frames_lost == 0);
+  CHECK(st.sequence_gaps == 0);
+}
+
+TEST_CASE("after the agreement a flood of the peer's Handshakes draws at most one answer per interval",
+          "[link][transport][handshake]") {
+  const HandshakeParams sim_hs{.role = Role::kVehicleSim, .resend_interval_ns = 20 * kNsPerMs,
+                               .timeout_ns = 2 * kNsPerSecond};
+  const HandshakeParams fsw_hs{.role = Role::kFlightSw, .resend_interval_ns = 20 * kNsPerMs,
+                               .timeout_ns = 2 * kNsPerSecond};
+  UdpPair p = MakeUdpPair();
+  LinkEndpoint sim(std::move(p.a), {.role = Role::kVehicleSim});
+  LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
+  HandshakeOutcome a;
+  std::thread t([&] { a = sim.Handshake(sim_hs); });
+  const HandshakeOutcome b = fsw.Handshake(fsw_hs);
+  t.join();
+  REQUIRE(a.Ok());
+  REQUIRE(b.Ok());
+  (void)sim.DrainLatest();  // whatever the handshake left
+  const std::uint64_t before = sim.Stats().handshake_replies;
+  // 200 Handshakes saying "not got yours" within a few milliseconds.
+  const msg::Handshake h = MakeHandshake(fsw_hs, 0);
+  for (int i = 0; i < 200; ++i) fsw.Send(h);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  (void)sim.DrainLatest();
+  CHECK(sim.Stats().handshake_replies - before <= 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(110));
+  fsw.Send(h);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  (void)sim.DrainLatest();
+  CHECK(sim.Stats().handshake_replies - before <= 2);
+  CHECK(sim.Stats().handshake_replies - before >= 1);
+}

@@ -15,7 +15,7 @@ std::string SimLog::Header() {
          "cmd_thrust {N},cmd_vane_pitch {deg},cmd_vane_yaw {deg},cmd_vane_roll {deg},cmd_mode {-},"
          "wind_up {m/s},wind_east {m/s},wind_north {m/s},tilt {deg},engine_state {-},on_ground {-},"
          "thrust_min_avail {N},thrust_max_avail {N},vane_max_avail {deg},efficiency {-},"
-         "fuel_used {kg},density {kg/m^3}";
+         "fuel_used {kg},density {kg/m^3},cmd_step {-}";
 }
 
 SimLog::SimLog(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
@@ -42,8 +42,8 @@ void SimLog::Write(const TruthState& t, const msg::ActuatorCommand& c) {
                  c.vane_yaw_rad * kRadToDeg, c.vane_roll_rad * kRadToDeg, static_cast<int>(c.mode));
   fmt::format_to(out, "{},{},{},{},{},{},", t.wind_I_mps[0], t.wind_I_mps[1], t.wind_I_mps[2],
                  t.tilt_rad * kRadToDeg, static_cast<int>(t.engine_state), t.on_ground ? 1 : 0);
-  fmt::format_to(out, "{},{},{},{},{},{}\n", t.thrust_min_avail_N, t.thrust_max_avail_N,
-                 t.vane_max_avail_rad * kRadToDeg, t.efficiency, t.fuel_used_kg, t.density_kgpm3);
+  fmt::format_to(out, "{},{},{},{},{},{},{}\n", t.thrust_min_avail_N, t.thrust_max_avail_N,
+                 t.vane_max_avail_rad * kRadToDeg, t.efficiency, t.fuel_used_kg, t.density_kgpm3, c.step);
   std::fwrite(line_.data(), 1, line_.size(), file_);
   ++rows_;
 }

@@ -17,7 +17,8 @@ class SimLog {
   SimLog(const SimLog&) = delete;
   SimLog& operator=(const SimLog&) = delete;
 
-  /// One row: the truth at truth.t_ns and the command applied from then on.
+  /// One row: the truth at truth.t_ns and the command applied from then on (cmd_step: the step of
+  /// the SensorFrame that command answers; in real time the row's age is its step - cmd_step).
   void Write(const TruthState& truth, const msg::ActuatorCommand& cmd);
   void Flush();
   [[nodiscard]] long Rows() const { return rows_; }

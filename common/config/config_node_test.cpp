@@ -97,6 +97,25 @@ TEST_CASE("An alias bomb is refused at its position before any tree walk", "[com
   CHECK(LoadError(AliasBomb(4)).empty());  // 11111 + ... nodes expanded
 }
 
+TEST_CASE("An alias bomb one bracket deeper is counted through the inner list", "[common][config]") {
+  // a0: &a0 [[x, ..., x]] and a_i: &a_i [[*a_{i-1} x 10]]: each level is 2 + 10 x the one below
+  // (12, 122, 1222, ...): level 5 stands for 1222222 nodes, over the cap, level 4 for 122222.
+  const auto nested = [](int levels) {
+    std::ostringstream s;
+    s << "a0: &a0 [[x, x, x, x, x, x, x, x, x, x]]\n";
+    for (int i = 1; i <= levels; ++i) {
+      s << "a" << i << ": &a" << i << " [[";
+      for (int k = 0; k < 10; ++k) s << (k > 0 ? ", " : "") << "*a" << (i - 1);
+      s << "]]\n";
+    }
+    return s.str();
+  };
+  const std::string e = LoadError(nested(5));
+  CHECK(e.rfind("f.yaml:6:", 0) == 0);
+  CHECK(e.find("more than 1000000 nodes with aliases expanded") != std::string::npos);
+  CHECK(LoadError(nested(4)).empty());
+}
+
 TEST_CASE("Alias count and nesting depth limits name the limit and the line", "[common][config]") {
   std::string many = "a: &a 1\nb: [";
   for (int i = 0; i < 1001; ++i) {

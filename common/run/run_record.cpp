@@ -298,6 +298,7 @@ nlohmann::json ToJson(const RunRecord& r) {
   j["expected_outcome"] = r.expected_outcome;
   j["valid"] = r.valid;
   j["invalid_reason"] = r.valid ? json(nullptr) : json(r.invalid_reason);
+  j["invalid_kind"] = (r.valid || !r.invalid_kind) ? json(nullptr) : json(std::string(InvalidKindName(*r.invalid_kind)));
   j["pass"] = (r.verdict && r.valid) ? json(r.verdict->pass) : json(nullptr);
   j["verdict"] = VerdictText(r);
   j["outcome"] = OutcomeText(r);
@@ -345,7 +346,14 @@ nlohmann::json ToJson(const RunRecord& r) {
                         {"command_in_effect_max_age_periods", Opt(h.command_in_effect_max_age_periods)},
                         {"max_wakeup_lateness_ms", Opt(h.max_wakeup_lateness_ms)},
                         {"frame_loss_fraction", Opt(h.frame_loss_fraction)},
-                        {"frames_superseded", h.frames_superseded}};
+                        {"frames_superseded", h.frames_superseded},
+                        {"commands_old", Opt(h.commands_old)},
+                        {"periods_held_old", Opt(h.periods_held_old)},
+                        {"periods_held_old_fraction", Opt(h.periods_held_old_fraction)},
+                        {"periods_held_old_max_window", Opt(h.periods_held_old_max_window)},
+                        {"frames_late", Opt(h.frames_late)},
+                        {"frames_duplicate", Opt(h.frames_duplicate)},
+                        {"frames_implausible", Opt(h.frames_implausible)}};
   } else {
     j["link_health"] = nullptr;
   }
@@ -374,6 +382,11 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
   r.expected_outcome = rd.Get<std::string>("expected_outcome");
   r.valid = rd.Get<bool>("valid");
   if (!r.valid) r.invalid_reason = rd.Get<std::string>("invalid_reason");
+  // Absent in records written before the key existed: read as null.
+  if (const auto ik = rd.GetOptIfPresent<std::string>("invalid_kind"); ik && !r.valid) {
+    r.invalid_kind = InvalidKindFromName(*ik);
+    if (!r.invalid_kind) rd.Fail("invalid_kind", "unknown kind '" + *ik + "'");
+  }
   if (!rd.IsNull("failures")) {
     Verdict v;
     v.failures = rd.Get<std::vector<std::string>>("failures");
@@ -428,6 +441,13 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
     l.max_wakeup_lateness_ms = h.GetOpt<double>("max_wakeup_lateness_ms");
     l.frame_loss_fraction = h.GetOpt<double>("frame_loss_fraction");
     l.frames_superseded = h.Get<std::uint64_t>("frames_superseded");
+    l.commands_old = h.GetOptIfPresent<std::uint64_t>("commands_old");
+    l.periods_held_old = h.GetOptIfPresent<std::uint64_t>("periods_held_old");
+    l.periods_held_old_fraction = h.GetOptIfPresent<double>("periods_held_old_fraction");
+    l.periods_held_old_max_window = h.GetOptIfPresent<std::uint64_t>("periods_held_old_max_window");
+    l.frames_late = h.GetOptIfPresent<std::uint64_t>("frames_late");
+    l.frames_duplicate = h.GetOptIfPresent<std::uint64_t>("frames_duplicate");
+    l.frames_implausible = h.GetOptIfPresent<std::uint64_t>("frames_implausible");
     r.link_health = l;
   }
   const Reader p = rd.Child("provenance");
@@ -451,7 +471,13 @@ void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
 }
 
 void WriteSummary(const std::filesystem::path& dir, const RunRecord& r) {
-  WriteTextFile(dir / "summary.json", ToJson(r).dump(2) + "\n");
+  // Written beside and renamed over: a process killed while writing leaves no summary.json or a whole
+  // one, never half of one (svf_verdict reads a missing record as a process that died).
+  const std::filesystem::path tmp = dir / "summary.json.tmp";
+  WriteTextFile(tmp, ToJson(r).dump(2) + "\n");
+  std::error_code ec;
+  std::filesystem::rename(tmp, dir / "summary.json", ec);
+  if (ec) throw std::runtime_error((dir / "summary.json").string() + ": " + ec.message());
 }
 
 RunRecord ReadSummary(const std::filesystem::path& file) {

@@ -15,6 +15,7 @@
 
 #include "common/config/config_node.hpp"
 #include "common/math/types.hpp"
+#include "common/run/invalid_kind.hpp"
 
 namespace fsvf::run {
 
@@ -156,6 +157,13 @@ struct LinkHealth {
   std::optional<double> max_wakeup_lateness_ms;       ///< this process's own loop
   std::optional<double> frame_loss_fraction;          ///< inbound, from sequence numbers; null below 100 frames
   std::uint64_t frames_superseded = 0;                ///< skipped by latest-wins (a newer one won)
+  std::optional<std::uint64_t> commands_old;          ///< not newer than the command in effect: never applied
+  std::optional<std::uint64_t> periods_held_old;      ///< flown on a command older than 2 periods
+  std::optional<double> periods_held_old_fraction;    ///< of the periods since the first command
+  std::optional<std::uint64_t> periods_held_old_max_window;  ///< most within any 100 periods
+  std::optional<std::uint64_t> frames_late;           ///< inbound, arrived behind a newer one (reordered)
+  std::optional<std::uint64_t> frames_duplicate;      ///< inbound, a sequence number again: dropped
+  std::optional<std::uint64_t> frames_implausible;    ///< inbound, a sequence jump beyond the window: dropped
 };
 
 struct RunRecord {
@@ -170,6 +178,9 @@ struct RunRecord {
   /// woke too late, "command age ..." when the commands it applies were too old); svf_verdict prefixes
   /// the process name ("vehicle_sim: stalled: ...").
   std::string invalid_reason;
+  /// The kind of the reason (invalid only; summary.json `invalid_kind`, null when valid). Readers
+  /// decide on it, never on the sentence.
+  std::optional<InvalidKind> invalid_kind;
 
   std::optional<SimFacts> sim;       ///< filled by whoever ran the simulator
   std::optional<FswFacts> fsw;       ///< filled by whoever ran the flight software

@@ -14,7 +14,7 @@ fsvf_add_test(line_model_test
 
 # The SVF through the emulator (scripts/svf --line): lockstep stays bit for bit with the FES,
 # real time at 115200 baud is an invalid run with counted late/stale commands. Uses this build's bin.
-foreach(c IN ITEMS lockstep_udp lockstep_pty lockstep_udp_ber realtime_115200)
+foreach(c IN ITEMS lockstep_udp lockstep_pty lockstep_udp_ber realtime_115200 realtime_pty_kill_sim)
   add_test(NAME line:svf_${c}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/line_svf_test.sh ${CMAKE_BINARY_DIR}/bin
                    ${CMAKE_BINARY_DIR}/line_svf/${c} ${c}

@@ -79,7 +79,10 @@ sockaddr_in Loopback(int port) {
 }
 
 // A pty pair whose slave is raw (what a serial port opened by the link looks like); the slave stays
-// open here too, so the master never reads EIO while a process (re)opens its end.
+// open here too until its process is heard from, so the master never reads EIO while the process
+// opens its end. After that a hang-up of the master is the process closing its port (it ended or
+// was killed), and the emulator passes it on: it closes the other process's pty, which then sees
+// its peer close as it would on a direct pty pair.
 struct Pty {
   int master = -1;
   int slave = -1;
@@ -167,6 +170,8 @@ int main(int argc, char** argv) {
   const bool udp = !udp_text.empty();
   int in_fd[2] = {-1, -1};   // where each direction's bytes come from
   int out_fd[2] = {-1, -1};  // where they go
+  int own_slave[2] = {-1, -1};  // pty: the emulator's copy of each process's slave, until it is heard
+  std::string closed_by;        // pty: the process that closed its port first (passed on)
   sockaddr_in dest[2]{};
   try {
     if (udp) {
@@ -193,6 +198,8 @@ int main(int argc, char** argv) {
       out_fd[0] = fsw.master;
       in_fd[1] = fsw.master;
       out_fd[1] = sim.master;
+      own_slave[0] = sim.slave;
+      own_slave[1] = fsw.slave;
     }
     if (!ready_path.empty()) std::ofstream(ready_path) << "ready\n";
   } catch (const Fault& f) {
@@ -235,12 +242,27 @@ int main(int argc, char** argv) {
       break;
     }
     for (int d = 0; d < 2; ++d) {
-      if ((fds[d].revents & POLLIN) == 0) continue;
+      if ((fds[d].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
       for (;;) {  // drain: every datagram (or every byte) that is waiting enters the line now
         const ssize_t n = udp ? ::recv(in_fd[d], buf.data(), buf.size(), 0) : ::read(in_fd[d], buf.data(), buf.size());
-        if (n <= 0) break;
-        dir[d].Push(NowNs(), std::vector<std::uint8_t>(buf.begin(), buf.begin() + n));
+        if (n > 0) {
+          if (!udp && own_slave[d] >= 0) {  // the process is up on its port: its hang-up will be real
+            ::close(own_slave[d]);
+            own_slave[d] = -1;
+          }
+          dir[d].Push(NowNs(), std::vector<std::uint8_t>(buf.begin(), buf.begin() + n));
+          continue;
+        }
+        if (!udp && own_slave[d] < 0 && (n == 0 || errno == EIO)) closed_by = d == 0 ? "vehicle_sim" : "flight_sw";
+        break;
       }
+    }
+    if (!closed_by.empty()) {
+      // Pass the hang-up on: the other process's port closes as a direct pty pair's would.
+      ::close(in_fd[0]);
+      ::close(in_fd[1]);
+      std::cerr << "line_emulator: " << closed_by << " closed its port: closing the other one\n";
+      break;
     }
   }
 
@@ -253,6 +275,7 @@ int main(int argc, char** argv) {
                {"seed", params.seed},        {"bits_per_byte", 10}};
   j["sim_to_fsw"] = ToJson(dir[0].Stats());
   j["fsw_to_sim"] = ToJson(dir[1].Stats());
+  j["closed_by"] = closed_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(closed_by);
   j["write_errors"] = write_errors;
   j["bytes_not_written"] = bytes_not_written;
   std::ofstream out(stats_path);

@@ -9,6 +9,8 @@
 #   realtime_115200: 172-byte frames need 14.9 ms at 115200 baud, more than the 10 ms period: the
 #     overload must show as queue delay on the line, counted late/stale commands and an invalid run
 #     (svf exit 3), never as a valid run that crashed.
+#   realtime_pty_kill_sim: kill -9 of vehicle_sim: the emulator closes flight_sw's pty in turn, and
+#     flight_sw ends (peer closed) within 2 s instead of waiting out its peer timeout.
 set -euo pipefail
 bin=$1 out=$2 case=$3
 mission=config/missions/1d_nominal.yaml
@@ -26,6 +28,22 @@ case "$case" in
   realtime_115200)
     svf --mode realtime --out "$out/svf" --line baud=115200,seed=5 > "$out/svf.txt" 2>&1 || rc=$?
     ;;
+  realtime_pty_kill_sim)
+    # kill -9 of vehicle_sim behind the emulator's ptys: the emulator passes the closed port on, and
+    # flight_sw sees its peer close at once (not after its peer timeout).
+    svf --mode realtime --link pty --out "$out/svf" --line baud=921600,seed=5 > "$out/svf.txt" 2>&1 &
+    svf_pid=$!
+    for _ in $(seq 400); do [ -f "$out/svf/vehicle_sim/log.csv" ] && [ "$(wc -l < "$out/svf/vehicle_sim/log.csv")" -gt 300 ] && break; sleep 0.05; done
+    sim_pid=$(pgrep -f "bin/vehicle_sim .*--out $out/svf/vehicle_sim" | head -1)
+    [ -n "$sim_pid" ] || { echo "FAIL no vehicle_sim process"; exit 1; }
+    t0=$(date +%s%N)
+    kill -9 "$sim_pid"
+    for _ in $(seq 200); do pgrep -f "bin/flight_sw .*--out $out/svf/flight_sw" > /dev/null || break; sleep 0.02; done
+    t1=$(date +%s%N)
+    wait $svf_pid || rc=$?
+    echo "flight_sw ended $(( (t1 - t0) / 1000000 )) ms after the kill"
+    [ $(( (t1 - t0) / 1000000 )) -lt 2000 ] || { echo "FAIL flight_sw took more than 2 s to see its peer gone"; exit 1; }
+    ;;
   *) echo "unknown case $case" >&2; exit 2 ;;
 esac
 cat "$out/svf.txt"
@@ -41,9 +59,16 @@ def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
     ok &= bool(cond)
 down, up = line["sim_to_fsw"], line["fsw_to_sim"]
-check(line["line"]["baud"] == (921600 if case.startswith("lockstep") else 115200) and line["line"]["bits_per_byte"] == 10,
+check(line["line"]["baud"] == (115200 if case == "realtime_115200" else 921600) and line["line"]["bits_per_byte"] == 10,
       f"line.json records the line ({line['line']})")
 check(down["bytes_in"] > 0 and up["bytes_in"] > 0, f"bytes through the line: {down['bytes_in']} down, {up['bytes_in']} up")
+if case == "realtime_pty_kill_sim":
+    fsw = json.load(open(f"{out}/svf/flight_sw/summary.json"))
+    check(rc == 3, f"svf exit 3 (got {rc})")
+    check(line["closed_by"] == "vehicle_sim", f"the emulator saw vehicle_sim close its port ({line['closed_by']})")
+    check(fsw["invalid_kind"] == "peer_closed", f"flight_sw: {fsw['invalid_kind']}: {fsw['invalid_reason']}")
+    check(svf["invalid_kind"] == "no_record", f"the run: {svf['invalid_kind']}: {svf['invalid_reason']}")
+    sys.exit(0 if ok else 1)
 if case.startswith("lockstep"):
     fes = json.load(open(f"{out}/fes/summary.json"))
     check(rc == 0, f"svf exit 0 (got {rc})")

@@ -4,6 +4,9 @@
 //   svf_verdict --mission M --vehicle-run out/svf/vehicle_sim --fsw-run out/svf/flight_sw --out out/svf
 // Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage, 3 invalid run (a facility fault).
 #include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -23,27 +26,39 @@ using fsvf::run::RunRecord;
 /// Both processes' records joined: the simulator's facts from vehicle_sim, the flight software's
 /// from flight_sw; invalid if either was, or if in lockstep they saw different command streams.
 RunRecord Join(const fsvf::facility::MissionFile& m, const RunRecord& v, const RunRecord& f) {
+  using fsvf::run::InvalidKind;
   RunRecord r = fsvf::facility::NewRecord(m, v.kind, "svf_verdict");
   std::string why;
-  // A process that saw its own loop stall is the cause: it is named first (the other side then
-  // only saw the consequence, e.g. old commands).
-  const bool f_first = !f.valid && f.invalid_reason.rfind("stalled", 0) == 0 &&
-                       !(!v.valid && v.invalid_reason.rfind("stalled", 0) == 0);
+  std::optional<InvalidKind> kind;
+  // The cause is named first: a process that left no record (killed), then one whose own loop
+  // stalled; the other side then only saw the consequence (silence, old commands).
+  const auto rank = [](const RunRecord& x) {
+    if (x.valid) return 3;
+    if (x.invalid_kind == InvalidKind::kNoRecord) return 0;
+    return x.invalid_kind == InvalidKind::kStalled ? 1 : 2;
+  };
+  const bool f_first = rank(f) < rank(v);
   const std::string vs = v.valid ? "" : "vehicle_sim: " + v.invalid_reason;
   const std::string fs = f.valid ? "" : "flight_sw: " + f.invalid_reason;
+  for (const RunRecord* x : f_first ? std::vector<const RunRecord*>{&f, &v} : std::vector<const RunRecord*>{&v, &f}) {
+    if (!x->valid && !kind) kind = x->invalid_kind;
+  }
   for (const std::string& x : f_first ? std::vector<std::string>{fs, vs} : std::vector<std::string>{vs, fs}) {
     if (!x.empty()) why += (why.empty() ? "" : "; ") + x;
   }
-  if (v.kind != f.kind) {
+  if (v.kind != f.kind && v.invalid_kind != InvalidKind::kNoRecord && f.invalid_kind != InvalidKind::kNoRecord) {
     why += (why.empty() ? "" : "; ") + std::string("the processes ran in different modes (") +
            fsvf::run::RunKindLabel(v.kind) + ", " + fsvf::run::RunKindLabel(f.kind) + ")";
+    if (!kind) kind = InvalidKind::kModeMismatch;
   }
   const bool streams_match = v.command_digest == f.command_digest;
   if (why.empty() && v.kind == fsvf::run::RunKind::kSvfLockstep && !streams_match) {
     why = "lockstep: the simulator applied another command stream than flight_sw sent";
+    kind = InvalidKind::kStreamMismatch;
   }
   r.valid = why.empty();
   r.invalid_reason = why;
+  if (!r.valid) r.invalid_kind = kind;
   r.sim = v.sim;
   r.fsw = f.fsw;
   r.command_digest = f.command_digest;
@@ -54,6 +69,29 @@ RunRecord Join(const fsvf::facility::MissionFile& m, const RunRecord& v, const R
   r.details["command_streams_match"] = streams_match;
   r.details["vehicle_sim"] = fsvf::run::ToJson(v);
   r.details["flight_sw"] = fsvf::run::ToJson(f);
+  return r;
+}
+
+/// One process's half of the record from its run folder. A folder without summary.json is a
+/// process that ended without writing it (killed, crashed): an invalid run, not bad input. A folder
+/// that does not exist, or a record another process wrote, is bad input (throws).
+RunRecord ReadHalf(const std::string& dir, const std::string& option, const std::string& producer,
+                   const fsvf::facility::MissionFile& m) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw std::runtime_error(option + " " + dir + ": no such run folder");
+  const fs::path file = fs::path(dir) / "summary.json";
+  if (!fs::exists(file)) {
+    RunRecord r = fsvf::facility::NewRecord(m, fsvf::run::RunKind::kSvfRealtime, producer);
+    r.valid = false;
+    r.invalid_kind = fsvf::run::InvalidKind::kNoRecord;
+    r.invalid_reason = "no run record: " + producer + " ended without writing " + file.string() +
+                       " (killed or crashed during the run)";
+    return r;
+  }
+  RunRecord r = fsvf::run::ReadSummary(file);
+  if (r.producer != producer) {
+    throw std::runtime_error(option + " " + dir + ": the record was written by " + r.producer + ", not " + producer);
+  }
   return r;
 }
 
@@ -73,12 +111,15 @@ int main(int argc, char** argv) {
   RunRecord v, f;
   try {
     m = fsvf::facility::LoadMissionFile(mission, "", overrides.Overrides());
-    v = fsvf::run::ReadSummary(vrun + "/summary.json");
-    f = fsvf::run::ReadSummary(frun + "/summary.json");
+    v = ReadHalf(vrun, "--vehicle-run", "vehicle_sim", m);
+    f = ReadHalf(frun, "--fsw-run", "flight_sw", m);
   } catch (const std::exception& e) {
     std::cerr << "svf_verdict: " << e.what() << '\n';
     return 2;
   }
+  // A half that left no record ran in the mode of the other one.
+  if (v.invalid_kind == fsvf::run::InvalidKind::kNoRecord) v.kind = f.kind;
+  if (f.invalid_kind == fsvf::run::InvalidKind::kNoRecord) f.kind = v.kind;
   RunRecord r = Join(m, v, f);
   if (r.sim && r.fsw) fsvf::facility::Judge(m.criteria, m.sim.mission.header.pads, r);
   try {

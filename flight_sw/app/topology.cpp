@@ -22,6 +22,8 @@
 #include "flight_sw/core/plan_record.hpp"
 #include "flight_sw/executive/executive.hpp"
 #include "flight_sw/executive/fsw_adapters.hpp"
+#include "common/time/monotonic_clock.hpp"
+#include "link/frame_freshness.hpp"
 #include "link/link_endpoint.hpp"
 #include "link/link_recording.hpp"
 #include "link/realtime_health.hpp"
@@ -97,25 +99,29 @@ class CsvLogSink : public exec::LogSink {
 /// The link as the executive's frame source and command sink (both on the G&C thread).
 class LinkIo : public exec::FrameSource, public exec::CommandSink {
  public:
-  explicit LinkIo(link::LinkEndpoint& ep) : ep_(ep) {}
+  LinkIo(link::LinkEndpoint& ep, TimeNs period_ns)
+      : ep_(ep), fresh_(link::FrameSchedule::kRealtime, period_ns, MonotonicNowNs()) {}
   bool Poll(msg::SensorFrame& out) override {
-    // Latest wins: everything the transport holds is read; older frames are skipped (counted).
-    const link::DrainResult d = ep_.DrainLatest();
-    if (d.status == link::PollStatus::kPeerLost || d.status == link::PollStatus::kPeerClosed ||
-        d.status == link::PollStatus::kError) {
-      lost_.store(true);
+    // Latest wins by step: everything the transport holds is read; only a frame newer than the last
+    // one acted on, and no further ahead than the simulator can be, is taken.
+    const TimeNs now = MonotonicNowNs();
+    const link::DrainResult d = ep_.DrainLatest(fresh_.MaxPlausibleStep(now));
+    if (d.status == link::PollStatus::kPeerLost) peer_.store(link::PeerEnd::kLost);
+    if (d.status == link::PollStatus::kPeerClosed) peer_.store(link::PeerEnd::kClosed);
+    if (d.status == link::PollStatus::kError) peer_.store(link::PeerEnd::kError);
+    future_frames_.fetch_add(d.beyond_step, std::memory_order_relaxed);
+    if (d.end_of_run_step) {
+      if (fresh_.EndsRun(*d.end_of_run_step, now)) {
+        ended_.store(true);
+        return false;
+      }
+      stale_ends_.fetch_add(1, std::memory_order_relaxed);  // another run's end: ignored
     }
-    if (!d.frame) return false;
-    if (d.frame->end_of_run != 0) {
-      ended_.store(true);
+    if (!d.frame || d.frame->end_of_run != 0) return false;
+    if (fresh_.OnFrame(d.frame->step, now) != link::FrameVerdict::kNew) {
+      stale_frames_.fetch_add(1, std::memory_order_relaxed);  // not newer than the last one: skip
       return false;
     }
-    if (have_step_ && d.frame->step <= last_step_) {
-      ++stale_frames_;  // older than one already answered (a corrupted-then-valid reorder): skip
-      return false;
-    }
-    have_step_ = true;
-    last_step_ = d.frame->step;
     out = *d.frame;
     return true;
   }
@@ -124,19 +130,168 @@ class LinkIo : public exec::FrameSource, public exec::CommandSink {
     (void)ep_.Send(cmd);
   }
   [[nodiscard]] bool Ended() const { return ended_.load(); }
-  [[nodiscard]] bool Lost() const { return lost_.load(); }
+  [[nodiscard]] link::PeerEnd Peer() const { return peer_.load(); }
   [[nodiscard]] const msg::StreamDigest& Digest() const { return digest_; }
-  [[nodiscard]] std::uint64_t StaleFrames() const { return stale_frames_.load(); }
+  [[nodiscard]] nlohmann::json Counters() const {
+    return {{"stale_frames", stale_frames_.load()}, {"future_frames", future_frames_.load()},
+            {"stale_end_of_run", stale_ends_.load()}};
+  }
 
  private:
   link::LinkEndpoint& ep_;
-  bool have_step_ = false;
-  std::uint32_t last_step_ = 0;
+  link::FrameFreshness fresh_;
   std::atomic<std::uint64_t> stale_frames_{0};
+  std::atomic<std::uint64_t> future_frames_{0};
+  std::atomic<std::uint64_t> stale_ends_{0};
   std::atomic<bool> ended_{false};
-  std::atomic<bool> lost_{false};
+  std::atomic<link::PeerEnd> peer_{link::PeerEnd::kNone};
   msg::StreamDigest digest_;
 };
+
+/// How a run ended: valid, or the first broken rule.
+struct RunEnd {
+  std::optional<link::Invalidity> invalid;
+  std::string digest;
+  std::uint64_t commands = 0;
+};
+
+/// Lockstep: one command per frame; plans solved before the answer (as in the FES). A re-sent frame
+/// is answered again; a frame of another step (another run, a replay) is skipped and counted.
+RunEnd RunLockstep(link::LinkEndpoint& ep, fsw::FlightSoftware& core, RecordingPlanSolver& solver, CsvLogSink& log,
+                   TimeNs peer_timeout_ns, TimeNs period_ns, bool replay, run::RunRecord& record) {
+  RunEnd end;
+  msg::StreamDigest d;
+  std::uint64_t seq = 0, skipped = 0, stale_ends = 0;
+  msg::ActuatorCommand last{};
+  link::FrameFreshness fresh(replay ? link::FrameSchedule::kReplay : link::FrameSchedule::kLockstep, period_ns, 0);
+  for (;;) {
+    const link::PollResult r = ep.Poll(peer_timeout_ns);
+    if (r.status == link::PollStatus::kTimeout) continue;
+    if (r.status != link::PollStatus::kMessage) {
+      end.invalid = link::LinkEndInvalidity(r.status);
+      break;
+    }
+    const auto* frame = std::get_if<msg::SensorFrame>(&r.message);
+    if (frame == nullptr) continue;
+    if (frame->end_of_run != 0) {
+      if (fresh.EndsRun(frame->step, 0)) break;
+      ++stale_ends;
+      continue;
+    }
+    const link::FrameVerdict v = fresh.OnFrame(frame->step, 0);
+    if (v == link::FrameVerdict::kRepeat) {  // the simulator re-sent a frame (UDP loss)
+      (void)ep.Send(last);
+      continue;
+    }
+    if (v != link::FrameVerdict::kNew) {
+      ++skipped;
+      continue;
+    }
+    last = core.Step(*frame);
+    if (auto req = core.TakePlanRequest()) core.OfferPlanResult(solver.Solve(*req));
+    d.Add(last);
+    (void)ep.Send(last);
+    log.Write(seq++, core.LastLog());
+  }
+  record.details["lockstep"] = {{"frames_skipped", skipped}, {"stale_end_of_run", stale_ends}};
+  end.digest = d.Hex();
+  end.commands = d.Count();
+  return end;
+}
+
+/// The executive's timing figures for the record.
+void AddExecutiveDetails(const exec::Executive& executive, bool memory_locked, run::RunRecord& record) {
+  const exec::ExecutiveStats s = executive.Stats();
+  record.details["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
+                                 {"frames_missing", s.frames_missing}, {"overruns", s.overruns},
+                                 {"slips", s.slips}, {"slips_during_solve", s.slips_during_solve},
+                                 {"solves", s.solves},
+                                 {"requests_overwritten", s.requests_overwritten},
+                                 {"log_rows_written", s.log_rows_written},
+                                 {"log_rows_dropped", s.log_rows_dropped}, {"log_gaps", s.log_gaps},
+                                 {"gnc_page_faults", s.gnc_page_faults},
+                                 {"gnc_cycles_with_faults", s.gnc_cycles_with_faults},
+                                 {"gnc_first_fault_cycle", s.gnc_first_fault_cycle ? nlohmann::json(*s.gnc_first_fault_cycle)
+                                                                                   : nlohmann::json(nullptr)},
+                                 {"realtime_granted", executive.RealtimeGranted()},
+                                 {"memory_locked", memory_locked},
+                                 {"notes", executive.Notes()}};
+  auto us = [](TimeNs ns) { return static_cast<double>(ns) * 1e-3; };
+  const exec::Histogram& lat = executive.WakeupLatency();
+  const exec::Histogram& exe = executive.ExecutionTime();
+  record.details["wakeup_latency_us"] = {{"p50", us(lat.Quantile(0.5))}, {"p99", us(lat.Quantile(0.99))},
+                                         {"p999", us(lat.Quantile(0.999))}, {"max", us(lat.Max())}};
+  record.details["execution_time_us"] = {{"p50", us(exe.Quantile(0.5))}, {"p99", us(exe.Quantile(0.99))},
+                                         {"max", us(exe.Max())}};
+}
+
+/// Real time: the executive's periodic task, solver worker and logger; the main thread watches
+/// resident memory until the simulator ends the run or the link is gone.
+RunEnd RunRealtime(link::LinkEndpoint& ep, fsw::FlightSoftware& core, RecordingPlanSolver& solver, CsvLogSink& log,
+                   const fsw::FlightSwParams& params, TimeNs peer_timeout_ns, const fs::path& out,
+                   run::RunRecord& record) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  LinkIo io(ep, params.period_ns);
+  exec::FlightSoftwareCore gnc(core);
+  exec::ExecutiveParams xp;
+  xp.period_ns = params.period_ns;
+  exec::Executive executive(gnc, io, io, solver, log, xp);
+  executive.Start();
+  const bool memory_locked = executive.MemoryLocked();  // Stop() unlocks: read it while running
+  for (const auto& n : executive.Notes()) std::fprintf(stderr, "flight_sw: %s\n", n.c_str());
+  // The main thread only watches: resident memory once a second (growth = leak in the loop).
+  std::vector<std::pair<double, long>> rss;
+  auto last_sample = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  while (!io.Ended() && io.Peer() == link::PeerEnd::kNone) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_sample >= std::chrono::seconds(1)) {
+      last_sample = now;
+      rss.emplace_back(std::chrono::duration<double>(now - wall0).count(), ResidentKb());
+    }
+  }
+  executive.Stop();
+  {
+    std::ofstream f(out / "rss.csv");
+    f << "t {s},rss {kB}\n";
+    for (const auto& [t, kb] : rss) f << t << ',' << kb << '\n';
+  }
+  // Growth after the start-up transient (first plans, log buffers): from the 5 s sample on.
+  if (rss.size() > 6) {
+    record.details["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
+                                {"growth_after_5s", rss.back().second - rss[5].second}};
+  }
+  // Validity (docs/svf.md): this process's own stall first (it names itself), then the link.
+  const link::LinkStats ls = ep.Stats();
+  link::HealthObservation o;
+  o.loop_name = "the G&C task";
+  o.inbound_name = "sensor frames";
+  o.max_wakeup_late_ns = executive.WakeupLatency().Max();
+  o.peer = io.Peer();
+  o.peer_timeout_ns = peer_timeout_ns;
+  o.frames_received = ls.frames_received;
+  o.frames_lost = ls.frames_lost;
+  o.whole_run = true;
+  const link::ValidityLimits limits;
+  RunEnd end;
+  end.invalid = link::JudgeRealtimeHealth(o, limits);
+  run::LinkHealth h;
+  h.max_wakeup_lateness_ms = NsToSeconds(o.max_wakeup_late_ns) * 1e3;
+  h.frame_loss_fraction = link::FrameLossFraction(ls.frames_received, ls.frames_lost, limits);
+  h.frames_superseded = ls.frames_superseded;
+  h.frames_late = ls.frames_late;
+  h.frames_duplicate = ls.frames_duplicate;
+  h.frames_implausible = ls.frames_implausible;
+  record.link_health = h;
+  record.details["frames"] = io.Counters();
+  AddExecutiveDetails(executive, memory_locked, record);
+  WriteHistogram(out / "wakeup_latency_hist.csv", executive.WakeupLatency());
+  WriteHistogram(out / "execution_time_hist.csv", executive.ExecutionTime());
+  WriteHistogram(out / "solve_time_hist.csv", executive.SolveTime());
+  end.digest = io.Digest().Hex();
+  end.commands = io.Digest().Count();
+  return end;
+}
 
 }  // namespace
 
@@ -221,6 +376,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     std::cerr << "flight_sw: link handshake failed: " << hs.reason << '\n';
     record.valid = false;
     record.invalid_reason = "handshake: " + hs.reason;
+    record.invalid_kind = run::InvalidKind::kHandshake;
     run::WriteSummary(out, record);
     return hs.state == link::HandshakeState::kRefused ? 2 : 3;
   }
@@ -228,133 +384,20 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
                cfg.realtime ? "realtime" : "lockstep");
 
   CsvLogSink log(out / "flight_log.csv");
-  const link::ValidityLimits limits;
-  bool valid = true;
-  std::string invalid_reason;
-  std::string digest;
-  std::uint64_t commands = 0;
   const auto wall0 = std::chrono::steady_clock::now();
-
-  if (!cfg.realtime) {
-    // --- Lockstep: one command per frame; plans solved before the next frame (as in the FES) ---
-    msg::StreamDigest d;
-    std::uint64_t seq = 0;
-    msg::ActuatorCommand last{};
-    bool have_last = false;
-    for (;;) {
-      const link::PollResult r = ep->Poll(peer_timeout_ns);
-      if (r.status == link::PollStatus::kMessage) {
-        const auto* frame = std::get_if<msg::SensorFrame>(&r.message);
-        if (frame == nullptr) continue;
-        if (frame->end_of_run != 0) break;
-        if (have_last && frame->step == last.step) {  // the simulator re-sent a frame (UDP loss)
-          (void)ep->Send(last);
-          continue;
-        }
-        last = core.Step(*frame);
-        have_last = true;
-        if (auto req = core.TakePlanRequest()) core.OfferPlanResult(solver.Solve(*req));
-        d.Add(last);
-        (void)ep->Send(last);
-        log.Write(seq++, core.LastLog());
-        continue;
-      }
-      if (r.status == link::PollStatus::kTimeout) continue;
-      valid = false;
-      invalid_reason = std::string("link: ") + link::PollStatusName(r.status);
-      break;
-    }
-    digest = d.Hex();
-    commands = d.Count();
-  } else {
-    // --- Real time: the executive's periodic task, solver worker and logger ---
-    LinkIo io(*ep);
-    exec::FlightSoftwareCore gnc(core);
-    exec::ExecutiveParams xp;
-    xp.period_ns = params.period_ns;
-    exec::Executive executive(gnc, io, io, solver, log, xp);
-    executive.Start();
-    const bool memory_locked = executive.MemoryLocked();  // Stop() unlocks: read it while running
-    for (const auto& n : executive.Notes()) std::fprintf(stderr, "flight_sw: %s\n", n.c_str());
-    // The main thread only watches: resident memory once a second (growth = leak in the loop).
-    std::vector<std::pair<double, long>> rss;
-    auto last_sample = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-    while (!io.Ended() && !io.Lost()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_sample >= std::chrono::seconds(1)) {
-        last_sample = now;
-        rss.emplace_back(std::chrono::duration<double>(now - wall0).count(), ResidentKb());
-      }
-    }
-    executive.Stop();
-    {
-      std::ofstream f(out / "rss.csv");
-      f << "t {s},rss {kB}\n";
-      for (const auto& [t, kb] : rss) f << t << ',' << kb << '\n';
-    }
-    // Growth after the start-up transient (first plans, log buffers): from the 5 s sample on.
-    if (rss.size() > 6) {
-      record.details["rss_kb"] = {{"at_5s", rss[5].second}, {"end", rss.back().second},
-                           {"growth_after_5s", rss.back().second - rss[5].second}};
-    }
-    const exec::ExecutiveStats s = executive.Stats();
-    // Validity (docs/svf.md): this process's own stall first (it names itself), then the link.
-    const TimeNs max_late_ns = executive.WakeupLatency().Max();
-    const link::LinkStats ls = ep->Stats();
-    const std::optional<double> loss = link::FrameLossFraction(ls.frames_in, ls.frames_lost, limits);
-    if (max_late_ns > limits.max_stall_ns) {
-      valid = false;
-      invalid_reason = fmt::format("stalled: the G&C task woke {:.0f} ms late (limit {:.0f} ms)",
-                                   NsToSeconds(max_late_ns) * 1e3, NsToSeconds(limits.max_stall_ns) * 1e3);
-    } else if (io.Lost()) {
-      valid = false;
-      invalid_reason = "link: peer lost";
-    } else if (loss && *loss > limits.max_frame_loss_fraction) {
-      valid = false;
-      invalid_reason = fmt::format("link: {:.1f} % of the sensor frames lost (limit {:.1f} %)", *loss * 100.0,
-                                   limits.max_frame_loss_fraction * 100.0);
-    }
-    run::LinkHealth h;
-    h.max_wakeup_lateness_ms = NsToSeconds(max_late_ns) * 1e3;
-    h.frame_loss_fraction = loss;
-    h.frames_superseded = ls.frames_superseded;
-    record.link_health = h;
-    record.details["stale_frames"] = io.StaleFrames();
-    record.details["executive"] = {{"cycles", s.cycles}, {"steps", s.steps},
-                            {"frames_missing", s.frames_missing}, {"overruns", s.overruns},
-                            {"slips", s.slips}, {"slips_during_solve", s.slips_during_solve},
-                            {"solves", s.solves},
-                            {"requests_overwritten", s.requests_overwritten},
-                            {"log_rows_written", s.log_rows_written},
-                            {"log_rows_dropped", s.log_rows_dropped}, {"log_gaps", s.log_gaps},
-                            {"gnc_page_faults", s.gnc_page_faults},
-                            {"gnc_cycles_with_faults", s.gnc_cycles_with_faults},
-                            {"gnc_first_fault_cycle", s.gnc_first_fault_cycle ? nlohmann::json(*s.gnc_first_fault_cycle)
-                                                                              : nlohmann::json(nullptr)},
-                            {"realtime_granted", executive.RealtimeGranted()},
-                            {"memory_locked", memory_locked},
-                            {"notes", executive.Notes()}};
-    auto us = [](TimeNs ns) { return static_cast<double>(ns) * 1e-3; };
-    const exec::Histogram& lat = executive.WakeupLatency();
-    const exec::Histogram& exe = executive.ExecutionTime();
-    record.details["wakeup_latency_us"] = {{"p50", us(lat.Quantile(0.5))}, {"p99", us(lat.Quantile(0.99))},
-                                    {"p999", us(lat.Quantile(0.999))}, {"max", us(lat.Max())}};
-    record.details["execution_time_us"] = {{"p50", us(exe.Quantile(0.5))}, {"p99", us(exe.Quantile(0.99))},
-                                    {"max", us(exe.Max())}};
-    digest = io.Digest().Hex();
-    commands = io.Digest().Count();
-    WriteHistogram(out / "wakeup_latency_hist.csv", lat);
-    WriteHistogram(out / "execution_time_hist.csv", exe);
-    WriteHistogram(out / "solve_time_hist.csv", executive.SolveTime());
-  }
+  const RunEnd end = cfg.realtime ? RunRealtime(*ep, core, solver, log, params, peer_timeout_ns, out, record)
+                                  : RunLockstep(*ep, core, solver, log, peer_timeout_ns, params.period_ns,
+                                                !cfg.replay_path.empty(), record);
 
   // --- Outputs ---
   log.Close();
-  record.valid = valid;
-  record.invalid_reason = invalid_reason;
-  record.command_digest = digest;
-  record.commands = commands;
+  record.valid = !end.invalid;
+  if (end.invalid) {
+    record.invalid_reason = end.invalid->reason;
+    record.invalid_kind = end.invalid->kind;
+  }
+  record.command_digest = end.digest;
+  record.commands = end.commands;
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::vector<fsw::PlanRecord> plans = solver.Records();
@@ -370,10 +413,10 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   run::WriteSummary(out, record);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "flight_sw: %s, %llu commands, digest %s\n",
-               valid ? "run complete" : invalid_reason.c_str(),
-               static_cast<unsigned long long>(commands), digest.c_str());
+               end.invalid ? end.invalid->reason.c_str() : "run complete",
+               static_cast<unsigned long long>(end.commands), end.digest.c_str());
   std::fprintf(stderr, "flight_sw: %s\n", link::SummaryLine(ep->Stats()).c_str());
-  return valid ? 0 : 3;
+  return end.invalid ? 3 : 0;
 }
 
 }  // namespace fsvf::app

@@ -395,6 +395,38 @@ TEST_CASE("the observer's gain puts its poles at the Butterworth pair of the ban
   }
 }
 
+TEST_CASE("one observer update: velocity by the gain's first component, disturbance by its second",
+          "[control][disturbance]") {
+  // The pole test above checks FilterGain(); this checks that Correct and Predict use it, component
+  // by component, on every axis: x+ = x- + M (y - v-), then v = v + dt (a + d).
+  DisturbanceObserverParams op;
+  const double dt = 0.01;
+  const DisturbanceObserver obs(op, dt);
+  const Eigen::Vector2d m = obs.FilterGain();
+  REQUIRE(m(0) > 0.0);
+  REQUIRE(m(1) > 0.0);
+  REQUIRE(std::abs(m(0) - m(1)) > 1e-3 * m(0));  // distinct: a swapped component would show
+  DisturbanceObserverState s;
+  s.started = true;
+  s.airborne = true;
+  s.t_last_ns = SecondsToNs(1.0);
+  s.v_I_mps = Vec3(1.0, 2.0, -3.0);
+  s.d_I_mps2 = Vec3(0.1, -0.2, 0.3);
+  const Vec3 y(1.5, 1.0, -2.8);  // innovation (0.5, -1.0, 0.2)
+  const DisturbanceObserverState c = obs.Correct(s, SecondsToNs(1.01), Vec3(10.0, 0.0, 0.0), y);
+  for (int i = 0; i < 3; ++i) {
+    const double e = y(i) - s.v_I_mps(i);
+    CHECK(c.v_I_mps(i) == Approx(s.v_I_mps(i) + m(0) * e).epsilon(1e-12));
+    CHECK(c.d_I_mps2(i) == Approx(s.d_I_mps2(i) + m(1) * e).epsilon(1e-12));
+  }
+  const Vec3 a(0.5, -1.0, 2.0);
+  const DisturbanceObserverState p = obs.Predict(c, a);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(p.v_I_mps(i) == Approx(c.v_I_mps(i) + dt * (a(i) + c.d_I_mps2(i))).epsilon(1e-12));
+  }
+  CHECK(p.d_I_mps2 == c.d_I_mps2);  // the disturbance is a random walk: the prediction keeps it
+}
+
 TEST_CASE("the observer waits for liftoff, is bounded and restarts after a gap",
           "[control][disturbance]") {
   DisturbanceObserverParams op;  // liftoff 0.5 m, bounds 4 / 3 m/s^2

@@ -358,6 +358,26 @@ TEST_CASE("Landing divert: refused without the fuel, or after a declaration", "[
   CHECK_FALSE(tm.PadReachable());
 }
 
+TEST_CASE("A retarget that falls due after a declaration, before landing guidance, is refused",
+          "[mvm][target_manager]") {
+  // The declaration (e.g. thrust below weight in the descent plan) comes at 14 s, the retarget to
+  // pad 2 at 15 s, while optimal guidance still flies: the pad stays, no retarget plan is asked for.
+  fsw::FlightSwParams p = ThreePadParams();
+  p.targets.retargets = {{SecondsToNs(15.0), 2}};
+  Flying f(p, Phase::kDescent);
+  const int pad = f.tm.LandingPadIndex();
+  REQUIRE(pad != 2);
+  CHECK_FALSE(f.tm.Update(f.At(4.0)).has_value());  // t = 14 s
+  f.tm.DeclareInfeasible();
+  CHECK_FALSE(f.tm.Update(f.At(5.0)).has_value());  // t = 15 s: the retarget falls due
+  CHECK(f.tm.LandingPadIndex() == pad);
+  CHECK_FALSE(f.tm.PadReachable());  // lands where it is
+  CHECK_FALSE(f.tm.Update(f.At(6.0)).has_value());
+  // And once landing guidance begins, the retarget is not there to be taken again.
+  CHECK_FALSE(f.tm.UpdateLanding(f.At(7.0).t_ns, f.At(7.0).r_I_m, 60.0).has_value());
+  CHECK(f.tm.LandingPadIndex() == pad);
+}
+
 TEST_CASE("Landing guidance that begins far from the pad diverts first", "[mvm][target_manager]") {
   TargetManager tm(DtvVehicle(), ThreePadParams());
   tm.BeginLanding(tm.LandingPad_I_m() + Vec3(4, 1.0, 1.0));  // 1.41 m: lands directly

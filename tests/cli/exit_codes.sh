@@ -103,7 +103,7 @@ number link_ping --count "nan -1 0"; number link_ping --rate "nan inf -1"; numbe
 # svf_verdict
 usage svf_verdict --mission $M --vehicle-run a --fsw-run b --out $o/v; missing svf_verdict --mission
 expect 2 "--out" svf_verdict --mission $M --vehicle-run a --fsw-run b --out $NOWRITE/x
-expect 2 "summary.json" svf_verdict --mission $M --vehicle-run $work/none --fsw-run $work/none --out $o/v
+expect 2 "no such run folder" svf_verdict --mission $M --vehicle-run $work/none --fsw-run $work/none --out $o/v
 # campaign (and its subcommands)
 usage campaign plan --campaign $C --out $o/c; missing campaign plan --campaign
 expect 2 "" campaign                                     # a subcommand is required
@@ -127,6 +127,18 @@ expect 2 "--port" $S --mission $M --no-build --port 70000 --out $o/svf
 expect 2 "--mode" $S --mission $M --no-build --mode fast --out $o/svf
 expect 2 "baud" $S --mission $M --no-build --no-plot --line baud=nan --out $o/svf
 expect 2 "--out" $S --mission $M --no-build --no-plot --out $NOWRITE/svf
+# scripts/mutate: usage errors before anything is built
+expect 0 "--only" scripts/mutate --help; expect 0 "mutate " scripts/mutate --version
+expect 2 "--bogus" scripts/mutate --bogus
+expect 2 "--min-kill-rate" scripts/mutate --min-kill-rate 1.5
+expect 2 "--jobs" scripts/mutate --jobs 0
+missing scripts/mutate --list
+expect 2 "no such file" scripts/mutate --list $o/no_such_list.txt
+printf 'id: a\nfile: x\n' > $o/bad_mutants.txt
+expect 2 "no 'find:' line" scripts/mutate --list $o/bad_mutants.txt
+printf 'id: a\nfile: x\nfind: y\nreplace: z\ntests: t\nwhy: w\n\nid: a\n' > $o/dup_mutants.txt
+expect 2 "used twice" scripts/mutate --list $o/dup_mutants.txt
+expect 2 "no mutant 'nope'" scripts/mutate --only nope
 for s in campaign-parallel campaign-slurm; do
   expect 2 "--no-such-flag" scripts/$s --no-such-flag
   missing scripts/$s --campaign

@@ -45,3 +45,18 @@ foreach(c IN ITEMS garbage_udp_1x garbage_udp_10x garbage_udp_bursts stall_sim s
   set_tests_properties(svf_link:${c} PROPERTIES LABELS "svf" TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   math(EXPR _port "${_port} + 2")
 endforeach()
+
+# The real-time link under attack (link_attacks.sh): link_mitm sits between the two processes over
+# UDP and replays, reorders and forges frames; processes are held or killed. A test tool, no DEPS in
+# the module table.
+add_executable(link_mitm link_mitm.cpp)
+target_link_libraries(link_mitm PRIVATE fsvf_link)
+fsvf_target_defaults(link_mitm)
+foreach(c IN ITEMS replay_commands sequence stale_frames holds_stall holds_proxy kill9_fsw kill9_sim)
+  add_test(NAME svf_attack:${c}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_attacks.sh ${CMAKE_BINARY_DIR}/bin ${c} ${_port}
+                   ${CMAKE_BINARY_DIR}/svf_attack/${c}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(svf_attack:${c} PROPERTIES LABELS "svf" TIMEOUT 180 RUN_SERIAL TRUE)
+  math(EXPR _port "${_port} + 4")
+endforeach()

@@ -78,8 +78,8 @@ case "$case" in
       garbage_udp_10x) rate=1000 burst=1 ;;    # 10x the frame rate
       garbage_udp_bursts) rate=5 burst=200 ;;  # bursts of 200 datagrams five times a second
     esac
-    "$bin/udp_spoof" --to 1 --from 1 --rate 1 --seconds 1 > /dev/null 2>&1
-    [ $? -eq 4 ] && { echo "SKIP: no raw sockets here (CAP_NET_RAW)"; exit 77; }
+    "$bin/udp_spoof" --to 1 --from 1 --rate 1 --seconds 1 > /dev/null 2> "$out/spoof_probe.txt"
+    [ $? -eq 3 ] && grep -q "no raw socket" "$out/spoof_probe.txt" && { echo "SKIP: no raw sockets here (CAP_NET_RAW)"; exit 77; }
     start_pair "udp://127.0.0.1:$port" "udp://127.0.0.1:$port" realtime
     wait_rows "$out/sim/log.csv" 50 || fail "the run did not start"
     "$bin/udp_spoof" --to $port --from $((port + 1)) --rate $rate --burst $burst --seconds 40 --seed 1 > "$out/spoof_sim.txt" 2>&1 &

@@ -1,11 +1,11 @@
 // udp_spoof: sends garbage UDP datagrams to 127.0.0.1:TO that carry the source port FROM (the SVF
-// peer's), through a raw socket (needs CAP_NET_RAW; exits 4 when not permitted so the test can be
-// skipped), the way a misbehaving bench device on the peer's address would.
+// peer's), through a raw socket (needs CAP_NET_RAW; exits 3 when not permitted, saying so, and the
+// test is then skipped), the way a misbehaving bench device on the peer's address would.
 //   udp_spoof --to PORT --from PORT --rate HZ [--burst N] [--seconds S] [--seed N]
 // Each tick sends `burst` datagrams of 1..300 random bytes; one in four starts with the frame sync
 // 0xA5 0x5A and a plausible header (version 1, a known id, its length), so the decoder must resync
-// behind fake frames. Prints the number of datagrams and bytes sent as JSON. Exit 0, 2 usage, 4 no
-// raw socket.
+// behind fake frames. Prints the number of datagrams and bytes sent as JSON. Exit codes (the one
+// table, docs/exit_codes.md): 0 done, 2 usage, 3 no raw socket here (or a send that fails).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
   if (to > 65535 || from > 65535) return Usage("ports are 1..65535");
   const int fd = ::socket(AF_INET, SOCK_RAW, IPPROTO_UDP);  // we write the UDP header, the kernel the IP one
   if (fd < 0) {
-    std::fprintf(stderr, "udp_spoof: raw socket: %s\n", std::strerror(errno));
-    return 4;
+    std::fprintf(stderr, "udp_spoof: no raw socket here (CAP_NET_RAW): %s\n", std::strerror(errno));
+    return 3;
   }
   sockaddr_in dst{};
   dst.sin_family = AF_INET;

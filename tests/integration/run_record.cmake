@@ -3,7 +3,9 @@
 #      the mission expects no takeoff; --seed is recorded in the provenance; --mat writes logs.mat;
 #   2. svf_verdict joins two halves through the FES's verdict code: the FES's own record read back
 #      as both halves gives the FES's verdict (exit 0), an invalid half makes the run invalid (exit 3,
-#      the reason named), a half from another mission's run is refused (exit 2 names the file).
+#      the reason named), a half from another mission's run is refused (exit 2 names the file), the
+#      halves swapped are refused (exit 2 names the producer), and a run folder without its record
+#      (the process was killed) is an invalid run with a record that says so (exit 3).
 # Usage: cmake -DFES=... -DSVF_VERDICT=... -DSRC=... -DOUT=... -P run_record.cmake
 file(REMOVE_RECURSE ${OUT})
 set(mission ${SRC}/config/missions/no_trajectory.yaml)
@@ -30,10 +32,13 @@ if(NOT EXISTS ${OUT}/fes/logs.mat)
   message(FATAL_ERROR "--mat wrote no logs.mat")
 endif()
 
-# 2. svf_verdict on the FES record read back as both halves (same kind, same digest).
+# 2. svf_verdict on the FES record read back as both halves (same kind, same digest), each written
+#    as its process would (producer).
 file(MAKE_DIRECTORY ${OUT}/v ${OUT}/f ${OUT}/join)
-file(WRITE ${OUT}/v/summary.json "${s}")
-file(WRITE ${OUT}/f/summary.json "${s}")
+string(REPLACE "\"producer\": \"fes\"" "\"producer\": \"vehicle_sim\"" sv "${s}")
+string(REPLACE "\"producer\": \"fes\"" "\"producer\": \"flight_sw\"" sf "${s}")
+file(WRITE ${OUT}/v/summary.json "${sv}")
+file(WRITE ${OUT}/f/summary.json "${sf}")
 execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
                         --fsw-run ${OUT}/f --out ${OUT}/join
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -47,7 +52,35 @@ if(NOT pass OR NOT le STREQUAL "NULL")
   message(FATAL_ERROR "joined record: pass ${pass}, landing_error_m ${le} (want true, null)")
 endif()
 
-string(REPLACE "\"valid\": true" "\"valid\": false" bad "${s}")
+# The halves swapped: refused, naming who wrote each.
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/f
+                        --fsw-run ${OUT}/v --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--vehicle-run .*/f: the record was written by flight_sw, not vehicle_sim")
+  message(FATAL_ERROR "svf_verdict with the halves swapped: exit ${rc} (want 2), said: ${out} ${err}")
+endif()
+# A run folder without its record (kill -9): invalid, a record naming the process, exit 3.
+file(MAKE_DIRECTORY ${OUT}/killed)
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
+                        --fsw-run ${OUT}/killed --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 3 OR NOT out MATCHES "invalid run: flight_sw: no run record")
+  message(FATAL_ERROR "svf_verdict with a half that left no record: exit ${rc} (want 3), said: ${out} ${err}")
+endif()
+file(READ ${OUT}/join/summary.json k)
+string(JSON kind GET "${k}" invalid_kind)
+if(NOT kind STREQUAL "no_record")
+  message(FATAL_ERROR "the joined record of a killed process: invalid_kind '${kind}' (want no_record)")
+endif()
+# A folder that does not exist is a wrong argument, not a killed process.
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
+                        --fsw-run ${OUT}/no_such_folder --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "no such run folder")
+  message(FATAL_ERROR "svf_verdict with a missing folder: exit ${rc} (want 2), said: ${err}")
+endif()
+
+string(REPLACE "\"valid\": true" "\"valid\": false" bad "${sf}")
 string(REPLACE "\"invalid_reason\": null" "\"invalid_reason\": \"link: peer lost\"" bad "${bad}")
 file(WRITE ${OUT}/f/summary.json "${bad}")
 execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
@@ -64,4 +97,4 @@ execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}
 if(NOT rc EQUAL 2 OR NOT err MATCHES "f/summary.json: producer: missing")
   message(FATAL_ERROR "svf_verdict with a malformed half: exit ${rc} (want 2), said: ${err}")
 endif()
-message(STATUS "run record: null facts, provenance, logs.mat, svf_verdict join/invalid/malformed all as required")
+message(STATUS "run record: null facts, provenance, logs.mat, svf_verdict join/swapped/killed/invalid/malformed all as required")

@@ -78,6 +78,175 @@ RealtimeSetup SetUpRealtime() {
   return r;
 }
 
+/// What the loop keeps across periods, and what the record reports of it.
+struct LoopState {
+  msg::ActuatorCommand cmd{};
+  std::optional<link::Invalidity> invalid;
+  std::uint64_t no_command = 0, resends = 0, slips = 0, stale_commands = 0;
+  TimeNs max_lateness_ns = 0;
+  std::uint32_t max_lateness_step = 0;
+};
+
+/// Lockstep: waits for the command answering `frame` (step k), re-sending the frame over a lossy
+/// link every resend_ns. A command of another step is counted and ignored.
+void AwaitLockstepCommand(link::LinkEndpoint& ep, const msg::SensorFrame& frame, TimeNs peer_timeout_ns,
+                          LoopState& st) {
+  const TimeNs resend_ns = 100 * kNsPerMs;
+  TimeNs waited_ns = 0;
+  for (;;) {
+    const link::PollResult r = ep.Poll(resend_ns);
+    if (r.status == link::PollStatus::kMessage) {
+      if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
+        if (c->step == frame.step) {
+          st.cmd = *c;
+          return;
+        }
+        ++st.stale_commands;
+      }
+      continue;
+    }
+    if (r.status == link::PollStatus::kTimeout) {
+      waited_ns += resend_ns;
+      if (waited_ns >= peer_timeout_ns) {
+        st.invalid = link::Invalidity{run::InvalidKind::kNoCommand, "link: no command for step " + std::to_string(frame.step)};
+        return;
+      }
+      (void)ep.Send(frame);
+      ++st.resends;
+      continue;
+    }
+    st.invalid = link::LinkEndInvalidity(r.status);
+    return;
+  }
+}
+
+/// Real time: the release of period k. Sleeps to its absolute time, drains the link (latest wins by
+/// step, no command for a frame not sent yet), applies the newest command unless it is stale or not
+/// newer than the one in effect, and judges the validity rules that end a run at once.
+class RealtimeReleases {
+ public:
+  RealtimeReleases(TimeNs dt_ns, TimeNs peer_timeout_ns, const link::ValidityLimits& limits)
+      : dt_ns_(dt_ns), peer_timeout_ns_(peer_timeout_ns), limits_(limits), ages_(limits),
+        next_ns_(MonotonicNowNs()), last_fresh_ns_(next_ns_) {}
+
+  void Release(link::LinkEndpoint& ep, std::uint32_t k, LoopState& st) {
+    next_ns_ += dt_ns_;
+    SleepUntilMonotonicNs(next_ns_);
+    const TimeNs now = MonotonicNowNs();
+    const TimeNs late = now - next_ns_;
+    if (late > st.max_lateness_ns) {
+      st.max_lateness_ns = late;
+      st.max_lateness_step = k;
+    }
+    if (late > dt_ns_ && late <= limits_.max_stall_ns) {
+      const TimeNs skipped = late / dt_ns_;
+      st.slips += static_cast<std::uint64_t>(skipped);
+      next_ns_ += skipped * dt_ns_;  // keep the grid; sim time still advances one period
+    }
+    const link::DrainResult d = ep.DrainLatest(k);  // a command answers a frame already sent
+    if (d.status == link::PollStatus::kPeerClosed) peer_ = link::PeerEnd::kClosed;
+    if (d.status == link::PollStatus::kError) peer_ = link::PeerEnd::kError;
+    std::optional<std::uint32_t> fresh;
+    if (d.command) fresh = d.command->step;
+    const link::CommandDecision decision = ages_.OnRelease(k, fresh);
+    if (decision == link::CommandDecision::kApply || decision == link::CommandDecision::kApplyLate) {
+      st.cmd = *d.command;
+      last_fresh_ns_ = now;
+    } else {
+      ++st.no_command;  // the last applied command is held (docs/svf.md)
+    }
+    st.invalid = JudgeRealtimeHealth(Observe(k, now, st, ep, false), limits_);
+  }
+
+  /// The whole-run rules (held fraction, commands lost) once the run is over.
+  void Finish(const link::LinkEndpoint& ep, std::uint32_t k, LoopState& st) const {
+    if (!st.invalid) st.invalid = JudgeRealtimeHealth(Observe(k, MonotonicNowNs(), st, ep, true), limits_);
+  }
+
+  [[nodiscard]] run::LinkHealth Health(const link::LinkStats& ls, const LoopState& st) const {
+    const link::CommandAgeStats& a = ages_.Stats();
+    run::LinkHealth h;
+    h.commands_applied = a.applied;
+    h.commands_late = a.late;
+    h.commands_stale = a.stale;
+    h.commands_old = a.old;
+    h.periods_held = a.held;
+    h.periods_held_old = a.held_old;
+    h.periods_held_old_fraction = a.HeldOldFraction();
+    h.periods_held_old_max_window = a.held_old_max_in_window;
+    auto q = [&](double p) -> std::optional<double> {
+      if (const auto v = a.Quantile(p)) return static_cast<double>(*v);
+      return std::nullopt;
+    };
+    h.command_age_p50_periods = q(0.5);
+    h.command_age_p99_periods = q(0.99);
+    h.command_age_max_periods = q(1.0);
+    if (a.applied > 0) h.command_in_effect_max_age_periods = static_cast<double>(a.max_age_periods);
+    h.max_wakeup_lateness_ms = NsToSeconds(st.max_lateness_ns) * 1e3;
+    h.frame_loss_fraction = link::FrameLossFraction(ls.frames_received, ls.frames_lost, limits_);
+    h.frames_superseded = ls.frames_superseded;
+    h.frames_late = ls.frames_late;
+    h.frames_duplicate = ls.frames_duplicate;
+    h.frames_implausible = ls.frames_implausible;
+    return h;
+  }
+
+ private:
+  [[nodiscard]] link::HealthObservation Observe(std::uint32_t k, TimeNs now, const LoopState& st,
+                                                const link::LinkEndpoint& ep, bool whole_run) const {
+    link::HealthObservation o;
+    o.loop_name = "the simulator loop";
+    o.inbound_name = "commands";
+    o.max_wakeup_late_ns = st.max_lateness_ns;
+    o.max_late_step = st.max_lateness_step;
+    o.peer = peer_;
+    o.since_fresh_command_ns = now - last_fresh_ns_;
+    o.peer_timeout_ns = peer_timeout_ns_;
+    o.commands = &ages_;
+    o.step = k;
+    if (whole_run) {
+      const link::LinkStats ls = ep.Stats();
+      o.frames_received = ls.frames_received;
+      o.frames_lost = ls.frames_lost;
+      o.whole_run = true;
+    }
+    return o;
+  }
+
+  TimeNs dt_ns_;
+  TimeNs peer_timeout_ns_;
+  link::ValidityLimits limits_;
+  link::CommandAgeTracker ages_;
+  TimeNs next_ns_;
+  TimeNs last_fresh_ns_;
+  link::PeerEnd peer_ = link::PeerEnd::kNone;
+};
+
+/// The simulator's half of the record, before the run.
+run::RunRecord NewSimRecord(const SvfVehicleConfig& cfg, const LoadedMission& mission, const link::LinkEndpoint& ep) {
+  run::RunRecord record;
+  record.kind = cfg.realtime ? run::RunKind::kSvfRealtime : run::RunKind::kSvfLockstep;
+  record.producer = "vehicle_sim";
+  record.mission = mission.mission.header.name;
+  record.expected_outcome = mission.mission.header.expected_outcome;
+  record.provenance = run::MakeProvenance(cfg.mission_path, mission.mission.header.vehicle_path,
+                                          mission.mission.header.seed, run::OverrideOrigins(cfg.overrides));
+  record.details["link"] = ep.Describe();
+  return record;
+}
+
+void AddTimingDetails(const LoopState& st, const std::optional<RealtimeSetup>& rt, run::RunRecord& record) {
+  record.details["timing"] = {{"periods_without_fresh_command", st.no_command}, {"slips", st.slips},
+                              {"max_release_lateness_us", static_cast<double>(st.max_lateness_ns) * 1e-3},
+                              {"max_release_lateness_step", st.max_lateness_step},
+                              {"lockstep_resends", st.resends}, {"stale_commands", st.stale_commands}};
+  if (rt) {
+    record.details["timing"]["realtime_granted"] = rt->fifo;
+    record.details["timing"]["memory_locked"] = rt->memory_locked;
+    record.details["timing"]["notes"] = rt->notes;
+  }
+}
+
 }  // namespace
 
 int RunSvfVehicle(const SvfVehicleConfig& cfg) {
@@ -110,14 +279,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   fs::create_directories(cfg.out_dir);
   const fs::path out(cfg.out_dir);
   // The simulator's half of the run record (svf_verdict joins it with the flight software's).
-  run::RunRecord record;
-  record.kind = cfg.realtime ? run::RunKind::kSvfRealtime : run::RunKind::kSvfLockstep;
-  record.producer = "vehicle_sim";
-  record.mission = mission.mission.header.name;
-  record.expected_outcome = mission.mission.header.expected_outcome;
-  record.provenance = run::MakeProvenance(cfg.mission_path, mission.mission.header.vehicle_path,
-                                          mission.mission.header.seed, run::OverrideOrigins(cfg.overrides));
-  record.details["link"] = ep->Describe();
+  run::RunRecord record = NewSimRecord(cfg, mission, *ep);
 
   link::HandshakeParams hp;
   hp.role = link::Role::kVehicleSim;
@@ -129,6 +291,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
     std::cerr << "vehicle_sim: link handshake failed: " << hs.reason << '\n';
     record.valid = false;
     record.invalid_reason = "handshake: " + hs.reason;
+    record.invalid_kind = run::InvalidKind::kHandshake;
     run::WriteSummary(out, record);
     return hs.state == link::HandshakeState::kRefused ? 2 : 3;
   }
@@ -145,160 +308,58 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   }
   RunEndDetector run_end(SecondsToNs(mission.mission.header.duration_s), SecondsToNs(cfg.linger_s));
   msg::StreamDigest digest;
-  msg::ActuatorCommand cmd{};
-  bool valid = true;
-  std::string invalid_reason;
-  std::uint64_t no_command = 0, resends = 0, slips = 0, stale_commands = 0;
-  TimeNs max_lateness_ns = 0;
-  std::uint32_t max_lateness_step = 0;
+  LoopState st;
   const link::ValidityLimits limits;
-  link::CommandAgeTracker ages(limits);
+  RealtimeReleases releases(dt_ns, peer_timeout_ns, limits);
   SimFactsTracker sim_facts(sim.Truth());
   const auto wall0 = std::chrono::steady_clock::now();
-  const TimeNs resend_ns = 100 * kNsPerMs;  // lockstep over UDP: a lost frame is sent again
 
-  TimeNs next_ns = MonotonicNowNs();
-  TimeNs last_valid_ns = next_ns;
-  for (std::uint32_t k = 0;; ++k) {
+  std::uint32_t k = 0;  // the step of the next frame
+  for (;; ++k) {
     msg::SensorFrame frame = sim.Sense();
     frame.step = k;
     (void)ep->Send(frame);
-    if (!cfg.realtime) {
-      // Lockstep: wait for the command answering this frame.
-      bool got = false;
-      TimeNs waited_ns = 0;
-      while (!got) {
-        const link::PollResult r = ep->Poll(resend_ns);
-        if (r.status == link::PollStatus::kMessage) {
-          if (const auto* c = std::get_if<msg::ActuatorCommand>(&r.message)) {
-            if (c->step == k) {
-              cmd = *c;
-              got = true;
-            } else {
-              ++stale_commands;
-            }
-          }
-          continue;
-        }
-        if (r.status == link::PollStatus::kTimeout) {
-          waited_ns += resend_ns;
-          if (waited_ns >= peer_timeout_ns) {
-            invalid_reason = "link: no command for step " + std::to_string(k);
-            break;
-          }
-          (void)ep->Send(frame);
-          ++resends;
-          continue;
-        }
-        invalid_reason = std::string("link: ") + link::PollStatusName(r.status);
-        break;
-      }
-      if (!got) {
-        valid = false;
-        break;
-      }
+    if (cfg.realtime) {
+      releases.Release(*ep, k, st);
     } else {
-      // Real time: absolute release times; at each release the newest command wins (unless stale).
-      next_ns += dt_ns;
-      SleepUntilMonotonicNs(next_ns);
-      const TimeNs now = MonotonicNowNs();
-      const TimeNs late = now - next_ns;
-      if (late > max_lateness_ns) {
-        max_lateness_ns = late;
-        max_lateness_step = k;
-      }
-      if (late > limits.max_stall_ns) {
-        // This process did not run (SIGSTOP, host overload): its own fault, whatever the peer did.
-        invalid_reason = fmt::format("stalled: the simulator loop woke {:.0f} ms late at step {} (limit {:.0f} ms)",
-                                     NsToSeconds(late) * 1e3, k, NsToSeconds(limits.max_stall_ns) * 1e3);
-        valid = false;
-        break;
-      }
-      if (late > dt_ns) {
-        const TimeNs skipped = late / dt_ns;
-        slips += static_cast<std::uint64_t>(skipped);
-        next_ns += skipped * dt_ns;  // keep the grid; sim time still advances one period
-      }
-      const link::DrainResult d = ep->DrainLatest();
-      if (d.status == link::PollStatus::kPeerClosed || d.status == link::PollStatus::kError) {
-        invalid_reason = std::string("link: ") + link::PollStatusName(d.status);
-      }
-      std::optional<std::uint32_t> fresh;
-      if (d.command) fresh = d.command->step;
-      const link::CommandDecision decision = ages.OnRelease(k, fresh);
-      if (decision == link::CommandDecision::kApply || decision == link::CommandDecision::kApplyLate) {
-        cmd = *d.command;
-        last_valid_ns = now;
-      } else {
-        ++no_command;  // the last applied command is held (docs/svf.md)
-      }
-      if (invalid_reason.empty() && ages.Exceeded()) {
-        invalid_reason = fmt::format("command age {} periods at step {} (limit {}): no fresh command from "
-                                     "flight_sw in time", ages.AgePeriods(), k, limits.max_command_age_periods);
-      }
-      if (invalid_reason.empty() && now - last_valid_ns > peer_timeout_ns) {
-        invalid_reason = "link: no command for " + std::to_string(cfg.peer_timeout_s) + " s";
-      }
-      if (!invalid_reason.empty()) {
-        valid = false;
-        break;
-      }
+      AwaitLockstepCommand(*ep, frame, peer_timeout_ns, st);
     }
-    digest.Add(cmd);
-    log.Write(sim.Truth(), cmd);
-    (void)sim.Advance(sim.Now() + dt_ns, cmd);
+    if (st.invalid) {
+      ++k;  // frame k was sent: the end-of-run frame comes after it
+      break;
+    }
+    digest.Add(st.cmd);
+    log.Write(sim.Truth(), st.cmd);
+    (void)sim.Advance(sim.Now() + dt_ns, st.cmd);
     sim_facts.Update(sim.Truth());
-    if (run_end.Update(sim.Now(), sim.Truth().engine_state, cmd.mode)) break;
+    if (run_end.Update(sim.Now(), sim.Truth().engine_state, st.cmd.mode)) {
+      ++k;
+      break;
+    }
   }
-  // Tell the flight software the run is over (several times: UDP may drop one).
+  // Tell the flight software the run is over (several times: UDP may drop one). Its step follows
+  // every frame sent, so flight_sw can tell it from an end_of_run of another run.
   msg::SensorFrame end = sim.Sense();
   end.end_of_run = 1;
+  end.step = k;
   for (int i = 0; i < 3; ++i) (void)ep->Send(end);
   log.Flush();
 
   const link::LinkStats ls = ep->Stats();
   if (cfg.realtime) {
-    // Commands lost on the way (sequence numbers), judged over the whole run.
-    const std::optional<double> loss = link::FrameLossFraction(ls.frames_in, ls.frames_lost, limits);
-    if (valid && loss && *loss > limits.max_frame_loss_fraction) {
-      valid = false;
-      invalid_reason = fmt::format("link: {:.1f} % of the commands lost (limit {:.1f} %)", *loss * 100.0,
-                                   limits.max_frame_loss_fraction * 100.0);
-    }
-    const link::CommandAgeStats& a = ages.Stats();
-    run::LinkHealth h;
-    h.commands_applied = a.applied;
-    h.commands_late = a.late;
-    h.commands_stale = a.stale;
-    h.periods_held = a.held;
-    auto q = [&](double p) -> std::optional<double> {
-      if (const auto v = a.Quantile(p)) return static_cast<double>(*v);
-      return std::nullopt;
-    };
-    h.command_age_p50_periods = q(0.5);
-    h.command_age_p99_periods = q(0.99);
-    h.command_age_max_periods = q(1.0);
-    if (a.applied > 0) h.command_in_effect_max_age_periods = static_cast<double>(a.max_age_periods);
-    h.max_wakeup_lateness_ms = NsToSeconds(max_lateness_ns) * 1e3;
-    h.frame_loss_fraction = loss;
-    h.frames_superseded = ls.frames_superseded;
-    record.link_health = h;
+    releases.Finish(*ep, k, st);
+    record.link_health = releases.Health(ls, st);
   }
-  record.valid = valid;
-  record.invalid_reason = invalid_reason;
+  record.valid = !st.invalid;
+  if (st.invalid) {
+    record.invalid_reason = st.invalid->reason;
+    record.invalid_kind = st.invalid->kind;
+  }
   AddSimOutputs(sim, sim_facts, record);
   record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   record.command_digest = digest.Hex();
   record.commands = digest.Count();
-  record.details["timing"] = {{"periods_without_fresh_command", no_command}, {"slips", slips},
-                              {"max_release_lateness_us", static_cast<double>(max_lateness_ns) * 1e-3},
-                              {"max_release_lateness_step", max_lateness_step},
-                              {"lockstep_resends", resends}, {"stale_commands", stale_commands}};
-  if (rt) {
-    record.details["timing"]["realtime_granted"] = rt->fifo;
-    record.details["timing"]["memory_locked"] = rt->memory_locked;
-    record.details["timing"]["notes"] = rt->notes;
-  }
+  AddTimingDetails(st, rt, record);
   record.details["counters"]["link"] = link::ToJson(ls);
   if (recorder) {
     const bool ok = recorder->Close();
@@ -310,10 +371,10 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   WriteResolvedConfig(out, mission);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
   std::fprintf(stderr, "vehicle_sim: %s, %llu commands, digest %s\n",
-               valid ? "run complete" : invalid_reason.c_str(),
+               st.invalid ? st.invalid->reason.c_str() : "run complete",
                static_cast<unsigned long long>(digest.Count()), digest.Hex().c_str());
   std::fprintf(stderr, "vehicle_sim: %s\n", link::SummaryLine(ls).c_str());
-  return valid ? 0 : 3;
+  return st.invalid ? 3 : 0;
 }
 
 }  // namespace fsvf::vsim
