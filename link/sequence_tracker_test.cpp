@@ -43,8 +43,8 @@ TEST_CASE("sequence: a frame that comes late fills its gap (reordering is not lo
   CHECK(c.received == 7);
   // 10 % of adjacent pairs swapped over 3000 frames: nothing lost (it used to read 15.8 % lost).
   std::mt19937_64 rng(4);
-  std::vector<int> s;
-  for (int i = 0; i < 3000; ++i) s.push_back(i);
+  std::vector<int> s(3000);
+  for (int i = 0; i < 3000; ++i) s[static_cast<std::size_t>(i)] = i;
   for (std::size_t i = 0; i + 1 < s.size(); ++i) {
     if (rng() % 10 == 0) {
       std::swap(s[i], s[i + 1]);
@@ -72,6 +72,7 @@ TEST_CASE("sequence: a forged jump or a frame of long ago is implausible and cos
           "[link][sequence]") {
   // One valid-looking frame 30000 ahead among 3000 genuine ones (it used to read 90.8 % lost).
   std::vector<int> s;
+  s.reserve(3001);
   for (int i = 0; i < 3000; ++i) {
     s.push_back(i);
     if (i == 1000) s.push_back(31000);

@@ -402,7 +402,7 @@ TEST_CASE("one observer update: velocity by the gain's first component, disturba
   DisturbanceObserverParams op;
   const double dt = 0.01;
   const DisturbanceObserver obs(op, dt);
-  const Eigen::Vector2d m = obs.FilterGain();
+  const Eigen::Vector2d& m = obs.FilterGain();
   REQUIRE(m(0) > 0.0);
   REQUIRE(m(1) > 0.0);
   REQUIRE(std::abs(m(0) - m(1)) > 1e-3 * m(0));  // distinct: a swapped component would show
