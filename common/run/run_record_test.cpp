@@ -194,6 +194,30 @@ TEST_CASE("An invalid real-time run keeps its reason naming the stalled process"
   CHECK(ExitCode(back) == 3);
 }
 
+TEST_CASE("The kind of an invalid run round-trips by name; valid is null; an unknown name is refused",
+          "[run_record]") {
+  RunRecord r = FullRecord();
+  CHECK(ToJson(r)["invalid_kind"].is_null());
+  r.valid = false;
+  r.invalid_reason = "commands held: 6.0 % of the periods flown on a command older than 2 periods";
+  for (const InvalidKind k : kAllInvalidKinds) {
+    r.invalid_kind = k;
+    const nlohmann::json j = ToJson(r);
+    CHECK(j["invalid_kind"] == std::string(InvalidKindName(k)));
+    CHECK(RunRecordFromJson(nlohmann::json::parse(j.dump()), "x").invalid_kind == k);
+  }
+  CHECK(InvalidKindName(InvalidKind::kCommandsHeld) == "commands_held");
+  CHECK(InvalidKindName(InvalidKind::kNoRecord) == "no_record");
+  CHECK_FALSE(InvalidKindFromName("flaky").has_value());
+  nlohmann::json bad = ToJson(r);
+  bad["invalid_kind"] = "flaky";
+  CHECK_THROWS_WITH(RunRecordFromJson(bad, "s.json"), "s.json: invalid_kind: unknown kind 'flaky'");
+  // A record written before the key existed reads as an invalid run of no known kind.
+  nlohmann::json old = ToJson(r);
+  old.erase("invalid_kind");
+  CHECK_FALSE(RunRecordFromJson(old, "x").invalid_kind.has_value());
+}
+
 TEST_CASE("The braking certificate round-trips; no propulsion fault is null, an old record reads as none",
           "[run_record]") {
   RunRecord r = FullRecord();

@@ -71,6 +71,18 @@ TEST_CASE("A nominal landing passes and each violated limit fails on its own", "
   CHECK_FALSE(Evaluate(c, none).pass);
 }
 
+TEST_CASE("min_plans_applied: fewer plans than required fail, as many pass", "[fes][pass_criteria]") {
+  const PassCriteria c = Parse("expect: landing\nmin_plans_applied: 3\n");
+  FlightFacts f = GoodLanding();
+  f.plans_applied = 3;
+  CHECK(Evaluate(c, f).pass);
+  f.plans_applied = 2;
+  const Verdict v = Evaluate(c, f);
+  CHECK_FALSE(v.pass);
+  REQUIRE(v.failures.size() == 1);
+  CHECK(v.failures[0] == "2 plans applied, at least 3 required");
+}
+
 TEST_CASE("Emergency, min-error and no-takeoff outcomes require what they name", "[fes][pass_criteria]") {
   const PassCriteria e = Parse("expect: emergency_landing\nlanding_pad: abort_west\n");
   FlightFacts f = GoodLanding();

@@ -2,14 +2,17 @@
 # The real-time link under attack: a man in the middle (link_mitm) between the two processes over
 # UDP replays, reorders and forges frames; a process is killed or held. Each case flies
 # config/missions/1d_nominal.yaml (about 30 s) in real time and states what must hold:
-#   replay_commands  commands of 20 ms before re-sent (re-numbered) in 5 % of the periods: valid and
-#                    passes, the replays are counted and the simulator never applies a command older
-#                    than the one in effect (log.csv cmd_step never goes back)
+#   replay_commands  commands of 20 ms before re-sent (re-numbered) in 5 % of the periods, sent instead
+#                    of the genuine one in 2 %, and for 1 s commands for frames 300 steps ahead: valid
+#                    and passes, the replays and the future commands are counted and the simulator
+#                    never applies a command older than the one in effect (log.csv cmd_step never
+#                    goes back)
 #   sequence         10 % of adjacent datagrams swapped, one frame 30000 sequence numbers ahead, one
 #                    frame of 5 s before: valid and passes, nothing counted lost, each fact counted
-#   stale_frames     another run's end_of_run (a shorter run's, a longer one's), another run's frames
-#                    300 steps ahead, and a frame right behind the real end: flight_sw flies on to the
-#                    real end, never acts on a frame from the future, and ends with the simulator
+#   stale_frames     sensor frames of 20 ms before re-sent (re-numbered) in 5 % of the periods,
+#                    another run's end_of_run (a shorter run's), another run's frames 300 steps ahead,
+#                    and a frame right behind the real end: flight_sw flies on to the real end, never
+#                    acts on an older frame or one from the future, and ends with the simulator
 #   holds_stall      flight_sw stopped 80 ms of every 110 ms (each hold under the command-age limit):
 #                    invalid, commands held
 #   holds_proxy      commands released only every 90 ms: invalid, commands held
@@ -77,7 +80,7 @@ PY
 
 case "$case" in
   replay_commands)
-    start_attack --replay-commands 0.05 --seed 3
+    start_attack --replay-commands 0.05 --substitute-commands 0.02 --future-commands-at 12 --seed 3
     finish
     expect_pass
     py <<'PY' || fail "a replayed command was applied"
@@ -91,10 +94,13 @@ col = rows[0].index("cmd_step {-}")
 steps = [int(r[col]) for r in rows[1:]]
 back = sum(1 for a, b in zip(steps, steps[1:]) if b < a)
 c = s["details"]["counters"]["link"]
-print(f"     {m['replayed']} commands replayed; the simulator refused {h['commands_old']} as not newer than the one "
-      f"in effect and {c['drain_out_of_order']} as older than another in the same drain; the applied stream went "
-      f"back {back} times over {len(steps)} periods")
-ok = m["replayed"] > 50 and h["commands_old"] > 0 and back == 0
+print(f"     {m['replayed']} commands replayed, {m['substituted']} sent instead of the genuine one; the simulator "
+      f"refused {h['commands_old']} as not newer than the one in effect, {c['drain_out_of_order']} as older than "
+      f"another in the same drain and {h['frames_superseded']} were superseded by a newer one there; the applied "
+      f"stream went back {back} times over {len(steps)} periods")
+print(f"     {m['future_commands']} commands for frames 300 steps ahead: {c['drain_beyond_step']} not taken")
+ok = (m["replayed"] > 50 and m["substituted"] > 20 and h["commands_old"] > 20 and back == 0
+      and m["future_commands"] > 50 and c["drain_beyond_step"] > 50)
 sys.exit(0 if ok else 1)
 PY
     ok "replays refused, the applied command never went back in time"
@@ -121,10 +127,9 @@ PY
     ok "reordering is late, not lost; the forged jump and the old frame are implausible, not loss"
     ;;
   stale_frames)
-    start_attack --stale-end-at 6 --stale-end-offset -500 --future-frames-at 9 --after-end --seed 7
+    start_attack --replay-frames 0.05 --stale-end-at 6 --stale-end-offset -500 --future-frames-at 9 --after-end --seed 7
     finish
     expect_pass
-    # A second run's end 300 steps ahead (a longer run), alone: flight_sw must still fly on.
     py <<'PY' || fail "flight_sw acted on another run's frames"
 import json, sys
 out = sys.argv[1]
@@ -135,12 +140,15 @@ rows = [l.rstrip("\n").split(",") for l in open(f"{out}/fsw/flight_log.csv")]
 col = rows[0].index("step {-}")
 steps = [int(r[col]) for r in rows[1:]]
 jumps = max(b - a for a, b in zip(steps, steps[1:]))
+back = sum(1 for a, b in zip(steps, steps[1:]) if b <= a)
 fr = f["details"]["frames"]
-print(f"     injected: {m['stale_ends']} stale end, {m['future_frames']} future frames, {m['after_end']} behind the end; "
-      f"flight_sw: {f['commands']} commands (simulator {v['commands']}), stale ends ignored {fr['stale_end_of_run']}, "
-      f"future frames not taken {fr['future_frames']}, largest step forward {jumps}")
-ok = (m["stale_ends"] == 1 and m["future_frames"] > 50 and m["after_end"] >= 1 and fr["stale_end_of_run"] >= 1
-      and fr["future_frames"] > 50 and jumps < 50 and f["commands"] >= v["commands"] - 20)
+print(f"     injected: {m['replayed_frames']} frames of 20 ms before, {m['stale_ends']} stale end, {m['future_frames']} "
+      f"future frames, {m['after_end']} behind the end; flight_sw: {f['commands']} commands (simulator "
+      f"{v['commands']}), older frames skipped {fr['stale_frames']}, stale ends ignored {fr['stale_end_of_run']}, "
+      f"future frames not taken {fr['future_frames']}, steps acted on went back {back} times, largest step forward {jumps}")
+ok = (m["replayed_frames"] > 50 and m["stale_ends"] == 1 and m["future_frames"] > 50 and m["after_end"] >= 1
+      and fr["stale_end_of_run"] >= 1 and fr["future_frames"] > 50 and fr["stale_frames"] > 0 and back == 0
+      and jumps < 50 and f["commands"] >= v["commands"] - 20)
 sys.exit(0 if ok else 1)
 PY
     gap=$(( (t_fsw - t_sim) * 50 ))

@@ -10,12 +10,15 @@
 //     --replay-commands PROB      after a command, re-send the one of 2 commands earlier (20 ms at 100 Hz),
 //     --replay-delay-ms MS        0..MS after it, uniformly (default 20: some land beside a newer command
 //                                 in the receiver's drain, some alone)
+//     --replay-frames PROB        the same for sensor frames towards flight_sw
+//     --substitute-commands PROB  send the command of 2 commands earlier instead of the one received
 //     --swap PROB                 hold a datagram and send it after the next one (both directions)
 //     --forge-jump-at S           at S s one sensor frame with its sequence number 30000 ahead
 //     --old-frame-at S            at S s the sensor frame of 5 s before, its bytes as they were then
 //     --stale-end-at S            at S s an end_of_run frame of another run (--stale-end-offset steps
 //     --stale-end-offset N        from the current one: negative a shorter run, positive a longer one)
 //     --future-frames-at S        from S s for 1 s, with every frame one of another run 300 steps ahead
+//     --future-commands-at S      from S s for 1 s, with every command one for a frame 300 steps ahead
 //     --after-end                 right behind each end_of_run frame, a copy of the frame before it
 //     --hold-commands-ms MS       release the commands only every MS milliseconds
 // Runs until SIGTERM or SIGINT; then writes its counters as JSON to --stats (or stdout).
@@ -60,9 +63,11 @@ int Usage(const std::string& why) {
 struct Options {
   int port = 0;
   double replay_commands = 0.0;
+  double replay_frames = 0.0;
+  double substitute_commands = 0.0;
   long replay_delay_ms = 20;
   double swap = 0.0;
-  std::optional<double> forge_jump_at, old_frame_at, stale_end_at, future_frames_at;
+  std::optional<double> forge_jump_at, old_frame_at, stale_end_at, future_frames_at, future_commands_at;
   long stale_end_offset = -500;
   bool after_end = false;
   long hold_commands_ms = 0;
@@ -71,8 +76,8 @@ struct Options {
 };
 
 struct Counters {
-  std::uint64_t to_fsw = 0, to_sim = 0, replayed = 0, swapped = 0, forged_jumps = 0, old_frames = 0,
-                stale_ends = 0, future_frames = 0, after_end = 0, held_releases = 0;
+  std::uint64_t to_fsw = 0, to_sim = 0, replayed = 0, replayed_frames = 0, substituted = 0, swapped = 0, forged_jumps = 0, old_frames = 0,
+                stale_ends = 0, future_frames = 0, future_commands = 0, after_end = 0, held_releases = 0;
 };
 
 int Bind(int port) {
@@ -171,6 +176,8 @@ int main(int argc, char** argv) {
     };
     if (a == "--port") o.port = static_cast<int>(number(1, 65532));
     else if (a == "--replay-commands") o.replay_commands = number(0, 1);
+    else if (a == "--replay-frames") o.replay_frames = number(0, 1);
+    else if (a == "--substitute-commands") o.substitute_commands = number(0, 1);
     else if (a == "--replay-delay-ms") o.replay_delay_ms = static_cast<long>(number(0, 1000));
     else if (a == "--swap") o.swap = number(0, 1);
     else if (a == "--forge-jump-at") o.forge_jump_at = number(0, 1e6);
@@ -178,6 +185,7 @@ int main(int argc, char** argv) {
     else if (a == "--stale-end-at") o.stale_end_at = number(0, 1e6);
     else if (a == "--stale-end-offset") o.stale_end_offset = static_cast<long>(number(-1e6, 1e6));
     else if (a == "--future-frames-at") o.future_frames_at = number(0, 1e6);
+    else if (a == "--future-commands-at") o.future_commands_at = number(0, 1e6);
     else if (a == "--hold-commands-ms") o.hold_commands_ms = static_cast<long>(number(1, 10000));
     else if (a == "--seed") o.seed = static_cast<long>(number(0, 1e9));
     else if (a == "--stats") o.stats = v;
@@ -212,6 +220,8 @@ int main(int argc, char** argv) {
   std::optional<msg::SensorFrame> last_frame;
   std::vector<std::vector<std::uint8_t>> held_commands;
   std::deque<std::pair<TimeNs, std::vector<std::uint8_t>>> replays;  // due time, bytes as received
+  std::deque<std::pair<TimeNs, std::vector<std::uint8_t>>> frame_replays;
+  std::deque<std::vector<std::uint8_t>> sensor_raw;  // the last few sensor frame datagrams (as received)
   bool first_seen = false;
   TimeNs t0 = 0, last_release = 0;
   bool forged = false, old_sent = false, end_sent = false;
@@ -262,6 +272,12 @@ int main(int argc, char** argv) {
           ++c.after_end;
         }
         if (sf != nullptr && sf->end_of_run == 0) {
+          if (sensor_raw.size() >= 2 && o.replay_frames > 0 && u01(rng) < o.replay_frames) {
+            const auto delay_ns = static_cast<TimeNs>(u01(rng) * static_cast<double>(o.replay_delay_ms * kNsPerMs));
+            frame_replays.emplace_back(now + delay_ns, sensor_raw[sensor_raw.size() - 2]);  // 20 ms old
+          }
+          sensor_raw.push_back(raw);
+          if (sensor_raw.size() > 4) sensor_raw.pop_front();
           last_frame = *sf;
           frames.emplace_back(now, sent);
           while (!frames.empty() && now - frames.front().first > 6 * kNsPerSecond) frames.pop_front();
@@ -273,8 +289,20 @@ int main(int argc, char** argv) {
       const ssize_t n = ::recv(fsw_side, buf.data(), buf.size(), 0);
       if (n > 0) {
         const std::vector<std::uint8_t> raw(buf.begin(), buf.begin() + n);
+        const std::optional<AnyMessage> m = FirstMessage(raw);
+        const auto* ac = m ? std::get_if<msg::ActuatorCommand>(&*m) : nullptr;
+        if (ac != nullptr && o.future_commands_at && t_s >= *o.future_commands_at && t_s < *o.future_commands_at + 1.0) {
+          msg::ActuatorCommand ahead = *ac;
+          ahead.step += 300;  // a command for a frame the simulator has not sent
+          to_sim.SendRaw(to_sim.Encode(ahead));
+          ++c.future_commands;
+        }
         if (o.hold_commands_ms > 0) {
           held_commands.push_back(raw);
+        } else if (commands.size() >= 2 && o.substitute_commands > 0 && u01(rng) < o.substitute_commands) {
+          forward(to_sim, commands[commands.size() - 2], c.substituted);  // the genuine one never arrives
+          commands.push_back(raw);
+          if (commands.size() > 4) commands.pop_front();
         } else {
           forward(to_sim, raw, c.to_sim);
           if (commands.size() >= 2 && o.replay_commands > 0 && u01(rng) < o.replay_commands) {
@@ -285,6 +313,10 @@ int main(int argc, char** argv) {
           if (commands.size() > 4) commands.pop_front();
         }
       }
+    }
+    while (!frame_replays.empty() && now >= frame_replays.front().first) {
+      forward(to_fsw, frame_replays.front().second, c.replayed_frames);
+      frame_replays.pop_front();
     }
     while (!replays.empty() && now >= replays.front().first) {
       forward(to_sim, replays.front().second, c.replayed);
@@ -321,11 +353,15 @@ int main(int argc, char** argv) {
     }
   }
   const std::string json = "{\"to_fsw\": " + std::to_string(c.to_fsw) + ", \"to_sim\": " + std::to_string(c.to_sim) +
-                           ", \"replayed\": " + std::to_string(c.replayed) + ", \"swapped\": " + std::to_string(c.swapped) +
+                           ", \"replayed\": " + std::to_string(c.replayed) +
+                           ", \"replayed_frames\": " + std::to_string(c.replayed_frames) +
+                           ", \"substituted\": " + std::to_string(c.substituted) +
+                           ", \"swapped\": " + std::to_string(c.swapped) +
                            ", \"forged_jumps\": " + std::to_string(c.forged_jumps) +
                            ", \"old_frames\": " + std::to_string(c.old_frames) +
                            ", \"stale_ends\": " + std::to_string(c.stale_ends) +
                            ", \"future_frames\": " + std::to_string(c.future_frames) +
+                           ", \"future_commands\": " + std::to_string(c.future_commands) +
                            ", \"after_end\": " + std::to_string(c.after_end) +
                            ", \"held_releases\": " + std::to_string(c.held_releases) + "}\n";
   if (o.stats.empty()) {
