@@ -9,7 +9,8 @@
 #                    goes back)
 #   sequence         10 % of adjacent datagrams swapped, one frame 30000 sequence numbers ahead, one
 #                    frame of 5 s before: valid and passes, nothing counted lost, each fact counted
-#   stale_frames     sensor frames of 20 ms before re-sent (re-numbered) in 5 % of the periods,
+#   stale_frames     sensor frames of 20 ms before re-sent (re-numbered) in 5 % of the periods and
+#                    sent instead of the genuine one in 2 %,
 #                    another run's end_of_run (a shorter run's), another run's frames 300 steps ahead,
 #                    and a frame right behind the real end: flight_sw flies on to the real end, never
 #                    acts on an older frame or one from the future, and ends with the simulator
@@ -127,7 +128,7 @@ PY
     ok "reordering is late, not lost; the forged jump and the old frame are implausible, not loss"
     ;;
   stale_frames)
-    start_attack --replay-frames 0.05 --stale-end-at 6 --stale-end-offset -500 --future-frames-at 9 --after-end --seed 7
+    start_attack --replay-frames 0.05 --substitute-frames 0.02 --stale-end-at 6 --stale-end-offset -500 --future-frames-at 9 --after-end --seed 7
     finish
     expect_pass
     py <<'PY' || fail "flight_sw acted on another run's frames"
@@ -142,13 +143,14 @@ steps = [int(r[col]) for r in rows[1:]]
 jumps = max(b - a for a, b in zip(steps, steps[1:]))
 back = sum(1 for a, b in zip(steps, steps[1:]) if b <= a)
 fr = f["details"]["frames"]
-print(f"     injected: {m['replayed_frames']} frames of 20 ms before, {m['stale_ends']} stale end, {m['future_frames']} "
+print(f"     injected: {m['replayed_frames']} frames of 20 ms before, {m['substituted_frames']} instead of the "
+      f"genuine one, {m['stale_ends']} stale end, {m['future_frames']} "
       f"future frames, {m['after_end']} behind the end; flight_sw: {f['commands']} commands (simulator "
       f"{v['commands']}), older frames skipped {fr['stale_frames']}, stale ends ignored {fr['stale_end_of_run']}, "
       f"future frames not taken {fr['future_frames']}, steps acted on went back {back} times, largest step forward {jumps}")
-ok = (m["replayed_frames"] > 50 and m["stale_ends"] == 1 and m["future_frames"] > 50 and m["after_end"] >= 1
-      and fr["stale_end_of_run"] >= 1 and fr["future_frames"] > 50 and fr["stale_frames"] > 0 and back == 0
-      and jumps < 50 and f["commands"] >= v["commands"] - 20)
+ok = (m["replayed_frames"] > 50 and m["substituted_frames"] > 20 and m["stale_ends"] == 1 and m["future_frames"] > 50 and m["after_end"] >= 1
+      and fr["stale_end_of_run"] >= 1 and fr["future_frames"] > 50 and fr["stale_frames"] > 20 and back == 0
+      and jumps < 50 and f["commands"] >= v["commands"] - m["substituted_frames"] - 20)  # one answer per genuine frame
 sys.exit(0 if ok else 1)
 PY
     gap=$(( (t_fsw - t_sim) * 50 ))

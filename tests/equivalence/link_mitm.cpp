@@ -12,6 +12,7 @@
 //                                 in the receiver's drain, some alone)
 //     --replay-frames PROB        the same for sensor frames towards flight_sw
 //     --substitute-commands PROB  send the command of 2 commands earlier instead of the one received
+//     --substitute-frames PROB    the same for sensor frames towards flight_sw
 //     --swap PROB                 hold a datagram and send it after the next one (both directions)
 //     --forge-jump-at S           at S s one sensor frame with its sequence number 30000 ahead
 //     --old-frame-at S            at S s the sensor frame of 5 s before, its bytes as they were then
@@ -65,6 +66,7 @@ struct Options {
   double replay_commands = 0.0;
   double replay_frames = 0.0;
   double substitute_commands = 0.0;
+  double substitute_frames = 0.0;
   long replay_delay_ms = 20;
   double swap = 0.0;
   std::optional<double> forge_jump_at, old_frame_at, stale_end_at, future_frames_at, future_commands_at;
@@ -76,7 +78,8 @@ struct Options {
 };
 
 struct Counters {
-  std::uint64_t to_fsw = 0, to_sim = 0, replayed = 0, replayed_frames = 0, substituted = 0, swapped = 0, forged_jumps = 0, old_frames = 0,
+  std::uint64_t to_fsw = 0, to_sim = 0, replayed = 0, replayed_frames = 0, substituted = 0,
+                substituted_frames = 0, swapped = 0, forged_jumps = 0, old_frames = 0,
                 stale_ends = 0, future_frames = 0, future_commands = 0, after_end = 0, held_releases = 0;
 };
 
@@ -178,6 +181,7 @@ int main(int argc, char** argv) {
     else if (a == "--replay-commands") o.replay_commands = number(0, 1);
     else if (a == "--replay-frames") o.replay_frames = number(0, 1);
     else if (a == "--substitute-commands") o.substitute_commands = number(0, 1);
+    else if (a == "--substitute-frames") o.substitute_frames = number(0, 1);
     else if (a == "--replay-delay-ms") o.replay_delay_ms = static_cast<long>(number(0, 1000));
     else if (a == "--swap") o.swap = number(0, 1);
     else if (a == "--forge-jump-at") o.forge_jump_at = number(0, 1e6);
@@ -266,7 +270,11 @@ int main(int argc, char** argv) {
           to_fsw.SendRaw(to_fsw.Encode(ahead));
           ++c.future_frames;
         }
-        const std::vector<std::uint8_t> sent = forward(to_fsw, raw, c.to_fsw);
+        const bool substitute = sf != nullptr && sf->end_of_run == 0 && sensor_raw.size() >= 2 &&
+                                o.substitute_frames > 0 && u01(rng) < o.substitute_frames;
+        const std::vector<std::uint8_t> sent = substitute ? forward(to_fsw, sensor_raw[sensor_raw.size() - 2],
+                                                                    c.substituted_frames)
+                                                          : forward(to_fsw, raw, c.to_fsw);
         if (sf != nullptr && sf->end_of_run != 0 && o.after_end && last_frame) {
           to_fsw.SendRaw(to_fsw.Encode(*last_frame));  // behind the end, in the same drain
           ++c.after_end;
@@ -356,6 +364,7 @@ int main(int argc, char** argv) {
                            ", \"replayed\": " + std::to_string(c.replayed) +
                            ", \"replayed_frames\": " + std::to_string(c.replayed_frames) +
                            ", \"substituted\": " + std::to_string(c.substituted) +
+                           ", \"substituted_frames\": " + std::to_string(c.substituted_frames) +
                            ", \"swapped\": " + std::to_string(c.swapped) +
                            ", \"forged_jumps\": " + std::to_string(c.forged_jumps) +
                            ", \"old_frames\": " + std::to_string(c.old_frames) +
