@@ -1,5 +1,7 @@
 #include "link/link_stats_json.hpp"
 
+#include <cstdio>
+
 #include <fmt/format.h>
 
 namespace fsvf::link {
@@ -45,6 +47,12 @@ std::string SummaryLine(const LinkStats& s) {
       s.frames_in, s.frames_superseded, s.frames_late, s.frames_lost, s.crc_errors, s.bad_length, s.bad_version,
       s.unknown_id, s.bad_value, s.frames_duplicate, s.frames_implausible, s.resyncs, s.bytes_discarded,
       s.foreign_datagrams);
+}
+
+nlohmann::json CloseRecording(LinkRecordWriter& w, const std::string& file, const char* process) {
+  const bool ok = w.Close();
+  if (!ok) std::fprintf(stderr, "%s: --record-link %s: write failed\n", process, file.c_str());
+  return {{"file", file}, {"chunks", w.Chunks()}, {"bytes", w.Bytes()}, {"write_errors", w.Errors()}};
 }
 
 }  // namespace fsvf::link

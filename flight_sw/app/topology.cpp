@@ -403,12 +403,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   std::vector<fsw::PlanRecord> plans = solver.Records();
   fsw::WriteFlightSwOutputs(out, mission.header.name, core, plans, record);
   record.details["counters"]["link"] = link::ToJson(ep->Stats());
-  if (recorder) {
-    const bool ok = recorder->Close();
-    record.details["link_recording"] = {{"file", cfg.record_link_path}, {"chunks", recorder->Chunks()},
-                                        {"bytes", recorder->Bytes()}, {"write_errors", recorder->Errors()}};
-    if (!ok) std::fprintf(stderr, "flight_sw: --record-link %s: write failed\n", cfg.record_link_path.c_str());
-  }
+  if (recorder) record.details["link_recording"] = link::CloseRecording(*recorder, cfg.record_link_path, "flight_sw");
   if (!cfg.replay_path.empty()) record.details["replay_of"] = cfg.replay_path;
   run::WriteSummary(out, record);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);

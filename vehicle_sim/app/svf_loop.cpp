@@ -222,6 +222,32 @@ class RealtimeReleases {
   link::PeerEnd peer_ = link::PeerEnd::kNone;
 };
 
+/// The link (and its recording, --record-link). false: a bad spec, port or file (said on stderr).
+bool OpenLink(const SvfVehicleConfig& cfg, TimeNs peer_timeout_ns, std::optional<link::LinkEndpoint>& ep,
+              std::unique_ptr<link::LinkRecordWriter>& recorder) {
+  try {
+    ep.emplace(link::LinkEndpoint::Open(
+        cfg.link_spec, {.role = link::Role::kVehicleSim, .peer_timeout_ns = peer_timeout_ns}));
+    if (!cfg.record_link_path.empty()) {
+      recorder = std::make_unique<link::LinkRecordWriter>(cfg.record_link_path, 1);
+      ep->SetRecorder(recorder.get());
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "vehicle_sim: " << e.what() << '\n';
+    return false;
+  }
+  return true;
+}
+
+/// Tells the flight software the run is over (several times: UDP may drop one). The frame's step
+/// follows every frame sent (`next_step`), so flight_sw can tell it from another run's end_of_run.
+void SendEndOfRun(link::LinkEndpoint& ep, VehicleSimulator& sim, std::uint32_t next_step) {
+  msg::SensorFrame end = sim.Sense();
+  end.end_of_run = 1;
+  end.step = next_step;
+  for (int i = 0; i < 3; ++i) (void)ep.Send(end);
+}
+
 /// The simulator's half of the record, before the run.
 run::RunRecord NewSimRecord(const SvfVehicleConfig& cfg, const LoadedMission& mission, const link::LinkEndpoint& ep) {
   run::RunRecord record;
@@ -261,17 +287,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   const TimeNs peer_timeout_ns = SecondsToNs(cfg.peer_timeout_s);
   std::optional<link::LinkEndpoint> ep;
   std::unique_ptr<link::LinkRecordWriter> recorder;
-  try {
-    ep.emplace(link::LinkEndpoint::Open(
-        cfg.link_spec, {.role = link::Role::kVehicleSim, .peer_timeout_ns = peer_timeout_ns}));
-    if (!cfg.record_link_path.empty()) {
-      recorder = std::make_unique<link::LinkRecordWriter>(cfg.record_link_path, 1);
-      ep->SetRecorder(recorder.get());
-    }
-  } catch (const ConfigError& e) {
-    std::cerr << "vehicle_sim: " << e.what() << '\n';
-    return 2;
-  }
+  if (!OpenLink(cfg, peer_timeout_ns, ep, recorder)) return 2;
   if (!ep->PtySlavePath().empty()) {
     std::printf("pty %s\n", ep->PtySlavePath().c_str());  // for a launcher that did not create it
     std::fflush(stdout);
@@ -337,12 +353,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
       break;
     }
   }
-  // Tell the flight software the run is over (several times: UDP may drop one). Its step follows
-  // every frame sent, so flight_sw can tell it from an end_of_run of another run.
-  msg::SensorFrame end = sim.Sense();
-  end.end_of_run = 1;
-  end.step = k;
-  for (int i = 0; i < 3; ++i) (void)ep->Send(end);
+  SendEndOfRun(*ep, sim, k);
   log.Flush();
 
   const link::LinkStats ls = ep->Stats();
@@ -361,12 +372,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
   record.commands = digest.Count();
   AddTimingDetails(st, rt, record);
   record.details["counters"]["link"] = link::ToJson(ls);
-  if (recorder) {
-    const bool ok = recorder->Close();
-    record.details["link_recording"] = {{"file", cfg.record_link_path}, {"chunks", recorder->Chunks()},
-                                        {"bytes", recorder->Bytes()}, {"write_errors", recorder->Errors()}};
-    if (!ok) std::fprintf(stderr, "vehicle_sim: --record-link %s: write failed\n", cfg.record_link_path.c_str());
-  }
+  if (recorder) record.details["link_recording"] = link::CloseRecording(*recorder, cfg.record_link_path, "vehicle_sim");
   run::WriteSummary(out, record);
   WriteResolvedConfig(out, mission);
   if (cfg.write_mat) (void)mat::WriteRunLogsMat(out);
