@@ -171,7 +171,8 @@ int main(int argc, char** argv) {
   int in_fd[2] = {-1, -1};   // where each direction's bytes come from
   int out_fd[2] = {-1, -1};  // where they go
   int own_slave[2] = {-1, -1};  // pty: the emulator's copy of each process's slave, until it is heard
-  std::string closed_by;        // pty: the process that closed its port first (passed on)
+  int closed_dir = -1;          // pty: the direction whose process closed its port (passed on once
+                                // the line has delivered what that process sent before)
   sockaddr_in dest[2]{};
   try {
     if (udp) {
@@ -229,11 +230,21 @@ int main(int argc, char** argv) {
         }
       }
     }
+    if (closed_dir >= 0 && !dir[closed_dir].NextArrival(udp)) {
+      // Everything the closed process sent is through: pass the hang-up on, as a direct pty pair's
+      // other end would see it.
+      ::close(in_fd[0]);
+      ::close(in_fd[1]);
+      std::cerr << "line_emulator: " << (closed_dir == 0 ? "vehicle_sim" : "flight_sw")
+                << " closed its port: closing the other one\n";
+      break;
+    }
     TimeNs wait_ns = 1'000'000'000;
     for (auto& d : dir) {
       if (const auto t = d.NextArrival(udp)) wait_ns = std::min(wait_ns, std::max<TimeNs>(0, *t - NowNs()));
     }
-    pollfd fds[2] = {{in_fd[0], POLLIN, 0}, {in_fd[1], POLLIN, 0}};
+    // A closed port is not polled again (its hang-up would wake every poll).
+    pollfd fds[2] = {{closed_dir == 0 ? -1 : in_fd[0], POLLIN, 0}, {closed_dir == 1 ? -1 : in_fd[1], POLLIN, 0}};
     const timespec ts{static_cast<time_t>(wait_ns / 1'000'000'000), static_cast<long>(wait_ns % 1'000'000'000)};
     const int r = ::ppoll(fds, 2, &ts, &unblocked);
     if (r < 0) {
@@ -253,16 +264,9 @@ int main(int argc, char** argv) {
           dir[d].Push(NowNs(), std::vector<std::uint8_t>(buf.begin(), buf.begin() + n));
           continue;
         }
-        if (!udp && own_slave[d] < 0 && (n == 0 || errno == EIO)) closed_by = d == 0 ? "vehicle_sim" : "flight_sw";
+        if (!udp && own_slave[d] < 0 && closed_dir < 0 && (n == 0 || errno == EIO)) closed_dir = d;
         break;
       }
-    }
-    if (!closed_by.empty()) {
-      // Pass the hang-up on: the other process's port closes as a direct pty pair's would.
-      ::close(in_fd[0]);
-      ::close(in_fd[1]);
-      std::cerr << "line_emulator: " << closed_by << " closed its port: closing the other one\n";
-      break;
     }
   }
 
@@ -275,7 +279,7 @@ int main(int argc, char** argv) {
                {"seed", params.seed},        {"bits_per_byte", 10}};
   j["sim_to_fsw"] = ToJson(dir[0].Stats());
   j["fsw_to_sim"] = ToJson(dir[1].Stats());
-  j["closed_by"] = closed_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(closed_by);
+  j["closed_by"] = closed_dir < 0 ? nlohmann::json(nullptr) : nlohmann::json(closed_dir == 0 ? "vehicle_sim" : "flight_sw");
   j["write_errors"] = write_errors;
   j["bytes_not_written"] = bytes_not_written;
   std::ofstream out(stats_path);
