@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/config_overrides.hpp"
@@ -100,9 +101,11 @@ RunRecord ReadHalf(const std::string& dir, const std::string& option, const std:
 int main(int argc, char** argv) {
   CLI::App app{"svf_verdict: pass/fail of an SVF run from both processes' run folders"};
   std::string mission, vrun, frun, out;
-  app.add_option("--mission", mission)->required();
-  app.add_option("--vehicle-run", vrun)->required();
-  app.add_option("--fsw-run", frun)->required();
+  std::string vehicle;
+  app.add_option("--mission", mission, "the mission file both processes flew (the same --set/--seed below)")->required();
+  app.add_option("--vehicle", vehicle, "the vehicle file both processes were given with --vehicle, if any");
+  app.add_option("--vehicle-run", vrun, "vehicle_sim's run folder")->required();
+  app.add_option("--fsw-run", frun, "flight_sw's run folder")->required();
   app.add_option("--out", out, "folder for the combined summary.json")->required()->check(fsvf::cli::WritableFolder());
   fsvf::OverrideOptions overrides(app);  // the same --set/--seed the two processes were given
   fsvf::AddVersionFlag(app, "svf_verdict");
@@ -110,12 +113,31 @@ int main(int argc, char** argv) {
   fsvf::facility::MissionFile m;
   RunRecord v, f;
   try {
-    m = fsvf::facility::LoadMissionFile(mission, "", overrides.Overrides());
+    m = fsvf::facility::LoadMissionFile(mission, vehicle, overrides.Overrides());
     v = ReadHalf(vrun, "--vehicle-run", "vehicle_sim", m);
     f = ReadHalf(frun, "--fsw-run", "flight_sw", m);
   } catch (const std::exception& e) {
     std::cerr << "svf_verdict: " << e.what() << '\n';
     return 2;
+  }
+  // The halves belong to this mission: each process's digest of the mission and vehicle files and the
+  // overrides it was given must be the one of the files and overrides given here.
+  {
+    const std::string want = fsvf::facility::NewRecord(m, v.kind, "svf_verdict").provenance.config_digest;
+    std::string differs;
+    for (const auto& [who, x] : {std::pair{"vehicle_sim", &v}, std::pair{"flight_sw", &f}}) {
+      if (x->invalid_kind == fsvf::run::InvalidKind::kNoRecord || x->provenance.config_digest == want) continue;
+      differs += fmt::format("{}{} ran with config digest {}", differs.empty() ? "" : ", ", who,
+                             x->provenance.config_digest);
+    }
+    if (!differs.empty()) {
+      std::cerr << "svf_verdict: --mission " << mission << " (config digest " << want << ", with "
+                << (overrides.Overrides().empty() ? std::string("no overrides") : "the --set/--seed given")
+                << "): " << differs
+                << ": the run was made with another mission or vehicle file or other overrides; give the ones it "
+                   "was run with\n";
+      return 2;
+    }
   }
   // A half that left no record ran in the mode of the other one.
   if (v.invalid_kind == fsvf::run::InvalidKind::kNoRecord) v.kind = f.kind;

@@ -72,6 +72,14 @@ string(JSON kind GET "${k}" invalid_kind)
 if(NOT kind STREQUAL "no_record")
   message(FATAL_ERROR "the joined record of a killed process: invalid_kind '${kind}' (want no_record)")
 endif()
+# Halves of a run made with other inputs (here: without the --seed they were run with) are refused,
+# naming the config digests, instead of being judged against the wrong mission.
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
+                        --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "vehicle_sim ran with config digest .*, flight_sw ran with config digest .*another mission")
+  message(FATAL_ERROR "svf_verdict against other inputs: exit ${rc} (want 2), said: ${out} ${err}")
+endif()
 # A folder that does not exist is a wrong argument, not a killed process.
 execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
                         --fsw-run ${OUT}/no_such_folder --out ${OUT}/join
@@ -83,7 +91,7 @@ endif()
 string(REPLACE "\"valid\": true" "\"valid\": false" bad "${sf}")
 string(REPLACE "\"invalid_reason\": null" "\"invalid_reason\": \"link: peer lost\"" bad "${bad}")
 file(WRITE ${OUT}/f/summary.json "${bad}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
                         --out ${OUT}/join
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 3 OR NOT out MATCHES "INVALID: flight_sw: link: peer lost")
