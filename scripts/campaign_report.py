@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Campaign report: DIR/report/index.html (static, no JavaScript) and its PNG plots from a campaign
 folder's runs.csv, solves.csv and summary.json (docs/campaign_report.md).
-usage: /usr/bin/python3 scripts/campaign_report.py DIR
+usage: /usr/bin/python3 scripts/campaign_report.py DIR | --help | --version
 exit 0 report written, 2 missing or malformed input (file:line:col: key: reason on stderr)."""
 import os
 import sys
@@ -12,8 +12,15 @@ from report.errors import InputError  # noqa: E402
 
 
 def main(argv):
+    if len(argv) == 2 and argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    if len(argv) == 2 and argv[1] == "--version":
+        from fsvf_version import version_line
+        print(version_line("campaign_report.py"))
+        return 0
     if len(argv) != 2 or argv[1].startswith("-"):
-        print("usage: campaign_report.py DIR", file=sys.stderr)
+        print("usage: campaign_report.py DIR (see --help)", file=sys.stderr)
         return 2
     folder = argv[1]
     from report import load

@@ -24,6 +24,7 @@ from matplotlib.patches import Patch  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_plot_common as rpc  # noqa: E402
+from fsvf_version import version_line  # noqa: E402
 
 # flight_sw/mvm/mode_selector.hpp: the mode codes the flight software logs.
 MODE_NAMES = {-1: "engine off", 0: "engine start-up", 1: "takeoff", 2: "optimal", 3: "landing", 4: "idle"}
@@ -208,6 +209,7 @@ def place_labels(items, t0, t1, width_pt):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--version", action="version", version=version_line("plot_timeseries.py"))
     p.add_argument("run_dir", nargs="?", default=None, help="run folder (same as --run)")
     p.add_argument("--run", default=None, help="run folder (FES, or SVF with vehicle_sim/ and flight_sw/)")
     p.add_argument("--log", default=None, help="simulator log.csv")

@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_plot_common as rpc  # noqa: E402
+from fsvf_version import version_line  # noqa: E402
 
 
 def read_log(path):
@@ -54,6 +55,7 @@ def cone(ax, apex, slope_deg, height, color):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--version", action="version", version=version_line("plot_trajectory.py"))
     p.add_argument("run_dir", nargs="?", default=None)
     p.add_argument("--log", default=None, help="simulator log.csv (default RUN_DIR/log.csv)")
     p.add_argument("--plans", default=None, help="plans.json (default RUN_DIR/plans.json)")

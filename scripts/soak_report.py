@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from fsvf_version import version_line  # noqa: E402
 
 
 def read_hist(path):
@@ -66,6 +67,7 @@ def load_average(path="/proc/loadavg"):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--version", action="version", version=version_line("soak_report.py"))
     ap.add_argument("soak_dir")
     ap.add_argument("--mission", default="")
     ap.add_argument("--seconds", type=float, default=0)

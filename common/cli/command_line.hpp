@@ -11,6 +11,9 @@
 
 namespace fsvf {
 
+/// Options added after this show their default in --help (call it first, right after the App).
+inline void ShowDefaults(CLI::App& app) { app.option_defaults()->always_capture_default(); }
+
 inline void AddVersionFlag(CLI::App& app, const std::string& name) {
   app.set_version_flag("--version", name + " " + FSVF_VERSION + " (" + FSVF_GIT_REVISION + ")",
                        "print the version and git revision and exit");

@@ -26,6 +26,7 @@ class OverrideOptions {
                    "(list elements by index: faults.0.t_s=34; environment.wind.steady_I_mps=[0,3,0]); "
                    "repeatable, applied in order")
         ->type_name("KEY=VALUE")
+        ->default_str("")  // none (an empty list is not a default worth showing)
         ->allow_extra_args(false)
         ->check(CLI::Validator(
             [](std::string& text) -> std::string {

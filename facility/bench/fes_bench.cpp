@@ -31,6 +31,7 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"fes_bench: FES timing of a mission flown N times (JSON)"};
+  fsvf::ShowDefaults(app);
   std::string mission = std::string(FSVF_SOURCE_DIR) + "/config/missions/fig9a_nominal_3d.yaml";
   std::string out = "out/bench/fes.json";
   int count = 5;

@@ -68,6 +68,7 @@ void PrintCounts(const std::vector<Scenario>& plan) {
 
 int main(int argc, char** argv) {
   CLI::App app{"campaign: plan, run, merge, rerun and report test campaigns in the FES"};
+  fsvf::ShowDefaults(app);
   app.require_subcommand(1);
   std::string campaign_file, out, ids, shard, facility = "fes", rerun_id;
   int jobs = 2, sample = 0, sample_folders = 0;

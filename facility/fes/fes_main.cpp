@@ -17,6 +17,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"FES: vehicle simulator + flight software in one process, deterministic"};
+  fsvf::ShowDefaults(app);
   std::string mission, out, vehicle;
   bool no_plot = false, mat = false;
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)");

@@ -119,6 +119,7 @@ nlohmann::json ToJson(const LineStats& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"line_emulator: an RS232 line (baud, bit errors, drops, latency, jitter) between the SVF processes"};
+  fsvf::ShowDefaults(app);
   std::string line_text, udp_text, pty_dir, stats_path, ready_path;
   app.add_option("--line", line_text, "baud=921600,ber=1e-6,drop=0,latency_ms=0.5,jitter_ms=0.2,queue_bytes=4096,seed=1")
       ->required();

@@ -100,6 +100,7 @@ RunRecord ReadHalf(const std::string& dir, const std::string& option, const std:
 
 int main(int argc, char** argv) {
   CLI::App app{"svf_verdict: pass/fail of an SVF run from both processes' run folders"};
+  fsvf::ShowDefaults(app);
   std::string mission, vrun, frun, out;
   std::string vehicle;
   app.add_option("--mission", mission, "the mission file both processes flew (the same --set/--seed below)")->required();

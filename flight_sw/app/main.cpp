@@ -15,6 +15,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"flight_sw: flight software process of the SVF"};
+  fsvf::ShowDefaults(app);
   fsvf::app::FlightSwAppConfig cfg;
   std::string mode = "lockstep";
   app.add_option("--mission", cfg.mission_path, "mission file (the same one vehicle_sim reads)");

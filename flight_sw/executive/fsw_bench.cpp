@@ -27,6 +27,7 @@ using namespace fsvf;
 
 int main(int argc, char** argv) {
   CLI::App app{"Flight-software step and solve timing on a kinematic vehicle (JSON to stdout)"};
+  fsvf::ShowDefaults(app);
   std::string mission_path;
   std::string vehicle_path;
   double duration_s = 120.0;

@@ -14,6 +14,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Prints the generated tables of the link ICD (docs/icd.md) from the field tables."};
+  fsvf::ShowDefaults(app);
   std::string check;
   app.add_option("--check", check, "ICD markdown file to compare with the generated text");
   fsvf::AddVersionFlag(app, "link_icd");

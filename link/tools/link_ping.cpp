@@ -40,6 +40,7 @@ nlohmann::json StatsJson(const LinkStats& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Link bring-up: handshake and lockstep ping-pong between two link_ping processes."};
+  fsvf::ShowDefaults(app);
   std::string role_name = "sim";
   std::string link_text;
   int count = 1000;

@@ -87,7 +87,12 @@ int main(int argc, char** argv) {
     if ((a == "--ctest" || a == "--build-dir") && i + 1 < argc) {
       (a == "--ctest" ? ctest : build) = argv[++i];
     } else if (a == "--help" || a == "-h") {
-      std::cout << "usage: catch_entries_check --ctest CTEST --build-dir BUILD\n";
+      std::cout << "catch_entries_check: every ctest entry of a Catch2 executable runs exactly one test case\n"
+                   "usage: catch_entries_check --ctest CTEST --build-dir BUILD\n"
+                   "exit 0 all hold, 1 one does not, 2 usage, 3 a tool fails\n";
+      return 0;
+    } else if (a == "--version") {
+      std::cout << "catch_entries_check " << FSVF_VERSION << " (" << FSVF_GIT_REVISION << ")\n";
       return 0;
     } else {
       std::cerr << "catch_entries_check: unknown argument '" << a << "' (see --help)\n";

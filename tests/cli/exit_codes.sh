@@ -139,6 +139,10 @@ expect 2 "no 'find:' line" scripts/mutate --list $o/bad_mutants.txt
 printf 'id: a\nfile: x\nfind: y\nreplace: z\ntests: t\nwhy: w\n\nid: a\n' > $o/dup_mutants.txt
 expect 2 "used twice" scripts/mutate --list $o/dup_mutants.txt
 expect 2 "no mutant 'nope'" scripts/mutate --only nope
+# campaign-slurm with no Slurm configured and no local one up: exit 2 and how to get one.
+if [ ! -f /etc/slurm/slurm.conf ]; then
+  SLURM_CONF= FSVF_SLURM_DIR=$work/no_slurm expect 2 "scripts/slurm-local up" scripts/campaign-slurm --campaign $C --out $o/p --shards 1
+fi
 for s in campaign-parallel campaign-slurm; do
   expect 2 "--no-such-flag" scripts/$s --no-such-flag
   missing scripts/$s --campaign
@@ -152,6 +156,38 @@ sleep 0.3
 expect 2 "Address already in use" line_emulator --line baud=9600 --stats $o/l.json --udp $((busy - 1)):$busy:$((busy + 1)):$((busy + 2))
 expect 2 "in use" $S --mission $M --no-build --no-plot --port $((busy - 1)) --out $o/svf_busy
 kill $busy_pid 2>/dev/null; wait $busy_pid 2>/dev/null
+
+# The --help/--version contract of every script and test tool: exit 0, usage on stdout, the version
+# line "NAME VERSION (REVISION)", and nothing else done (scripts/test --help neither configures nor
+# builds: it must return at once).
+contract() {  # NAME COMMAND...
+  local name=$1; shift
+  local log=$work/contract_$((++n)).txt rc=0 t0 t1
+  t0=$(date +%s%N)
+  FSVF_BIN_DIR=$bin timeout 20 "$@" --help > "$log" 2> "$log.err" < /dev/null || rc=$?
+  t1=$(date +%s%N)
+  if [ $rc -ne 0 ] || [ ! -s "$log" ] || [ $(( (t1 - t0) / 1000000 )) -gt 3000 ]; then
+    fails=$((fails + 1)); echo "FAIL $name --help: exit $rc, $(wc -c < "$log") bytes on stdout, $(( (t1 - t0) / 1000000 )) ms"
+  else passes=$((passes + 1)); fi
+  rc=0
+  FSVF_BIN_DIR=$bin timeout 20 "$@" --version > "$log" 2>&1 < /dev/null || rc=$?
+  if [ $rc -ne 0 ] || ! grep -Eq "^$name [0-9.]+ \(" "$log"; then
+    fails=$((fails + 1)); echo "FAIL $name --version: exit $rc: $(head -c 160 "$log")"
+  else passes=$((passes + 1)); fi
+}
+for s in scripts/*; do
+  [ -f "$s" ] && [ -x "$s" ] || continue
+  case "$s" in *.py) continue ;; esac
+  contract "$(basename "$s")" "$s"
+done
+for s in scripts/*.py; do
+  case "$(basename "$s")" in run_plot_common.py|fsvf_version.py) continue ;; esac  # modules, not commands
+  contract "$(basename "$s")" /usr/bin/python3 "$s"
+done
+for t in udp_spoof link_mitm catch_entries_check; do contract $t "$bin/$t"; done
+# Options show their defaults in --help (CLI11: fsvf::ShowDefaults).
+expect 0 "--peer-timeout-s FLOAT=2" vehicle_sim --help
+expect 0 "--jobs INT:INT in [1 - 256]=2" campaign run --help
 
 # Coverage: every executable of the build has cases.
 while IFS=$'\t' read -r kind name _; do

@@ -36,6 +36,7 @@ endforeach()
 # link_faults.sh). udp_spoof sends garbage with the peer's source address through a raw socket; a
 # case without CAP_NET_RAW is skipped (exit 77). Not in the module table: a test tool, no DEPS.
 add_executable(udp_spoof udp_spoof.cpp)
+target_link_libraries(udp_spoof PRIVATE fsvf_common)  # --version: the build's revision
 fsvf_target_defaults(udp_spoof)
 foreach(c IN ITEMS garbage_udp_1x garbage_udp_10x garbage_udp_bursts stall_sim stall_fsw pty_noise record_replay options)
   add_test(NAME svf_link:${c}

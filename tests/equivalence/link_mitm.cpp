@@ -160,7 +160,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      Usage("a man in the middle of the SVF's UDP link (tests)");
+      std::printf("link_mitm: a man in the middle of the SVF's UDP link (tests)\n"
+                  "usage: link_mitm --port P [--replay-commands PROB] [--replay-frames PROB] "
+                  "[--substitute-commands PROB] [--substitute-frames PROB] [--replay-delay-ms MS (20)] [--swap PROB] "
+                  "[--forge-jump-at S] [--old-frame-at S] [--stale-end-at S --stale-end-offset N (-500)] "
+                  "[--future-frames-at S] [--future-commands-at S] [--after-end] [--hold-commands-ms MS] "
+                  "[--seed N (1)] [--stats FILE]\nexit 0 done, 2 usage, 3 a port it cannot bind\n");
+      return 0;
+    }
+    if (a == "--version") {
+      std::printf("link_mitm %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
       return 0;
     }
     if (a == "--after-end") {

@@ -44,6 +44,16 @@ int main(int argc, char** argv) {
   long to = 0, from = 0, rate = 0, burst = 1, seconds = 10, seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("udp_spoof: garbage UDP datagrams carrying the SVF peer's source port (raw socket, tests)\n"
+                  "usage: udp_spoof --to PORT --from PORT --rate HZ [--burst N (1)] [--seconds S (10)] "
+                  "[--seed N (1)]\nexit 0 done, 2 usage, 3 no raw socket here\n");
+      return 0;
+    }
+    if (a == "--version") {
+      std::printf("udp_spoof %s (%s)\n", FSVF_VERSION, FSVF_GIT_REVISION);
+      return 0;
+    }
     if (i + 1 >= argc) return Usage(("option " + a + " needs a value").c_str());
     long* dst = a == "--to" ? &to : a == "--from" ? &from : a == "--rate" ? &rate : a == "--burst" ? &burst
               : a == "--seconds" ? &seconds : a == "--seed" ? &seed : nullptr;

@@ -88,6 +88,7 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
 
 int main(int argc, char** argv) {
   CLI::App app{"vehicle_sim: 6-DoF DTV vehicle/environment/sensor simulator (open-loop runs)"};
+  fsvf::ShowDefaults(app);
   std::string mission, out = "out/open_loop", vehicle;
   app.add_option("--mission", mission, "mission file (config/missions/*.yaml)")->required();
   app.add_option("--out", out, "run folder to write (log.csv, summary.json, config.resolved.yaml)");

@@ -63,6 +63,7 @@ fsvf::msg::ActuatorCommand HoldLaw(const fsvf::msg::SensorFrame& f, const fsvf::
 
 int main(int argc, char** argv) {
   CLI::App app{"vehicle_sim_bench: realtime factor of the vehicle simulator (60 s, turbulence)"};
+  fsvf::ShowDefaults(app);
   std::string out = "out/bench/vehicle_sim.json";
   std::string vehicle_path = std::string(FSVF_SOURCE_DIR) + "/config/vehicles/dtv_single.yaml";
   std::string method = "adams";

@@ -198,6 +198,7 @@ std::string CpuModel() {
 
 int main(int argc, char** argv) {
   CLI::App cli{"Benchmark the optimal guidance (cold and warm-started solves) on a seeded DTV problem set"};
+  fsvf::ShowDefaults(cli);
   std::string out = "out/bench/guidance.json";
   int count = 240;
   std::uint64_t seed = 20261214;

@@ -11,6 +11,7 @@
 int main(int argc, char** argv) {
   using namespace fsvf::guidance;
   CLI::App cli{"Solve one optimal-guidance problem (reference Problem 1 / eq. 32) with Ipopt"};
+  fsvf::ShowDefaults(cli);
   std::string problem_file;
   bool json = false;
   cli.add_option("--problem", problem_file, "problem YAML file (see config/guidance/)");
