@@ -2,6 +2,7 @@
 // simulator box) over an RS232-framed link. Pointed at a real serial port it runs unchanged.
 //   flight_sw --mission config/missions/fig9a_nominal_3d.yaml --link udp://127.0.0.1:47000 
 //   (continued) --mode lockstep --out out/svf/fsw
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -14,6 +15,9 @@
 #include "flight_sw/app/topology.hpp"
 
 int main(int argc, char** argv) {
+  // A reader of --progress (a terminal, a pipe) that goes away must not end the flight: a write to
+  // it fails (EPIPE) and the progress lines stop, nothing else.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"flight_sw: flight software process of the SVF"};
   fsvf::ShowDefaults(app);
   fsvf::app::FlightSwAppConfig cfg;
@@ -35,6 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--replay", cfg.replay_path,
                  "lockstep: feed a flight_sw --record-link FILE instead of --link (commands go nowhere)");
   app.add_flag("--mat", cfg.write_mat, "also write the logs as logs.mat (MAT v5, one struct per log)");
+  app.add_option("--progress", cfg.progress_path,
+                 "write a progress line a second (time, mode, height and distance to the pad, speed, plan) to FILE");
   fsvf::OverrideOptions overrides(app);
   fsvf::AddVersionFlag(app, "flight_sw");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;

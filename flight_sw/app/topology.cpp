@@ -17,6 +17,7 @@
 #include "common/config/config_node.hpp"
 #include "common/msg/digest.hpp"
 #include "common/params/mission_header.hpp"
+#include "flight_sw/app/progress.hpp"
 #include "flight_sw/config/flight_sw_params.hpp"
 #include "flight_sw/core/flight_software.hpp"
 #include "flight_sw/core/plan_record.hpp"
@@ -86,14 +87,19 @@ void WriteHistogram(const fs::path& path, const exec::Histogram& h) {
 }
 
 /// Flight log rows to flight_log.csv (CsvLogWriter) on the logger thread (real time) or inline (lockstep).
+/// ... and each row to the live progress line, if one is wanted (--progress).
 class CsvLogSink : public exec::LogSink {
  public:
-  explicit CsvLogSink(const fs::path& path) : file_(path) {}
-  void Write(std::uint64_t /*seq*/, const fsw::FlightLogRow& row) override { file_.Write(row); }
+  CsvLogSink(const fs::path& path, ProgressLine* progress) : file_(path), progress_(progress) {}
+  void Write(std::uint64_t /*seq*/, const fsw::FlightLogRow& row) override {
+    file_.Write(row);
+    if (progress_ != nullptr) progress_->OnRow(row);
+  }
   void Close() { file_.Close(); }
 
  private:
   fsw::FlightLogFile file_;
+  ProgressLine* progress_;
 };
 
 /// The link as the executive's frame source and command sink (both on the G&C thread).
@@ -383,7 +389,14 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
   std::fprintf(stderr, "flight_sw: link up (%s, %s)\n", ep->Describe().c_str(),
                cfg.realtime ? "realtime" : "lockstep");
 
-  CsvLogSink log(out / "flight_log.csv");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> progress_file(nullptr, &std::fclose);
+  std::optional<ProgressLine> progress;
+  if (!cfg.progress_path.empty()) {
+    progress_file.reset(std::fopen(cfg.progress_path.c_str(), "w"));
+    if (progress_file) progress.emplace(progress_file.get(), params.targets.pads);
+    else std::fprintf(stderr, "flight_sw: --progress %s: cannot open (no progress lines)\n", cfg.progress_path.c_str());
+  }
+  CsvLogSink log(out / "flight_log.csv", progress ? &*progress : nullptr);
   const auto wall0 = std::chrono::steady_clock::now();
   const RunEnd end = cfg.realtime ? RunRealtime(*ep, core, solver, log, params, peer_timeout_ns, out, record)
                                   : RunLockstep(*ep, core, solver, log, peer_timeout_ns, params.period_ns,

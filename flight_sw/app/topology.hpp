@@ -25,6 +25,9 @@ struct FlightSwAppConfig {
   /// --replay: feed this recording (a flight_sw --record-link file) in place of the link, lockstep
   /// only; the commands go nowhere, the run folder is written as for a live run.
   std::string replay_path;
+  /// --progress: a line a second of the run (time, mode, height and distance to the pad, speed, plan)
+  /// written to this file (scripts/svf gives its terminal); empty: none.
+  std::string progress_path;
 };
 
 /// Exit codes: 0 run complete, 2 bad input (file, option, port, schema mismatch), 3 run invalid

@@ -61,3 +61,9 @@ foreach(c IN ITEMS replay_commands sequence stale_frames holds_stall holds_proxy
   set_tests_properties(svf_attack:${c} PROPERTIES LABELS "svf" TIMEOUT 180 RUN_SERIAL TRUE)
   math(EXPR _port "${_port} + 4")
 endforeach()
+
+# Live progress of SVF runs through scripts/svf (progress.sh): real time and lockstep, --quiet.
+add_test(NAME svf:progress
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress.sh ${CMAKE_BINARY_DIR}/bin ${_port} ${CMAKE_BINARY_DIR}/svf_progress
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(svf:progress PROPERTIES LABELS "svf" TIMEOUT 180 RUN_SERIAL TRUE)
