@@ -13,11 +13,11 @@ TEST_CASE("a progress line: time, mode, height and distance to the landing pad, 
   fsw::FlightLogRow row;
   row.t_ns = SecondsToNs(12.34);
   row.mode = 2;
-  row.r_I_m = Vec3(45.25, 0.0, 0.0);
+  row.r_I_m = Vec3(45.25, 0.0, 0.0);  // to tenths, half away from zero: 45.3
   row.v_I_mps = Vec3(0.0, 3.0, 4.0);
   row.landing_pad = 1;
   row.active_plan_id = 3;
-  CHECK(p.Format(row) == "t   12.3 s  optimal           45.2 m up,   50.0 m from landing    5.0 m/s  plan 3");
+  CHECK(p.Format(row) == "t   12.3 s  optimal           45.3 m up,   50.0 m from landing    5.0 m/s  plan 3");
   row.active_plan_id = 0;
   row.mode = -1;
   row.landing_pad = 7;  // not a pad of the mission
