@@ -86,6 +86,25 @@ struct Handshake {
   std::uint32_t period_ns = 0;            ///< G&C period both sides must agree on
 };
 
+/// The names of the codes in logs and reports (log.csv engine_state, flight_log.csv engine_request).
+[[nodiscard]] constexpr const char* EngineStateName(EngineState s) {
+  switch (s) {
+    case EngineState::kOff: return "off";
+    case EngineState::kStarting: return "starting";
+    case EngineState::kRunning: return "running";
+    case EngineState::kFailed: return "failed";
+  }
+  return "?";
+}
+[[nodiscard]] constexpr const char* EngineRequestName(EngineRequest r) {
+  switch (r) {
+    case EngineRequest::kNone: return "none";
+    case EngineRequest::kStart: return "start";
+    case EngineRequest::kShutdown: return "shutdown";
+  }
+  return "?";
+}
+
 static_assert(std::is_trivially_copyable_v<SensorFrame>);
 static_assert(std::is_trivially_copyable_v<ActuatorCommand>);
 static_assert(std::is_trivially_copyable_v<Handshake>);

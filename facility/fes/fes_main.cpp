@@ -3,6 +3,7 @@
 // Exit codes (docs/exit_codes.md): 0 pass, 1 verdict fail, 2 bad input or usage (an --out that
 // cannot be a run folder included), 3 facility fault (output I/O during the run).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -59,8 +60,12 @@ int main(int argc, char** argv) {
     if (r.record.verdict) {
       for (const auto& f : r.record.verdict->failures) std::printf("  - %s\n", f.c_str());
     }
-    std::printf("run folder: %s (summary.json, log.csv, flight_log.csv, trajectory.png, timeseries.png)\n",
-                out.c_str());
+    std::string written;  // what is there: no plot names after --no-plot, plot.err only when a plot failed
+    for (const char* f : {"summary.json", "log.csv", "flight_log.csv", "events.csv", "trajectory.png",
+                          "timeseries.png", "logs.mat", "plot.err"}) {
+      if (std::filesystem::exists(std::filesystem::path(out) / f)) written += (written.empty() ? "" : ", ") + std::string(f);
+    }
+    std::printf("run folder: %s (%s)\n", out.c_str(), written.c_str());
     return fsvf::run::ExitCode(r.record);
   } catch (const std::exception& e) {
     std::cerr << "fes: " << e.what() << '\n';

@@ -81,7 +81,7 @@ FesResult RunFes(const MissionFile& m, const FesOptions& opt) {
       fsw.OfferPlanResult(std::move(result));
     }
     if (sim_log) {
-      sim_log->Write(sim.Truth(), cmd);
+      sim_log->Write(sim.Truth(), cmd, step);
       flight_log->Write(fsw.LastLog());
     }
     const auto a0 = Clock::now();
@@ -141,6 +141,10 @@ bool PlotRunFolder(const std::string& run_dir) {
                     FSVF_SOURCE_DIR, script, run_dir, run_dir);
     ok = std::system(cmdline.c_str()) == 0 && ok;
   }
+  // plot.err only when a plot had something to say (an empty file in every run folder says nothing).
+  std::error_code ec;
+  const std::filesystem::path err = std::filesystem::path(run_dir) / "plot.err";
+  if (std::filesystem::exists(err, ec) && std::filesystem::file_size(err, ec) == 0) std::filesystem::remove(err, ec);
   return ok;
 }
 

@@ -1,5 +1,7 @@
 #include "flight_sw/core/flight_log.hpp"
 
+#include <cmath>
+
 #include <charconv>
 #include <ostream>
 
@@ -41,7 +43,7 @@ constexpr const char* kColumns[] = {
     "force_des_up {N}", "force_des_east {N}", "force_des_north {N}", "tilt_cmd {deg}",
     "saturated {-}", "pad_reachable {-}", "landing_pad {-}",
     "active_plan {-}", "plan_time {s}", "outstanding_plan {-}",
-    "solver_event {-}", "solver_event_plan {-}", "last_solve {ms}", "last_solve_iterations {-}",
+    "solver_event {-}", "solver_event_plan {-}", "last_solve_iterations {-}",
     "events {-}",
 };
 
@@ -69,7 +71,7 @@ MvmEvent MakeMvmEvent(TimeNs t_ns, MvmEventKind kind, std::int8_t from_mode, std
   e.detail = detail;
   e.plan_id = plan.plan_id;
   e.t_apply_ns = plan.t_apply_ns;
-  e.value = plan.solve_ms;
+  e.solve_ms = plan.solve_ms;
   e.iterations = plan.iterations;
   e.pad = pad;
   return e;
@@ -134,7 +136,6 @@ void AppendCsvRow(const FlightLogRow& r, std::string& out) {
   Int(r.outstanding_plan_id, out);
   Int(static_cast<int>(r.solver_event), out);
   Int(r.solver_event_plan_id, out);
-  Num(r.last_solve_ms, out);
   Int(r.last_solve_iterations, out);
   Int(r.events_total, out);
   out.back() = '\n';
@@ -153,7 +154,7 @@ void CsvLogWriter::Write(const FlightLogRow& row) {
 
 std::string EventsCsvHeader() {
   return "t {s},kind {-},from_mode {-},to_mode {-},what {-},detail {-},plan {-},t_apply {s},"
-         "value {-},iterations {-},pad {-}";
+         "value {m},iterations {-},pad {-}";
 }
 
 void AppendEventCsv(const MvmEvent& e, std::string& out) {
@@ -168,7 +169,11 @@ void AppendEventCsv(const MvmEvent& e, std::string& out) {
   out.push_back(',');
   Int(e.plan_id, out);
   Num(NsToSeconds(e.t_apply_ns), out);
-  Num(e.value, out);
+  if (std::isnan(e.value_m)) {
+    out.push_back(',');  // no distance for this event: empty, not 0
+  } else {
+    Num(e.value_m, out);
+  }
   Int(e.iterations, out);
   Int(e.pad, out);
   out.back() = '\n';

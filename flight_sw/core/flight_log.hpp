@@ -3,6 +3,7 @@
 // the MVM event list (mode transitions, plan requests and results). CSV with header `name {unit}`,
 // time first (PlotJuggler, MATLAB readtable, pandas).
 #include <cstdint>
+#include <limits>
 #include <iosfwd>
 #include <string>
 
@@ -51,8 +52,7 @@ struct FlightLogRow {
   std::uint32_t outstanding_plan_id = 0;
   SolverEvent solver_event = SolverEvent::kNone;
   std::uint32_t solver_event_plan_id = 0;
-  double last_solve_ms = 0;           ///< of the last applied plan
-  std::int32_t last_solve_iterations = 0;
+  std::int32_t last_solve_iterations = 0;  ///< of the last applied plan (its wall-clock time: summary.json)
   std::uint32_t events_total = 0;     ///< MvmEvents so far
 };
 
@@ -82,7 +82,12 @@ struct MvmEvent {
   const char* detail = "";      ///< action name, phase, ...
   std::uint32_t plan_id = 0;
   TimeNs t_apply_ns = 0;
-  double value = 0;             ///< solve_ms for plan results
+  /// A distance [m]: the height at a touchdown-gate hold/resume, the braking drop at a hand-over, the
+  /// distance of a retarget's pad, a min-error plan's miss; NaN (empty in events.csv) for the others.
+  double value_m = std::numeric_limits<double>::quiet_NaN();
+  /// Plan results: the solve's wall-clock time. summary.json only, never events.csv (a host figure:
+  /// the CSV logs of a rerun are byte-identical).
+  double solve_ms = 0;
   std::int32_t iterations = 0;
   std::int16_t pad = -1;        ///< landing pad (emergency, plans)
 };
@@ -91,7 +96,7 @@ struct MvmEvent {
 struct MvmEventPlan {
   std::uint32_t plan_id = 0;
   TimeNs t_apply_ns = 0;
-  double solve_ms = 0;          ///< MvmEvent::value
+  double solve_ms = 0;          ///< MvmEvent::solve_ms
   std::int32_t iterations = 0;
 };
 

@@ -98,7 +98,7 @@ msg::ActuatorCommand FlightSoftware::Step(const msg::SensorFrame& f) noexcept {
     if (gate_holding_) ++counters_.touchdown_gate_holds;
     MvmEvent e = MakeMvmEvent(f.t_ns, MvmEventKind::kTouchdownGate, ModeCode(), ModeCode(),
                               gate_holding_ ? "hold" : "resume", "", LandingPad());
-    e.value = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
+    e.value_m = nav_.r_I_m.x() - targets_.LandingPad_I_m().x();
     Event(e);
   }
   if (mode == mvm::Mode::kOptimal && active_.valid) Replan(f.t_ns);
@@ -182,7 +182,7 @@ void FlightSoftware::RunModeLogic(const msg::SensorFrame& f) {
         have_result_ = false;
         MvmEvent e = MakeMvmEvent(t, MvmEventKind::kBraking, ModeCode(), ModeCode(), "handover",
                                   "landing_box_unreachable", LandingPad());
-        e.value = brake_drop_m_;
+        e.value_m = brake_drop_m_;
         Event(e);
         brake_now_ = false;
         braking_descent_ = true;
@@ -435,7 +435,7 @@ void FlightSoftware::UpdateLanding(TimeNs t_ns) {
     MvmEvent e = MakeMvmEvent(t_ns, MvmEventKind::kRetarget, ModeCode(), ModeCode(),
                               d->accepted ? "accepted" : "rejected", d->reason,
                               static_cast<std::int16_t>(d->pad));
-    e.value = d->distance_m;
+    e.value_m = d->distance_m;
     Event(e);
   }
   if (targets_.UpdateDivert(nav_.r_I_m)) {
@@ -609,7 +609,6 @@ void FlightSoftware::HandleDueResult(TimeNs t_ns) {
   Event(MakeMvmEvent(t_ns, MvmEventKind::kPlanApplied, ModeCode(), ModeCode(),
                      guidance::ToString(active_.result.kind), mvm::ReasonName(spec.reason), pad, plan));
   log_.solver_event = SolverEvent::kApplied;
-  log_.last_solve_ms = active_.result.solve_ms;
   log_.last_solve_iterations = active_.result.iterations;
   if (first) {
     first_plan_ready_ = true;  // anchored in time when optimal guidance begins
@@ -625,8 +624,8 @@ void FlightSoftware::LogPadStatus(mvm::PadStatus status, TimeNs t_ns) {
   // Why landing guidance will (not) hold the pad: the min-error plan's miss against kPadReachedTol_m.
   MvmEvent e = MakeMvmEvent(t_ns, MvmEventKind::kPadStatus, ModeCode(), ModeCode(),
                             status == mvm::PadStatus::kReached ? "reached" : "unreachable",
-                            "min_error_plan_miss", LandingPad(),
-                            {active_.id, active_.t0_ns, active_.result.landing_error_m, 0});
+                            "min_error_plan_miss", LandingPad(), {active_.id, active_.t0_ns, 0.0, 0});
+  e.value_m = active_.result.landing_error_m;
   Event(e);
   if (status == mvm::PadStatus::kUnreachable) Declare(mvm::Declared::kUnreachable, t_ns);
 }

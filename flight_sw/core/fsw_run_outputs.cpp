@@ -1,6 +1,11 @@
 #include "flight_sw/core/fsw_run_outputs.hpp"
 
 #include <stdexcept>
+#include <string>
+
+#include "common/msg/messages.hpp"
+#include "flight_sw/mvm/mode_selector.hpp"
+#include "flight_sw/mvm/target_manager.hpp"
 
 namespace fsvf::fsw {
 
@@ -29,7 +34,7 @@ run::FswFacts FswFactsOf(const std::vector<MvmEvent>& events, mvm::Mode final_mo
                            .applied = e.kind == MvmEventKind::kPlanApplied,
                            .what = e.what,
                            .reason = e.detail,
-                           .solve_ms = e.value,
+                           .solve_ms = e.solve_ms,
                            .iterations = e.iterations});
         break;
       case MvmEventKind::kEmergency:
@@ -69,6 +74,35 @@ nlohmann::json ToJson(const FlightSwCounters& c) {
           {"touchdown_gate_holds", c.touchdown_gate_holds}};
 }
 
+namespace {
+
+/// What the integer codes of flight_log.csv and events.csv mean (beside them: flight_log.codes.json).
+nlohmann::json LogCodesJson(const FlightSwParams& params) {
+  using nlohmann::json;
+  json mode = json::object(), phase = json::object(), request = json::object(), state = json::object(),
+       solver = json::object(), pad = json::object();
+  for (int i = 0; i < mvm::kModeCount; ++i) {
+    const mvm::Mode m = mvm::ModeFromIndex(i);
+    mode[std::to_string(mvm::ModeCode(m))] = mvm::ModeName(m);
+  }
+  for (const auto p : {mvm::Phase::kAscent, mvm::Phase::kDescent}) {
+    phase[std::to_string(static_cast<int>(p))] = mvm::PhaseName(p);
+  }
+  for (int r = 0; r <= 2; ++r) request[std::to_string(r)] = msg::EngineRequestName(static_cast<msg::EngineRequest>(r));
+  for (int e = 0; e <= 3; ++e) state[std::to_string(e)] = msg::EngineStateName(static_cast<msg::EngineState>(e));
+  for (int e = 0; e <= 4; ++e) solver[std::to_string(e)] = SolverEventName(static_cast<SolverEvent>(e));
+  for (std::size_t i = 0; i < params.targets.pads.size(); ++i) pad[std::to_string(i)] = params.targets.pads[i].name;
+  return {{"describes", {"flight_log.csv", "events.csv"}},
+          {"columns", {{"mode {-}", "mode"}, {"from_mode {-}", "mode"}, {"to_mode {-}", "mode"},
+                       {"phase {-}", "phase"}, {"engine_request {-}", "engine_request"},
+                       {"engine_state {-}", "engine_state"}, {"solver_event {-}", "solver_event"},
+                       {"landing_pad {-}", "pad"}, {"pad {-}", "pad"}}},
+          {"mode", mode}, {"phase", phase}, {"engine_request", request}, {"engine_state", state},
+          {"solver_event", solver}, {"pad", pad}};
+}
+
+}  // namespace
+
 void WriteFlightSwOutputs(const std::filesystem::path& dir, const std::string& mission_name,
                           const FlightSoftware& core, std::vector<PlanRecord>& plans,
                           run::RunRecord& record) {
@@ -81,6 +115,7 @@ void WriteFlightSwOutputs(const std::filesystem::path& dir, const std::string& m
   for (const auto& e : core.Events()) AppendEventCsv(e, events);
   run::WriteTextFile(dir / "events.csv", events);
   run::WriteTextFile(dir / "plans.json", PlansJson(mission_name, core.Params(), plans).dump(1) + "\n");
+  run::WriteTextFile(dir / "flight_log.codes.json", LogCodesJson(core.Params()).dump(1) + "\n");
 }
 
 }  // namespace fsvf::fsw

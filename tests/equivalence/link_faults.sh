@@ -162,11 +162,8 @@ check(rep["command_digest"] == live["command_digest"] == sim["command_digest"],
       f"replayed command stream {rep['command_digest']} == live {live['command_digest']} == applied {sim['command_digest']}")
 check(rep["commands"] == live["commands"], f"{rep['commands']} commands")
 check(open(f"{out}/replay/plans.json").read() == open(f"{out}/fsw/plans.json").read(), "plans.json identical")
-def log(d):  # flight_log.csv without the wall-clock solve time (a figure of the host, not the flight)
-    rows = [l.rstrip("\n").split(",") for l in open(f"{out}/{d}/flight_log.csv")]
-    drop = rows[0].index("last_solve {ms}")
-    return [r[:drop] + r[drop + 1:] for r in rows]
-check(log("replay") == log("fsw"), "flight_log.csv identical but for the wall-clock solve time")
+for f in ("flight_log.csv", "events.csv"):  # no wall-clock column in the CSV logs: byte for byte
+    check(open(f"{out}/replay/{f}", "rb").read() == open(f"{out}/fsw/{f}", "rb").read(), f"{f} identical")
 rec = live["details"]["link_recording"]
 check(rec["chunks"] > 1000 and rec["write_errors"] == 0, f"recording: {rec['chunks']} chunks, {rec['bytes']} bytes")
 sys.exit(0 if ok else 1)

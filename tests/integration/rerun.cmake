@@ -2,9 +2,9 @@
 # bit for bit. Included by CMakeLists.txt (adds the test) and run as its script (cmake -P).
 #   A: fes --mission MISSION --set ... --seed 7     B: fes --mission A/config.resolved.yaml
 #   C: fes --mission B/config.resolved.yaml
-# Passes iff A and B have the same command_digest and steps, A's resolved config holds the
-# overrides, and A's, B's and C's config.resolved.yaml / vehicle.resolved.yaml are equal apart from
-# their provenance comments.
+# Passes iff A and B have the same command_digest and steps, the same CSV logs, plans.json and code
+# files byte for byte, A's resolved config holds the overrides, and A's, B's and C's
+# config.resolved.yaml / vehicle.resolved.yaml are equal apart from their provenance comments.
 if(NOT CMAKE_SCRIPT_MODE_FILE)
   add_test(NAME mission:rerun_resolved_fig9c
            COMMAND ${CMAKE_COMMAND}
@@ -68,6 +68,18 @@ foreach(f config vehicle)
                         "diff ${OUT}/a/${f}.resolved.yaml ${OUT}/b/${f}.resolved.yaml")
   endif()
 endforeach()
+# The logs of the rerun are the run's, byte for byte (no wall-clock figure in them: solve times live
+# in summary.json), and each log has its code names beside it.
+foreach(f log.csv flight_log.csv events.csv plans.json log.codes.json flight_log.codes.json)
+  file(SHA256 ${OUT}/a/${f} ha)
+  file(SHA256 ${OUT}/b/${f} hb)
+  if(NOT ha STREQUAL hb)
+    message(FATAL_ERROR "${f} of the rerun differs from the run's: diff ${OUT}/a/${f} ${OUT}/b/${f}")
+  endif()
+endforeach()
+if(EXISTS ${OUT}/a/plot.err)
+  message(FATAL_ERROR "${OUT}/a/plot.err exists although nothing was plotted")
+endif()
 # The overrides reached the resolved file (and so the rerun).
 foreach(text IN LISTS expected ITEMS "vehicle: vehicle.resolved.yaml")
   string(FIND "${config_a}" "${text}" at)

@@ -52,11 +52,11 @@ int Run(const std::string& mission_path, const std::string& out_dir, const std::
     const msg::SensorFrame frame = sim.Sense();
     cmd = vsim::OpenLoopCommand(m.open_loop, t, frame.engine_state);
     cmd.step = frame.step;
-    log.Write(sim.Truth(), cmd);
+    log.Write(sim.Truth(), cmd, static_cast<std::uint32_t>(k));
     if (sim.Advance(t + period, cmd) != vsim::StepStatus::kOk) ++status_not_ok;
     facts.Update(sim.Truth());
   }
-  log.Write(sim.Truth(), cmd);
+  log.Write(sim.Truth(), cmd, static_cast<std::uint32_t>(n_steps));
   log.Flush();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -345,7 +345,7 @@ int RunSvfVehicle(const SvfVehicleConfig& cfg) {
       break;
     }
     digest.Add(st.cmd);
-    log.Write(sim.Truth(), st.cmd);
+    log.Write(sim.Truth(), st.cmd, k);
     (void)sim.Advance(sim.Now() + dt_ns, st.cmd);
     sim_facts.Update(sim.Truth());
     if (run_end.Update(sim.Now(), sim.Truth().engine_state, st.cmd.mode)) {
