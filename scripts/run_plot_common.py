@@ -108,6 +108,19 @@ def verdict(summary):
 
 
 def run_title(summary, what, mission=None):
-    """'<what>: <mission> | <run kind> | <verdict>', e.g. 'fig9c_retarget_engine_fault | FES | PASS'."""
+    """'<what>: <mission> | <run kind> | <verdict>', e.g. 'fig9c_retarget_engine_fault | FES | PASS'.
+    A campaign row's run folder (summary.json details.campaign) names the row, and a failure its first
+    reason: 'RTG-fault-single-0060 (fig9b_retarget) | FES | FAIL: landing error 32.1 m > 1.000 m'."""
     name = summary.get("mission") or mission or "run"
-    return f"{what}{': ' if what else ''}{name}  |  {run_kind(summary)}  |  {verdict(summary)}"
+    row = (summary.get("details") or {}).get("campaign") or {}
+    if row.get("id"):
+        name = f"{row['id']} ({name})"
+    v = verdict(summary)
+    failures = summary.get("failures") or []
+    if v == "FAIL" and failures:
+        first = str(failures[0])
+        v += ": " + (first if len(first) <= 70 else first[:67] + "...")
+    elif v == "INVALID" and summary.get("invalid_reason"):
+        reason = str(summary["invalid_reason"])
+        v += ": " + (reason if len(reason) <= 70 else reason[:67] + "...")
+    return f"{what}{': ' if what else ''}{name}  |  {run_kind(summary)}  |  {v}"

@@ -1,7 +1,7 @@
 # Campaigns: plan (campaign file -> scenarios), run (worker processes flying the FES in memory),
 # merge (runs.csv, solves.csv, summary.json with statistics and coverage, junit.xml). docs/campaign.md.
 fsvf_add_library(fsvf_campaign
-  SOURCES campaign_spec.cpp plan.cpp csv.cpp stats.cpp result.cpp runner.cpp merge.cpp
+  SOURCES campaign_spec.cpp plan.cpp csv.cpp stats.cpp result.cpp runner.cpp merge.cpp diff.cpp
   DEPS fsvf_fes fsvf_mission_file fsvf_mode_selector fsvf_common fmt::fmt nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp)
 
 fsvf_add_executable(campaign

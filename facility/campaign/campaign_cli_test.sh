@@ -2,7 +2,9 @@
 # ctest campaign:cli: a stratified 18-row campaign (every class x variant x vehicle) run end to end
 # through build/bin/campaign: an injected crash, an injected hang (timeout) and a corrupt result file
 # become errored rows with their reasons; planned = passed + failed + errored; --resume reruns only
-# the rows without a valid result; rerun gives the bit-identical digest.
+# the rows without a valid result; rerun gives the bit-identical digest and writes the row's run folder
+# with its plots; campaign diff finds no difference against a copy with other timing and names the
+# rows of another campaign seed.
 #   campaign_cli_test.sh BIN_DIR WORK_DIR
 set -euo pipefail
 bin=$1; out=$2/campaign_cli
@@ -55,6 +57,33 @@ id=$(/usr/bin/python3 -c "import csv; print(next(r['id'] for r in csv.DictReader
 rc=0; "$bin/campaign" rerun "$id" --out "$out" > "$out.rerun.log" || rc=$?
 grep -q "bit-identical" "$out.rerun.log" || fail "rerun $id: $(cat "$out.rerun.log")"
 [ $rc -ne 3 ] || fail "rerun exit 3"
+# ... into the run folder the report links to, with its plots, titled with the row.
+for f in summary.json log.csv flight_log.csv events.csv trajectory.png timeseries.png; do
+  [ -s "$out/runs/$id/$f" ] || fail "rerun $id wrote no runs/$id/$f"
+done
+/usr/bin/python3 -c "import json,sys; s=json.load(open('$out/runs/$id/summary.json')); sys.exit(0 if s['details']['campaign']['id'] == '$id' else 1)" \
+  || fail "runs/$id/summary.json does not name its row"
+grep -q "^run folder: $out/runs/$id " "$out.rerun.log" || fail "rerun does not say where its run folder is"
+rc=0; "$bin/campaign" rerun "$id" --out "$out" --to "$out/elsewhere" > /dev/null || rc=$?
+[ -s "$out/elsewhere/timeseries.png" ] || fail "rerun --to wrote no run folder"
+
+# campaign diff: the same folder against a copy of itself (its timing changed) is identical; the same
+# sample at another campaign seed names the changed rows (exit 1).
+cp -r "$out" "$out.copy"
+sed -i 's/,0\.[0-9]*,fes,/,9.99,fes,/' "$out.copy/runs.csv"  # wall_s of every row
+rc=0; "$bin/campaign" diff "$out" "$out.copy" > "$out.diff.log" || rc=$?
+[ $rc -eq 0 ] && grep -q "^identical" "$out.diff.log" || fail "diff of a folder with its copy: exit $rc: $(tail -3 "$out.diff.log")"
+sed -e 's/^seed: 1$/seed: 2/' -e "s|: \.\./vehicles/|: $PWD/config/vehicles/|" \
+    -e "s|base: bases/|base: $PWD/config/campaigns/bases/|" config/campaigns/test_plan.yaml > "$2/test_plan_seed2.yaml"
+rm -rf "$out.seed2"
+"$bin/campaign" run --campaign "$2/test_plan_seed2.yaml" --out "$out.seed2" --sample 1 --jobs 2 > "$out.seed2.log" 2>&1 || true
+rc=0; "$bin/campaign" diff "$out" "$out.seed2" --json "$out.diff.json" > "$out.diff.log" || rc=$?
+[ $rc -eq 1 ] || fail "diff of two seeds: exit $rc (want 1): $(tail -3 "$out.diff.log")"
+/usr/bin/python3 -c "
+import json, sys
+d = json.load(open('$out.diff.json'))
+seeds = sum(1 for r in d['changed'] if 'seed' in r['changes'])
+sys.exit(0 if d['matched'] == 18 and seeds == 18 else 1)" || fail "diff of two seeds: $(head -3 "$out.diff.log")"
 # Shards sharing a folder re-plan it at the same time (campaign-parallel, Slurm arrays): eight
 # concurrent plans into one folder all succeed (a shared manifest.csv.tmp lost the rename in CI).
 pids=()

@@ -14,11 +14,14 @@
 #include <sstream>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "common/cli/command_line.hpp"
 #include "common/cli/validators.hpp"
 #include "common/config/config_node.hpp"
+#include "common/run/run_folder.hpp"
 #include "facility/campaign/campaign_spec.hpp"
+#include "facility/campaign/diff.hpp"
 #include "facility/campaign/merge.hpp"
 #include "facility/campaign/plan.hpp"
 #include "facility/campaign/result.hpp"
@@ -41,6 +44,17 @@ std::vector<std::string> SplitComma(const std::string& s) {
 
 // Plans into DIR: manifest.csv, campaign.resolved.yaml (the campaign file as planned), campaign.json.
 std::vector<Scenario> PlanInto(const std::string& campaign_file, const std::string& out, CampaignSpec& spec) {
+  // A folder with other files and no campaign in it is refused (nothing there is overwritten); the
+  // batch backends' own log folders may come first.
+  if (fs::is_directory(out) && !fs::exists(out + "/manifest.csv")) {
+    for (const auto& e : fs::directory_iterator(out)) {
+      const std::string name = e.path().filename().string();
+      if (name != "slurm" && name != "parallel") {
+        throw fsvf::ConfigError("--out " + out + ": holds other files ('" + name +
+                                "') and no campaign (manifest.csv): use an empty or a new folder");
+      }
+    }
+  }
   spec = LoadCampaign(campaign_file);
   std::vector<Scenario> plan = Plan(spec);
   fs::create_directories(out);
@@ -62,6 +76,83 @@ void PrintCounts(const std::vector<Scenario>& plan) {
   std::printf("planned %zu scenarios:", plan.size());
   for (const auto& [c, n] : per) std::printf(" %s %d", c.c_str(), n);
   std::printf("\n");
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw std::runtime_error(path + ": not JSON");
+  return j;
+}
+
+/// The run folders (logs, summary.json, plots) of the failed rows that have none, at most `max`: the
+/// report links every failure to its folder. Returns how many were made.
+int MakeFailureFolders(const std::string& out, const nlohmann::json& summary, int max) {
+  if (max <= 0 || !summary.contains("failures")) return 0;
+  const std::vector<Scenario> plan = ReadManifest(out + "/manifest.csv");
+  int made = 0;
+  for (const auto& f : summary["failures"]) {
+    if (made >= max) break;
+    const std::string id = f["id"].get<std::string>();
+    if (fs::exists(out + "/runs/" + id + "/summary.json")) continue;
+    const auto it = std::find_if(plan.begin(), plan.end(), [&](const Scenario& x) { return x.id == id; });
+    if (it == plan.end()) continue;
+    RunOptions o;
+    o.out_dir = out;
+    fs::create_directories(out + "/runs");
+    (void)FlyRow(*it, o, out + "/runs/" + id);
+    std::printf("report: run folder of %s: %s/runs/%s\n", id.c_str(), out.c_str(), id.c_str());
+    ++made;
+  }
+  return made;
+}
+
+/// The merge in one line (with the Clopper-Pearson bound, as the batch backends print it), then the
+/// failures.
+void PrintMerged(const nlohmann::json& summary) {
+  const nlohmann::json& cp = summary["statistics"]["overall"]["cp_upper_95"];
+  std::printf("merged: %d planned, %d passed, %d failed, %d errored%s; overall CP upper 95%% %s\n",
+              summary["planned"].get<int>(), summary["passed"].get<int>(), summary["failed"].get<int>(),
+              summary["errored"].get<int>(), summary["reconciled"].get<bool>() ? "" : " (NOT reconciled)",
+              cp.is_null() ? "null" : fmt::format("{:.3g}", cp.get<double>()).c_str());
+  for (const auto& f : summary["failures"]) {
+    std::printf("  %s %s: %s\n", f["id"].get<std::string>().c_str(), f["status"].get<std::string>().c_str(),
+                f["reason"].get<std::string>().c_str());
+  }
+}
+
+/// campaign diff A B: prints what changed, optionally writes it as JSON; 0 identical, 1 different.
+int RunDiff(const std::string& a, const std::string& b, const std::string& json_path) {
+  nlohmann::json d;
+  try {
+    d = DiffRuns(ReadRunsTable(a), ReadRunsTable(b));
+  } catch (const std::exception& e) {
+    std::cerr << "campaign: diff: " << e.what() << '\n';
+    return 2;
+  }
+  d["a"] = a;
+  d["b"] = b;
+  if (!json_path.empty()) std::ofstream(json_path) << d.dump(1) << "\n";
+  std::printf("campaign diff: %s (%zu rows) vs %s (%zu rows): %d matched, %zu changed, %zu only in A, %zu only in B\n",
+              a.c_str(), d["rows_a"].get<std::size_t>(), b.c_str(), d["rows_b"].get<std::size_t>(),
+              d["matched"].get<int>(), d["changed"].size(), d["only_a"].size(), d["only_b"].size());
+  for (const auto& [change, n] : d["status_changes"].items()) std::printf("  status %s: %d rows\n", change.c_str(), n.get<int>());
+  int shown = 0;
+  for (const auto& row : d["changed"]) {
+    if (++shown > 20) {
+      std::printf("  ... %zu more (--json FILE for all)\n", d["changed"].size() - 20);
+      break;
+    }
+    std::string what;
+    for (const auto& [col, v] : row["changes"].items()) {
+      what += (what.empty() ? "" : "; ") + col + " " + v[0].get<std::string>() + " -> " + v[1].get<std::string>();
+    }
+    std::printf("  %s (%s): %s\n", row["id"].get<std::string>().c_str(), row["facility"].get<std::string>().c_str(),
+                what.substr(0, 300).c_str());
+  }
+  std::printf("%s (host timing and the rerun command's paths are not compared)\n",
+              d["identical"].get<bool>() ? "identical" : "different");
+  return d["identical"].get<bool>() ? 0 : 1;
 }
 
 }  // namespace
@@ -105,12 +196,32 @@ int main(int argc, char** argv) {
   CLI::App* merge_cmd = app.add_subcommand("merge", "results/*.json -> runs.csv, solves.csv, summary.json, junit.xml");
   merge_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
 
-  CLI::App* rerun_cmd = app.add_subcommand("rerun", "fly one row again and compare its command digest");
+  std::string rerun_to;
+  CLI::App* rerun_cmd = app.add_subcommand(
+      "rerun", "fly one row again into its run folder (logs, summary.json, plots) and compare its command digest");
   rerun_cmd->add_option("id", rerun_id, "row id")->required();
   rerun_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
+  rerun_cmd->add_option("--to", rerun_to, "the run folder (default: CAMPAIGN/runs/ID, where the report links)")
+      ->check(fsvf::cli::WritableFolder());
 
-  CLI::App* report_cmd = app.add_subcommand("report", "merge if needed, then scripts/campaign_report.py DIR");
+  std::string diff_a, diff_b, diff_json;
+  CLI::App* diff_cmd = app.add_subcommand(
+      "diff", "rows of two merged campaign folders whose verdict, digest, reason or key facts differ (exit 1)");
+  diff_cmd->add_option("a", diff_a, "campaign folder A (merged)")->required()->check(CLI::ExistingDirectory);
+  diff_cmd->add_option("b", diff_b, "campaign folder B (merged)")->required()->check(CLI::ExistingDirectory);
+  diff_cmd->add_option("--json", diff_json, "also write the differences as JSON to FILE")
+      ->check(fsvf::cli::WritableFile());
+
+  std::string baseline;
+  int report_folders = 30;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "merge if needed, make the failed rows' run folders, then scripts/campaign_report.py DIR");
   report_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--baseline", baseline, "another campaign folder: the report shows what changed against it")
+      ->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--failure-folders", report_folders,
+                         "make the run folders (logs, plots) of at most this many failed rows that have none")
+      ->check(fsvf::cli::IntRange(0, 100000));
   fsvf::AddVersionFlag(app, "campaign");
   if (const auto code = fsvf::ParseCommandLine(app, argc, argv)) return *code;
 
@@ -150,6 +261,20 @@ int main(int argc, char** argv) {
       const bool svf = facility == "svf-lockstep";
       // The SVF sample is judged beside the FES rows (the merge adds its rows to runs.csv, facility
       // svf-lockstep); it becomes the FES selection only when there is none yet.
+      if (!svf) {
+        // A folder holds one selection: another one would silently change what "planned" counts.
+        std::ifstream prev(out + "/selection.txt");
+        std::vector<std::string> before;
+        for (std::string line; std::getline(prev, line);) before.push_back(line);
+        std::vector<std::string> now;
+        for (const Scenario& x : rows) now.push_back(x.id);
+        if (!before.empty() && before != now) {
+          std::cerr << "campaign: run: " << out << " holds a run of another selection (" << before.size()
+                    << " rows; this one has " << now.size()
+                    << "): use another --out, or the same --sample/--ids to continue it (--resume)\n";
+          return 2;
+        }
+      }
       if (!svf || !fs::exists(out + "/selection.txt")) WriteSelection(out, rows);
       const std::vector<Scenario> mine = Shard(rows, shard_i, shard_n);
       RunOptions o;
@@ -180,24 +305,13 @@ int main(int argc, char** argv) {
         return c.errored > 0 ? 3 : (c.failed > 0 ? 1 : 0);
       }
       const nlohmann::json summary = Merge(out);
-      std::printf("merged: %d planned, %d passed, %d failed, %d errored%s -> %s/summary.json\n",
-                  summary["planned"].get<int>(), summary["passed"].get<int>(), summary["failed"].get<int>(),
-                  summary["errored"].get<int>(), summary["reconciled"].get<bool>() ? "" : " (NOT reconciled)",
-                  out.c_str());
+      PrintMerged(summary);
+      std::printf("-> %s/summary.json\n", out.c_str());
       return MergeExitCode(summary);
     }
     if (*merge_cmd) {
       const nlohmann::json summary = Merge(out);
-      std::printf("merged: %d planned, %d passed, %d failed, %d errored%s; overall CP upper 95%% %.3g\n",
-                  summary["planned"].get<int>(), summary["passed"].get<int>(), summary["failed"].get<int>(),
-                  summary["errored"].get<int>(), summary["reconciled"].get<bool>() ? "" : " (NOT reconciled)",
-                  summary["statistics"]["overall"]["cp_upper_95"].is_null()
-                      ? 1.0
-                      : summary["statistics"]["overall"]["cp_upper_95"].get<double>());
-      for (const auto& f : summary["failures"]) {
-        std::printf("  %s %s: %s\n", f["id"].get<std::string>().c_str(), f["status"].get<std::string>().c_str(),
-                    f["reason"].get<std::string>().c_str());
-      }
+      PrintMerged(summary);
       return MergeExitCode(summary);
     }
     if (*rerun_cmd) {
@@ -212,10 +326,14 @@ int main(int argc, char** argv) {
       RunOptions o;
       o.out_dir = out;
       o.failure_folders = false;
-      const nlohmann::json r = FlyRow(*it, o);
+      const std::string dir = rerun_to.empty() ? out + "/runs/" + rerun_id : rerun_to;
+      if (const auto code = fsvf::run::PrepareRunFolderOption("--to", dir, "campaign rerun", {})) return *code;
+      const nlohmann::json r = FlyRow(*it, o, dir);
       const std::string digest = r["metrics"].value("command_digest", std::string("none"));
-      std::printf("%s: %s, digest %s\nrerun alone: %s\n", rerun_id.c_str(), r["status"].get<std::string>().c_str(),
-                  digest.c_str(), RerunCommand(*it).c_str());
+      std::printf("%s: %s, digest %s\nrun folder: %s (summary.json, log.csv, flight_log.csv, events.csv, "
+                  "trajectory.png, timeseries.png)\nthe same flight with fes: %s\n",
+                  rerun_id.c_str(), r["status"].get<std::string>().c_str(), digest.c_str(), dir.c_str(),
+                  RerunCommand(*it, dir).c_str());
       if (r["status"] == "errored") {
         std::printf("errored: %s\n", r["reason"].get<std::string>().c_str());
         return 3;
@@ -229,8 +347,19 @@ int main(int argc, char** argv) {
       }
       return r["status"] == "passed" ? 0 : 1;
     }
+    if (*diff_cmd) return RunDiff(diff_a, diff_b, diff_json);
     if (*report_cmd) {
-      if (!fs::exists(out + "/summary.json")) (void)Merge(out);
+      nlohmann::json summary = fs::exists(out + "/summary.json") ? ReadJsonFile(out + "/summary.json") : Merge(out);
+      if (MakeFailureFolders(out, summary, report_folders) > 0) summary = Merge(out);  // links to the new folders
+      if (!baseline.empty()) {
+        const nlohmann::json d = DiffRuns(ReadRunsTable(baseline), ReadRunsTable(out));
+        nlohmann::json j = d;
+        j["a"] = baseline;
+        j["b"] = out;
+        std::ofstream(out + "/diff.json") << j.dump(1) << "\n";
+      } else {
+        fs::remove(out + "/diff.json");
+      }
       const std::string script = std::string(FSVF_SOURCE_DIR) + "/scripts/campaign_report.py";
       if (!fs::exists(script)) {
         std::cerr << "campaign: report: " << script << " is absent (written by the report engineer)\n";

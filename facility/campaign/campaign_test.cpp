@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 
 #include "facility/campaign/campaign_spec.hpp"
+#include "facility/campaign/diff.hpp"
 #include "facility/campaign/csv.hpp"
 #include "facility/campaign/merge.hpp"
 #include "facility/campaign/plan.hpp"
@@ -338,4 +339,44 @@ TEST_CASE("coverage.cannot_brake: a row with another declaration is not 'certifi
   CHECK(CannotBrakeCoverageKey("thrust_below_weight", 11.7) == "");
   CHECK(CannotBrakeCoverageKey(json(), 0.5) == "");
   CHECK(CannotBrakeCoverageKey(json(), json()) == "");
+}
+
+TEST_CASE("campaign diff: timing and rerun paths aside, every changed verdict, digest and fact is named",
+          "[campaign][diff]") {
+  RunsTable a;
+  a.header = {"id", "facility", "seed", "status", "verdict", "reason", "command_digest", "landing_error_m",
+              "wall_s", "solve_ms_median", "rerun"};
+  a.rows = {{"R1", "fes", "11", "passed", "PASS", "", "d1", "0.01", "0.5", "9.1", "fes --out /home/a/R1"},
+            {"R2", "fes", "12", "passed", "PASS", "", "d2", "0.02", "0.4", "8.0", "fes --out /home/a/R2"},
+            {"R3", "fes", "13", "failed", "FAIL", "landing error 3.2 m > 1.0 m", "d3", "3.2", "0.4", "8.0", "x"}};
+  RunsTable b = a;  // another backend: the same rows, other timing and paths
+  for (auto& r : b.rows) {
+    r[8] = "0.7";
+    r[9] = "12.5";
+    r[10] = "fes --out /scratch/b/" + r[0];
+  }
+  nlohmann::json d = DiffRuns(a, b);
+  CHECK(d["identical"] == true);
+  CHECK(d["matched"] == 3);
+  CHECK(d["changed"].empty());
+  // Another revision: R2 now fails, R3 lands; a row only in one folder.
+  b.rows[1] = {"R2", "fes", "12", "failed", "FAIL", "touchdown vertical speed 0.71 m/s", "e2", "0.02", "0.4", "8", "x"};
+  b.rows[2] = {"R3", "fes", "13", "passed", "PASS", "", "e3", "0.03", "0.4", "8.0", "x"};
+  b.rows.push_back({"R4", "fes", "14", "passed", "PASS", "", "d4", "0.01", "0.4", "8.0", "x"});
+  d = DiffRuns(a, b);
+  CHECK(d["identical"] == false);
+  REQUIRE(d["changed"].size() == 2);
+  CHECK(d["changed"][0]["id"] == "R2");
+  CHECK(d["changed"][0]["changes"]["status"] == nlohmann::json({"passed", "failed"}));
+  CHECK(d["changed"][0]["changes"]["command_digest"] == nlohmann::json({"d2", "e2"}));
+  CHECK_FALSE(d["changed"][0]["changes"].contains("landing_error_m"));  // unchanged
+  CHECK(d["changed"][1]["changes"]["landing_error_m"] == nlohmann::json({"3.2", "0.03"}));
+  CHECK(d["status_changes"]["passed->failed"] == 1);
+  CHECK(d["status_changes"]["failed->passed"] == 1);
+  CHECK(d["only_b"] == nlohmann::json({"R4"}));
+  CHECK(d["only_a"].empty());
+  // A table without the columns that identify a row is refused.
+  RunsTable bad;
+  bad.header = {"id", "status"};
+  CHECK_THROWS_WITH(DiffRuns(a, bad), Catch::Contains("no 'facility' column"));
 }

@@ -210,6 +210,7 @@ nlohmann::json Merge(const std::string& dir) {
   int emergency = 0, min_error = 0, infeasible = 0;
   int cannot_brake_certified = 0, cannot_brake_uncertified = 0, certified_undeclared = 0;
   nlohmann::json failures = nlohmann::json::array();
+  std::map<std::string, std::set<std::string>> limits_of;  // class -> the limits its rows were judged against
   std::map<std::string, std::vector<std::string>> junit;  // class.variant -> testcases
   std::map<std::string, std::array<int, 3>> junit_counts;  // tests, failures, errors
   std::string facility_name = run_info.value("facility", "fes");
@@ -279,8 +280,23 @@ nlohmann::json Merge(const std::string& dir) {
       else if (broken.count(criterion_of[id])) ++g.failed;
       else ++g.passed;
     }
+    if (r.contains("limits") && r["limits"].is_object() && !r["limits"].empty()) {
+      limits_of[s.cls].insert(r["limits"].dump());
+    }
     const std::string rerun = RerunCommand(s);
-    if (status != "passed") failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun}});
+    if (status != "passed") {
+      // What the report groups and links by: the row's class and variant, the criteria its verdict
+      // broke (errored: the facility's), the command that makes its run folder and where that is.
+      nlohmann::json crit = nlohmann::json::array();
+      if (status == "errored") crit.push_back("errored");
+      for (const std::string& c : broken) crit.push_back(c);
+      if (status == "failed" && broken.empty()) crit.push_back("outcome");
+      const bool folder = std::filesystem::exists(dir + "/runs/" + s.id + "/summary.json");
+      failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun},
+                          {"class", s.cls}, {"variant", s.variant}, {"vehicle", s.vehicle}, {"criteria", crit},
+                          {"run_folder", folder ? nlohmann::json("runs/" + s.id) : nlohmann::json(nullptr)},
+                          {"make_run_folder", "build/bin/campaign rerun " + s.id + " --out " + dir}});
+    }
     runs_csv += RunsLine(s, r, fac, dnames);
 
     const std::string suite = s.cls + "." + s.variant;
@@ -432,6 +448,12 @@ nlohmann::json Merge(const std::string& dir) {
   cov["never_exercised"] = never;
   summary["coverage"] = cov;
   summary["failures"] = failures;
+  // Per class, the pass criteria's limits when every row of the class was judged against the same
+  // ones (the report draws them), else null.
+  summary["limits"] = nlohmann::json::object();
+  for (const auto& [cls, set] : limits_of) {
+    summary["limits"][cls] = set.size() == 1 ? nlohmann::json::parse(*set.begin()) : nlohmann::json(nullptr);
+  }
   if (svf["rows"].get<int>() > 0 || !svf["mismatches"].empty()) summary["svf_lockstep"] = svf;
 
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" + Xml(meta["campaign"].get<std::string>()) +

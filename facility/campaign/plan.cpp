@@ -437,10 +437,10 @@ std::string ShellQuote(const std::string& word) {
   return out + "'";
 }
 
-std::string RerunCommand(const Scenario& s) {
+std::string RerunCommand(const Scenario& s, const std::string& out_dir) {
   std::string cmd = "build/bin/fes --mission " + ShellQuote(s.base) + " --vehicle " + ShellQuote(s.vehicle_file);
   for (const std::string& o : s.overrides) cmd += " --set " + ShellQuote(o);
-  cmd += " --seed " + std::to_string(s.seed) + " --out " + ShellQuote("out/rerun/" + s.id) + " --no-plot";
+  cmd += " --seed " + std::to_string(s.seed) + " --out " + ShellQuote(out_dir.empty() ? "out/rerun/" + s.id : out_dir);
   return cmd;
 }
 

@@ -42,8 +42,9 @@ struct Scenario {
 /// Rows whose position in `rows` is i modulo n (shard "i/n", 0-based).
 [[nodiscard]] std::vector<Scenario> Shard(const std::vector<Scenario>& rows, int i, int n);
 
-/// The shell command that reruns a row alone (build/bin/fes ... --set ... --seed S --out out/rerun/ID).
-[[nodiscard]] std::string RerunCommand(const Scenario& s);
+/// The shell command that reruns a row alone (build/bin/fes ... --set ... --seed S --out OUT_DIR,
+/// default out/rerun/ID).
+[[nodiscard]] std::string RerunCommand(const Scenario& s, const std::string& out_dir = "");
 /// Single-quotes a word for sh.
 [[nodiscard]] std::string ShellQuote(const std::string& word);
 

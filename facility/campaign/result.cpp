@@ -40,6 +40,15 @@ nlohmann::json FlownResult(const Scenario& s, const facility::FesResult& r, doub
   if (!rec.valid) reasons.insert(reasons.begin(), rec.invalid_reason);
   j["reason"] = Join(reasons, "; ");
   j["failures"] = reasons;
+  // The limits the row was judged against (the report draws them on its distributions).
+  nlohmann::json limits = nlohmann::json::object();
+  if (rec.criteria.is_object()) {
+    for (const char* k : {"landing_error_max_m", "touchdown_vz_mps", "touchdown_vz_tol_mps", "tilt_max_deg",
+                          "rate_norm_max_dps"}) {
+      if (rec.criteria.contains(k)) limits[k] = rec.criteria[k];
+    }
+  }
+  j["limits"] = limits;
   nlohmann::json m;
   const run::FlightFacts* f = rec.facts ? &*rec.facts : nullptr;
   m["landing_error_m"] = f ? Opt(f->landing_error_m) : nullptr;

@@ -236,7 +236,7 @@ nlohmann::json FlySvfRow(const Scenario& s, const RunOptions& o) {
   return j;
 }
 
-nlohmann::json FlyRow(const Scenario& s, const RunOptions& o) {
+nlohmann::json FlyRow(const Scenario& s, const RunOptions& o, const std::string& run_dir) {
   const auto t0 = Clock::now();
   std::vector<ConfigOverride> overrides;
   for (const std::string& text : s.overrides) overrides.push_back(ParseOverride(text));
@@ -250,16 +250,21 @@ nlohmann::json FlyRow(const Scenario& s, const RunOptions& o) {
   const double load_s = Since(t0);
   try {
     facility::FesOptions fo;
-    fo.out_dir.clear();
-    fo.plot = false;
+    fo.out_dir = run_dir;  // empty: in memory
+    fo.plot = !run_dir.empty();
+    // The run folder says which row it is (summary.json details.campaign, the plots' titles).
+    fo.campaign_row = {{"id", s.id}, {"class", s.cls}, {"variant", s.variant}, {"campaign_folder", o.out_dir}};
     facility::FesResult r = facility::RunFes(m, fo);
     nlohmann::json j = FlownResult(s, r, Since(t0), o.facility);
     j["cost_s"]["load"] = load_s;
+    if (!run_dir.empty()) j["run_folder"] = run_dir;
     const bool failed = j["status"] != "passed";
     const bool sample = !failed && o.sample_folders > 0 && s.index % std::max(1, 2576 / o.sample_folders) == 0;
-    if ((failed && o.failure_folders) || sample) {
-      // The run folder of a failure (or a sample): fly again writing it; the digest must not change.
+    if (run_dir.empty() && ((failed && o.failure_folders) || sample)) {
+      // The run folder of a failure (with its plots) or a sample: fly again writing it; the digest
+      // must not change.
       fo.out_dir = o.out_dir + "/runs/" + s.id;
+      fo.plot = failed;
       const facility::FesResult again = facility::RunFes(m, fo);
       j["run_folder"] = fo.out_dir;
       if (again.record.command_digest != r.record.command_digest) {

@@ -16,8 +16,8 @@ struct RunOptions {
   int jobs = 2;
   double timeout_s = 60.0;            ///< per scenario, wall clock
   bool resume = false;                ///< skip rows with a valid passed/failed result
-  bool failure_folders = false;       ///< failed rows: fly again into DIR/runs/ID (no plot), same digest
-  int sample_folders = 0;             ///< this many passed rows also get a run folder (no plot)
+  bool failure_folders = false;       ///< failed rows: fly again into DIR/runs/ID (with plots), same digest
+  int sample_folders = 0;             ///< this many passed rows also get a run folder (no plots)
   std::string facility = "fes";
   bool progress_tty = false;          ///< one \r progress line instead of log lines
   // Test hooks (hidden options): the worker of these rows raises SIGSEGV / sleeps past the limit.
@@ -29,8 +29,9 @@ struct RunCounts {
   double wall_s = 0;
 };
 
-/// Flies one row in this process (the FES, in memory) and returns its result JSON.
-[[nodiscard]] nlohmann::json FlyRow(const Scenario& s, const RunOptions& o);
+/// Flies one row in this process (the FES, in memory) and returns its result JSON. With `run_dir`
+/// the flight writes its run folder there, plots included (`campaign rerun`).
+[[nodiscard]] nlohmann::json FlyRow(const Scenario& s, const RunOptions& o, const std::string& run_dir = "");
 
 /// Flies one row as the two-process SVF in lockstep over UDP on loopback (vehicle_sim and flight_sw
 /// beside this executable, the same mission, --set and --seed; then svf_verdict), run folder

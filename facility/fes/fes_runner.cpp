@@ -120,6 +120,7 @@ FesResult RunFes(const MissionFile& m, const FesOptions& opt) {
       {"simulator", res.sim_wall_s}, {"flight_software", res.fsw_wall_s}, {"solver", res.solver_wall_s},
       {"other", res.wall_time_s - res.sim_wall_s - res.fsw_wall_s - res.solver_wall_s}};
   rec.details["solver_deadline_s"] = solver_options.deadline_s;
+  if (!opt.campaign_row.is_null()) rec.details["campaign"] = opt.campaign_row;
 
   if (!opt.out_dir.empty()) {
     vsim::WriteResolvedConfig(out, m.sim);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "common/run/run_record.hpp"
 #include "facility/mission/mission_file.hpp"
 #include "flight_sw/core/plan_record.hpp"
@@ -20,6 +22,9 @@ struct FesOptions {
   /// The FES overrides the mission's guidance.deadline_s with this (wall-clock deadline): a run must
   /// not depend on machine load. <= 0 keeps the mission's value (e.g. to study deadline effects).
   double solver_deadline_s = 60.0;
+  /// Who flew the run when it is not a user (a campaign: its row id, class, variant): written as
+  /// summary.json `details.campaign` and shown in the plots' titles; null: none.
+  nlohmann::json campaign_row = nullptr;
 };
 
 struct FesResult {

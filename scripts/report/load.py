@@ -175,6 +175,10 @@ _SUMMARY_SCHEMA += [
     (("?svf_lockstep",), dict), (("?svf_lockstep", "rows"), int), (("?svf_lockstep", "same"), int),
     (("?svf_lockstep", "mismatches"), list), (("?svf_lockstep", "mismatches", "#", "id"), str),
     (("?svf_lockstep", "mismatches", "#", "why"), str),
+    (("failures", "#", "?class"), str), (("failures", "#", "?variant"), str),
+    (("failures", "#", "?criteria"), list), (("failures", "#", "?criteria", "#"), str),
+    (("failures", "#", "?run_folder"), (str, type(None))), (("failures", "#", "?make_run_folder"), str),
+    (("?limits",), dict), (("?limits", "*"), (dict, type(None))),
 ]
 
 

@@ -4,7 +4,7 @@ import collections
 import os
 import re
 
-from . import fmt, plots, stats
+from . import failures, fmt, plots, stats
 from .fmt import esc, num, td
 
 SOLVE_OK = ("success", "acceptable")
@@ -84,14 +84,24 @@ def _solver(s):
 
 def _failures(s):
     if not s["failures"]:
-        return "<h2>Failures</h2><p>None.</p>"
+        return "<h2>Failures: how to fly each again</h2><p>None.</p>"
     rows = []
     for k, f in enumerate(s["failures"]):
         p = f"failures.{k}"
-        rows.append(td(f["id"], p + ".id", "t") + td(f["status"], p + ".status", "t")
+        crit = " ".join(f'<span data-key="{p}.criteria.{j}">{esc(c)}</span>' for j, c in enumerate(f.get("criteria") or []))
+        opt = [(name, f.get(name)) for name in ("class", "variant", "vehicle")]
+        rows.append(f'<td class="t"><a href="{esc(failures.page_name(f["id"]))}">{esc(f["id"])}</a></td>'
+                    + td(f["status"], p + ".status", "t")
+                    + "".join(td(v, f"{p}.{name}" if name in f else None, "t") for name, v in opt)
+                    + f'<td class="t">{crit or fmt.NULL}</td>'
                     + td(f["reason"], p + ".reason", "t")
+                    + (td(f["run_folder"], p + ".run_folder", "t") if "run_folder" in f else td(None))
+                    + (f'<td class="t" data-key="{p}.make_run_folder"><code>{esc(f["make_run_folder"])}</code></td>'
+                       if "make_run_folder" in f else td(None))
                     + f'<td class="t" data-key="{p}.rerun"><code>{esc(f["rerun"]) if f["rerun"] else fmt.NULL}</code></td>')
-    return "<h2>Failures</h2>" + _table(["id", "status", "reason", "rerun"], rows)
+    return ("<h2>Failures: how to fly each again</h2>"
+            + _table(["id", "status", "class", "variant", "vehicle", "criteria", "reason", "run folder",
+                      "make its run folder", "the same flight with fes"], rows))
 
 
 def _coverage(s):
@@ -164,16 +174,27 @@ def _factors(rows, solve_failures, folder):
     return "\n".join(out)
 
 
-def _sensitivity(rows, dispersed):
+def _sensitivity(rows, dispersed, out):
     mc = [r for r in rows if r["factor"] is None]
     if not dispersed or len(mc) < 3:
         return ""
     ranking = stats.sensitivity(mc, dispersed, METRICS)
-    body = [td(e["value"], None, "t") + td(e["metric"], None, "t") + td(e["n"]) + td(e["rho"]) for e in ranking]
-    return ("<h2>Sensitivity ranking (Monte Carlo rows)</h2>"
-            f"<p>Spearman rank correlation of each dispersed value with each metric over the {len(mc)} rows "
-            "without a factor (ties share their mean rank), sorted by |rho|; computed from runs.csv.</p>"
-            + _table(["dispersed value", "metric", "n", "rho"], body))
+    sig = stats.significant(ranking)
+    tested = sum(1 for e in ranking if e["rho"] is not None and e["n"] >= 10)
+    body = [td(e["value"], None, "t") + td(e["metric"], None, "t") + td(e["n"]) + td(e["rho"]) + td(e["p"])
+            + td(e["p_adjusted"]) for e in sig]
+    text = (f"<h2>Sensitivity (Monte Carlo rows)</h2><p>Spearman rank correlation of each dispersed value with "
+            f"each metric over the {len(mc)} rows without a factor (ties share their mean rank); {tested} "
+            "pairs tested against no association (two-sided, normal approximation z = rho sqrt(n - 1)), "
+            f"Bonferroni-corrected; the {len(sig)} significant at 5 % are listed, strongest first, computed "
+            "from runs.csv.</p>")
+    if not sig:
+        return text + "<p>None is significant: no dispersion of this campaign moves a metric measurably.</p>"
+    focus = [e for e in sig if e["metric"] in ("landing_error_m", "fuel_used_kg")][:6]
+    img = plots.sensitivity_scatter(mc, focus, out, "sensitivity.png") if focus else None
+    return (text + _table(["dispersed value", "metric", "n", "rho", "p", "p (Bonferroni)"], body)
+            + (f"<h3>The reference's Figure 11: the significant dispersions against landing error and fuel</h3>"
+               f'<img src="{img}" alt="sensitivity scatter" width="1100">' if img else ""))
 
 
 def _svf_summary(s):
@@ -221,32 +242,55 @@ def _consistency(s, rows):
             f"{counts['failed']} failed, {counts['errored']} errored: {verdict} summary.json.</p>")
 
 
+def _limits(summary, rows):
+    """The pass criteria's limits shared by the rows shown (summary.json limits per class)."""
+    per = [v for v in (summary.get("limits") or {}).values() if v]
+    if not per:
+        return {}
+    first = per[0]
+    return {k: first[k] for k in first if all(p.get(k) == first[k] for p in per)}
+
+
+def _distributions(rows, summary, out):
+    lim = _limits(summary, rows)
+    vz, tol = lim.get("touchdown_vz_mps"), lim.get("touchdown_vz_tol_mps")
+    specs = [("landing_error_m", "landing error [m]", [(lim.get("landing_error_max_m"), "limit")]),
+             ("touchdown_vz_mps", "touchdown vertical speed [m/s]",
+              [(vz - tol if vz is not None and tol is not None else None, "lower limit"),
+               (vz + tol if vz is not None and tol is not None else None, "upper limit")]),
+             ("tilt_deg", "tilt at touchdown [deg]", [(lim.get("tilt_max_deg"), "limit")]),
+             ("rate_norm_dps", "angular rate norm at touchdown [deg/s]", [(lim.get("rate_norm_max_dps"), "limit")]),
+             ("fuel_used_kg", "fuel used [kg]", [])]
+    imgs = [plots.distribution(rows, k, label, limits, out, f"dist_{k}.png") for k, label, limits in specs]
+    return ("<h2>Distributions by class and variant</h2><p>Passed (green) and not passed (red) stacked, the pass "
+            "criteria's limits dashed, each panel scaled to its own data.</p>"
+            + "".join(f'<img src="{i}" alt="{i}" width="1080">' for i in imgs))
+
+
 def build(folder, summary, runs, dispersed, solves):
-    """Writes folder/report/index.html and its PNGs; returns the page's path."""
+    """Writes folder/report/index.html, its PNGs and one page per failure; returns the page's path."""
     out = os.path.join(folder, "report")
     os.makedirs(out, exist_ok=True)
     primary = summary["facility"]
     rows = [r for r in runs if r["facility"] == primary]
     solve_failures = collections.Counter((x["id"], x["facility"]) for x in solves if x["status"] not in SOLVE_OK)
-
-    scatter, shown = plots.landing_scatter(rows, out)
-    hists = [plots.histogram(rows, "touchdown_vz_mps", "touchdown vertical speed [m/s]", out, "hist_touchdown_vz.png"),
-             plots.histogram(rows, "tilt_deg", "tilt at touchdown [deg]", out, "hist_tilt.png"),
-             plots.histogram(rows, "fuel_used_kg", "fuel used [kg]", out, "hist_fuel.png")]
+    limit_m = _limits(summary, rows).get("landing_error_max_m") or 1.0
+    scatter, shown = plots.landing_scatter_scaled(rows, out, limit_m=limit_m)
+    failures.write_pages(folder, out, summary)
     parts = [
         f"<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Campaign {esc(summary['campaign'])}</title>"
         f"<style>{CSS}</style></head><body>",
         f"<h1>Campaign report: {esc(summary['campaign'])}</h1>",
+        failures.banner(summary), failures.summary_table(summary), failures.diff_section(folder),
         f"<p>Number format: {esc(fmt.RULE)} Tables marked summary.json print its values; the plots, the "
         "sensitivity ranking and the FES/SVF table are computed from runs.csv and solves.csv.</p>",
-        _header(summary), _consistency(summary, rows), _statistics(summary), _groups(summary),
+        _statistics(summary), _groups(summary), _header(summary), _consistency(summary, rows),
         "<h2>Landing (the reference's Figure 10)</h2>",
         f'<p>{shown} of {len(rows)} runs touched down with a known pad position.</p>'
         f'<img src="{scatter}" alt="landing error scatter" width="640">',
-        "<h2>Touchdown speed, tilt and fuel</h2>",
-        "".join(f'<img src="{h}" alt="{h}" width="640">' for h in hists),
+        _distributions(rows, summary, out),
         _solver(summary), _failures(summary), _coverage(summary), _requirements(summary, rows),
-        _factors(rows, solve_failures, out), _sensitivity(rows, dispersed), _equivalence(runs, primary, summary),
+        _factors(rows, solve_failures, out), _sensitivity(rows, dispersed, out), _equivalence(runs, primary, summary),
         "</body></html>\n"]
     path = os.path.join(out, "index.html")
     with open(path, "w", encoding="utf-8") as f:

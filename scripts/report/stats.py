@@ -47,3 +47,26 @@ def sensitivity(rows, dispersed, metrics):
 def median(xs):
     xs = [x for x in xs if x is not None]
     return float(np.median(xs)) if xs else None
+
+
+def spearman_p(rho, n):
+    """Two-sided p-value of Spearman's rho against no association (large-sample normal approximation:
+    z = rho sqrt(n - 1)); None without a rho or below 10 pairs."""
+    import math
+    if rho is None or n < 10:
+        return None
+    z = abs(rho) * math.sqrt(n - 1)
+    return math.erfc(z / math.sqrt(2.0))
+
+
+def significant(ranking, alpha=0.05):
+    """The entries of `ranking` whose p-value, Bonferroni-corrected for the number of tests, is below
+    alpha: {'value', 'metric', 'n', 'rho', 'p', 'p_adjusted'}, strongest first."""
+    tests = [e for e in ranking if e["rho"] is not None and e["n"] >= 10]
+    out = []
+    for e in tests:
+        p = spearman_p(e["rho"], e["n"])
+        pa = min(1.0, p * len(tests))
+        if pa < alpha:
+            out.append({**e, "p": p, "p_adjusted": pa})
+    return out

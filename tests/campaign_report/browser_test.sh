@@ -17,7 +17,7 @@ if [ "$case" = corrupt_summary ]; then
 fi
 /usr/bin/python3 "$repo/scripts/campaign_report.py" "$work"
 if [ "$case" = missing_image ]; then
-  rm "$work/report/hist_tilt.png"
+  rm "$work/report/dist_tilt_deg.png"
   rc=0; bash "$here/check_report.sh" "$work" || rc=$?
   [ $rc -eq 1 ] && { echo "browser_test: ok, the check fails on a missing image"; exit 0; }
   echo "browser_test: FAIL check_report.sh exit $rc with an image missing (want 1)"; exit 1

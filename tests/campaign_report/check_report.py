@@ -29,13 +29,15 @@ class Dom(html.parser.HTMLParser):
 
     def __init__(self):
         super().__init__(convert_charrefs=True)
-        self.imgs, self.scripts, self.keys, self._open = [], 0, {}, []
+        self.imgs, self.scripts, self.keys, self._open, self.links = [], 0, {}, [], []
         self.attrs_of = {}
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         if tag == "img":
             self.imgs.append(a.get("src"))
+        if tag == "a" and a.get("href"):
+            self.links.append(a.get("href"))
         if tag == "script":
             self.scripts += 1
         if tag == "body":
@@ -129,6 +131,31 @@ def cmd_dom(folder, dom_file, probe_html):
             check(same(c, v), f"summary.json {key} = {v!r}: the page prints {c!r} (expected {expected_text(v)!r})")
     check(n > 0, "no summary.json value found on the page")
     print(f"check_report: {n} summary.json values found on the page")
+    # Every link resolves: the failures' pages, and from each page its run folder's files and plots
+    # (two clicks from the top of the report to a failure's plots).
+    def resolves(base, href, what):
+        target = href.split("#")[0]
+        if not target:
+            return True
+        return check("://" not in href and not href.startswith("/") and os.path.exists(os.path.join(base, target)),
+                     f"{what}: <a href={href!r}> does not resolve")
+    for href in dom.links:
+        resolves(report, href, "index.html")
+    for k, f in enumerate(summary.get("failures", [])):
+        page = os.path.join(report, "runs", "".join(c if c.isalnum() or c in "-_." else "_" for c in f["id"]) + ".html")
+        if not check(os.path.isfile(page), f"failure {f['id']}: no page {page}"):
+            continue
+        check(os.path.relpath(page, report) in [h.split("#")[0] for h in dom.links],
+              f"failure {f['id']}: index.html does not link its page")
+        sub = Dom()
+        with open(page, encoding="utf-8") as fh:
+            sub.feed(fh.read())
+        for href in sub.links:
+            resolves(os.path.dirname(page), href, os.path.basename(page))
+        for src in sub.imgs:
+            p = os.path.join(os.path.dirname(page), src)
+            check(os.path.isfile(p) and valid_image(p) is None, f"{os.path.basename(page)}: <img src={src!r}> missing or broken")
+    print(f"check_report: {len(dom.links)} links on the page, {len(summary.get('failures', []))} failure pages checked")
     check(dom.imgs, "no <img> in the page")
     for src in dom.imgs:
         if not check(src and "://" not in src and not src.startswith("/"), f"<img src={src!r}> not a relative link"):

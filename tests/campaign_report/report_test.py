@@ -13,7 +13,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, HERE)
 import make_fixture  # noqa: E402
-from report import stats  # noqa: E402
+from report import load, stats  # noqa: E402
 
 passed, failed = 0, 0
 
@@ -164,10 +164,25 @@ def main(work):
     # The fixture makes landing error grow with drag_scale: it must top the ranking.
     with open(os.path.join(good, "report", "index.html")) as f:
         page = f.read()
-    sens = page[page.index("Sensitivity ranking"):]
+    sens = page[page.index("Sensitivity (Monte Carlo rows)"):]
     first_row = sens[sens.index("<tr><td"):].split("</tr>")[0]
     check("dispersions.drag_scale" in first_row and "landing_error_m" in first_row,
-          f"sensitivity ranking led by drag_scale vs landing_error_m: {first_row}")
+          f"sensitivity led by drag_scale vs landing_error_m: {first_row}")
+    # Only the significant pairs are listed (the fixture's other dispersions are noise).
+    listed = sens[:sens.index("</table>")].count("<tr><td")
+    ranking = stats.sensitivity([r for r in load.read_runs(os.path.join(good, "runs.csv"))[0]
+                                 if r["facility"] == "fes" and r["factor"] is None],
+                                load.read_runs(os.path.join(good, "runs.csv"))[1], ("landing_error_m",))
+    check(0 < listed < len(ranking), f"the sensitivity table lists {listed} significant of {len(ranking)} pairs")
+    check('src="sensitivity.png"' in page, "the Figure 11 scatter of the significant dispersions is on the page")
+    # The p-value against a hand value: rho 0.5 over 101 pairs: z = 0.5 * 10 = 5, p = erfc(5 / sqrt 2).
+    check(abs(stats.spearman_p(0.5, 101) - math.erfc(5 / math.sqrt(2))) < 1e-18, "spearman p-value (z = rho sqrt(n-1))")
+    check(stats.spearman_p(0.5, 9) is None, "no p-value below 10 pairs")
+    # The verdict first: the banner leads the page and links to the failures.
+    top = page[:page.index("<h2")]
+    check('id="verdict"' in top and "FAIL" in top and 'href="#failures"' in top,
+          "the verdict banner comes first and links to what failed")
+    check(page.index('id="failures"') < page.index("Landing (the reference"), "what failed comes before the plots")
     # Clopper-Pearson of the fixture's own bisection against the closed form for 0 failures.
     check(abs(make_fixture.cp_upper_95(0, 2576) - (1 - 0.05 ** (1 / 2576))) < 1e-12,
           "fixture's Clopper-Pearson: 0 of 2576 failed -> 1 - 0.05^(1/2576) (1.163e-3)")

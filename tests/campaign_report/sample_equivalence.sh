@@ -39,7 +39,7 @@ else
 fi
 echo "sample_equivalence: $backend: merge exit $backend_rc"
 rc=0
-/usr/bin/python3 "$repo/tests/campaign_report/compare_runs.py" "$work/local/runs.csv" "$work/batch/runs.csv" || rc=1
+"$bin" diff "$work/local" "$work/batch" --json "$work/diff.json" || rc=1  # timing and paths aside
 [ "$local_rc" = "$backend_rc" ] || { echo "sample_equivalence: FAIL exit codes differ ($local_rc local, $backend_rc $backend)"; rc=1; }
 [ "$backend_rc" != 2 ] && [ "$backend_rc" != 3 ] || { echo "sample_equivalence: FAIL $backend exit $backend_rc (bad input or facility fault)"; rc=1; }
 exit $rc
