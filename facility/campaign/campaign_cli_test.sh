@@ -84,6 +84,19 @@ import json, sys
 d = json.load(open('$out.diff.json'))
 seeds = sum(1 for r in d['changed'] if 'seed' in r['changes'])
 sys.exit(0 if d['matched'] == 18 and seeds == 18 else 1)" || fail "diff of two seeds: $(head -3 "$out.diff.log")"
+# ... and in the report of the second seed against the first.
+"$bin/campaign" report --out "$out.seed2" --baseline "$out" --failure-folders 0 > /dev/null 2>&1 || fail "report --baseline"
+grep -q "Changes against $out" "$out.seed2/report/index.html" || fail "the report shows no changes against its baseline"
+
+# A folder holds one selection: another --sample into it is refused (planned would silently shrink),
+# and a folder of other files is no campaign folder.
+rc=0; "$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out" --ids 1D-nominal-single-0001 > "$out.sel.log" 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q "holds a run of another selection (18 rows; this one has" "$out.sel.log" \
+  || fail "another selection into the folder: exit $rc: $(cat "$out.sel.log")"
+mkdir -p "$out.other" && echo x > "$out.other/notes.txt"
+rc=0; "$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out.other" --sample 1 > "$out.other.log" 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q "holds other files ('notes.txt')" "$out.other.log" || fail "a folder of other files: exit $rc: $(cat "$out.other.log")"
+[ -f "$out.other/notes.txt" ] && [ ! -f "$out.other/manifest.csv" ] || fail "the folder of other files was written into"
 # Shards sharing a folder re-plan it at the same time (campaign-parallel, Slurm arrays): eight
 # concurrent plans into one folder all succeed (a shared manifest.csv.tmp lost the rename in CI).
 pids=()
