@@ -78,16 +78,29 @@ def factor_plot(factor, points, folder, name):
         xs = sorted({p["x"] for p in points})
         px = [p["x"] for p in points if p[key] is not None]
         py = [p[key] for p in points if p[key] is not None]
-        ax.scatter(px, py, s=10, alpha=0.5, color="tab:blue")
+        ax.scatter(px, py, s=10, alpha=0.5, color="tab:blue", label="runs")
         line = [(x, agg([p[key] for p in points if p["x"] == x and p[key] is not None]))
                 for x in xs if any(p["x"] == x and p[key] is not None for p in points)]
         if line:
-            ax.plot([a for a, _ in line], [b for _, b in line], "o-", color="tab:red", lw=1.5, ms=4)
+            ax.plot([a for a, _ in line], [b for _, b in line], "o-", color="tab:red", lw=1.5, ms=4,
+                    label="median at each value" if agg is np.median else "sum at each value")
+        # Scaled to the data (a 0.13 -> 0.89 cm trend is a trend, not a flat line under a 1 m limit);
+        # the limit is drawn when it is on that scale, else named; an all-zero panel spans 0..1.
+        vals = py + [b for _, b in line]
+        lo, hi = (min(vals), max(vals)) if vals else (0.0, 1.0)
+        if hi - lo <= 0:
+            lo, hi = (lo - 0.5, hi + 0.5) if lo != 0 else (0.0, 1.0)
+        pad = 0.08 * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
         if key == "landing_error_m":
-            ax.axhline(1.0, color="k", ls="--", lw=1)
+            if lo - pad <= 1.0 <= hi + pad:
+                ax.axhline(1.0, color="k", ls="--", lw=1, label="limit 1 m")
+            else:
+                ax.plot([], [], color="k", ls="--", lw=1, label="limit 1 m (off scale)")
         ax.set_xlabel(factor)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=6)
     fig.suptitle(f"Dispersion: {factor}")
     return _save(fig, folder, name)
 
