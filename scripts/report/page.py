@@ -262,8 +262,9 @@ def _distributions(rows, summary, out):
              ("rate_norm_dps", "angular rate norm at touchdown [deg/s]", [(lim.get("rate_norm_max_dps"), "limit")]),
              ("fuel_used_kg", "fuel used [kg]", [])]
     imgs = [plots.distribution(rows, k, label, limits, out, f"dist_{k}.png") for k, label, limits in specs]
-    return ("<h2>Distributions by class and variant</h2><p>Passed (green) and not passed (red) stacked, the pass "
-            "criteria's limits dashed, each panel scaled to its own data.</p>"
+    return ("<h2>Distributions by class and variant</h2><p>Passed landings (green), declared infeasibilities that "
+            "passed on their safe action (orange: not judged by these limits) and rows that did not pass (red) "
+            "stacked, the pass criteria's limits dashed, each panel scaled to its own data.</p>"
             + "".join(f'<img src="{i}" alt="{i}" width="1080">' for i in imgs))
 
 

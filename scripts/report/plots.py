@@ -133,17 +133,25 @@ def distribution(rows, key, label, limits, folder, name):
         for j, var in enumerate(variants):
             ax = axes[i][j]
             sel = [r for r in rows if r["class"] == cls and r["variant"] == var and r[key] is not None]
-            good = [r[key] for r in sel if r["status"] == "passed"]
+            # A declared infeasibility that passed is judged by its safe action, not by these limits:
+            # its own colour, so that a 20 m/s flight termination is not read as a soft landing.
+            good = [r[key] for r in sel if r["status"] == "passed" and not r.get("infeasibility")]
+            declared = [r[key] for r in sel if r["status"] == "passed" and r.get("infeasibility")]
             bad = [r[key] for r in sel if r["status"] != "passed"]
-            vals = good + bad
+            vals = good + declared + bad
             if vals:
-                lo, hi = min(vals), max(vals)
+                judged = good + bad or declared  # the scale of the rows these limits judge
+                lo, hi = min(judged), max(judged)
                 span = hi - lo
                 pad = span * 0.08 if span > 0 else max(abs(hi) * 0.05, 1e-6)
                 lo, hi = lo - pad, hi + pad
+                shown = [v for v in declared if lo <= v <= hi]
+                off = len(declared) - len(shown)
                 bins = np.linspace(lo, hi, min(30, max(6, int(np.sqrt(len(vals)) * 2))) + 1)
-                ax.hist([good, bad], bins=bins, stacked=True, color=["tab:green", "tab:red"],
-                        label=[f"passed ({len(good)})", f"not passed ({len(bad)})"])
+                ax.hist([good, shown, bad], bins=bins, stacked=True, color=["tab:green", "tab:orange", "tab:red"],
+                        label=[f"passed ({len(good)})",
+                               f"declared infeasible, passed ({len(declared)}" + (f", {off} off scale)" if off else ")"),
+                               f"not passed ({len(bad)})"])
                 ax.set_xlim(lo, hi)
                 _limit_lines(ax, limits, lo, hi)
                 ax.legend(fontsize=6, loc="upper right")
