@@ -155,71 +155,212 @@ int RunDiff(const std::string& a, const std::string& b, const std::string& json_
   return d["identical"].get<bool>() ? 0 : 1;
 }
 
+/// Every option of every subcommand (CLI11 binds to these).
+struct Args {
+  std::string campaign_file, out, ids, shard, facility = "fes", rerun_id, rerun_to, baseline;
+  int jobs = 2, sample = 0, sample_folders = 0, report_folders = 30;
+  bool resume = false, no_failure_folders = false, failure_folders = false;
+  std::vector<std::string> inject_crash, inject_hang;
+  double timeout_s = 0;
+  std::string diff_a, diff_b, diff_json;
+};
+
+/// A folder holds one selection: another one would silently change what "planned" counts. false:
+/// the folder holds another (said on stderr).
+bool SameSelection(const std::string& out, const std::vector<Scenario>& rows) {
+  std::ifstream prev(out + "/selection.txt");
+  std::vector<std::string> before;
+  for (std::string line; std::getline(prev, line);) before.push_back(line);
+  std::vector<std::string> now;
+  now.reserve(rows.size());
+  for (const Scenario& x : rows) now.push_back(x.id);
+  if (before.empty() || before == now) return true;
+  std::cerr << "campaign: run: " << out << " holds a run of another selection (" << before.size()
+            << " rows; this one has " << now.size()
+            << "): use another --out, or the same --sample/--ids to continue it (--resume)\n";
+  return false;
+}
+
+/// campaign run: plan, select (--ids, --sample), shard, fly in worker processes, merge.
+int RunCmd(const Args& a) {
+  int shard_i = 0, shard_n = 1;
+  if (!a.shard.empty()) {
+    if (std::sscanf(a.shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 ||
+        shard_i >= shard_n) {
+      std::cerr << "campaign: --shard " << a.shard << ": expected i/N with 0 <= i < N\n";
+      return 2;
+    }
+  }
+  CampaignSpec spec;
+  const std::vector<Scenario> plan = PlanInto(a.campaign_file, a.out, spec);
+  std::vector<Scenario> rows = plan;
+  if (!a.ids.empty()) {
+    const std::vector<std::string> want = SplitComma(a.ids);
+    rows.clear();
+    for (const std::string& id : want) {
+      const auto it = std::find_if(plan.begin(), plan.end(), [&](const Scenario& s) { return s.id == id; });
+      if (it == plan.end()) {
+        std::cerr << "campaign: --ids: no row " << id << " in " << a.campaign_file << "\n";
+        return 2;
+      }
+      rows.push_back(*it);
+    }
+  }
+  if (a.sample > 0) rows = StratifiedSample(rows, a.sample);
+  const bool svf = a.facility == "svf-lockstep";
+  // The SVF a.sample is judged beside the FES rows (the merge adds its rows to runs.csv, a.facility
+  // svf-lockstep); it becomes the FES selection only when there is none yet.
+  if (!svf && !SameSelection(a.out, rows)) return 2;
+  if (!svf || !fs::exists(a.out + "/selection.txt")) WriteSelection(a.out, rows);
+  const std::vector<Scenario> mine = Shard(rows, shard_i, shard_n);
+  RunOptions o;
+  o.out_dir = a.out;
+  o.jobs = a.jobs;
+  o.timeout_s = a.timeout_s > 0 ? a.timeout_s : spec.timeout_s;
+  o.resume = a.resume;
+  o.failure_folders = a.failure_folders && !a.no_failure_folders;
+  o.sample_folders = a.sample_folders;
+  o.facility = a.facility;
+  o.progress_tty = isatty(STDERR_FILENO) != 0;
+  o.inject_crash = a.inject_crash;
+  o.inject_hang = a.inject_hang;
+  const RunCounts c = RunRows(mine, o);
+  std::printf("ran %d of %d rows (%d skipped by --resume): %d passed, %d failed, %d errored in %.1f s "
+              "(%.2f rows/s, %d jobs)\n",
+              c.total - c.skipped, c.total, c.skipped, c.passed, c.failed, c.errored, c.wall_s,
+              c.wall_s > 0 ? (c.total - c.skipped) / c.wall_s : 0.0, a.jobs);
+  nlohmann::json info = {{"facility", a.facility},   {"jobs", a.jobs},
+                         {"wall_time_s", c.wall_s}, {"scenarios_run", c.total - c.skipped},
+                         {"shard", a.shard.empty() ? "0/1" : a.shard}};
+  std::ofstream(a.out + (svf ? "/run.svf-lockstep.json" : "/run.json")) << info.dump(1) << "\n";
+  if (svf && !fs::exists(a.out + "/run.json")) {
+    std::ofstream(a.out + "/run.json") << nlohmann::json{{"facility", "fes"}, {"jobs", a.jobs}, {"wall_time_s", 0.0},
+                                                       {"scenarios_run", 0}, {"shard", "0/1"}}.dump(1) << "\n";
+  }
+  if (shard_n > 1) {  // the merge waits for every a.shard (a dependent job)
+    return c.errored > 0 ? 3 : (c.failed > 0 ? 1 : 0);
+  }
+  const nlohmann::json summary = Merge(a.out);
+  PrintMerged(summary);
+  std::printf("-> %s/summary.json\n", a.out.c_str());
+  return MergeExitCode(summary);
+}
+
+/// campaign rerun ID: the row again, into its run folder, its digest compared with the campaign's.
+int RerunCmd(const Args& a) {
+  const std::vector<Scenario> plan = ReadManifest(a.out + "/manifest.csv");
+  const auto it = std::find_if(plan.begin(), plan.end(), [&](const Scenario& s) { return s.id == a.rerun_id; });
+  if (it == plan.end()) {
+    std::cerr << "campaign: rerun: no row " << a.rerun_id << " in " << a.out << "/manifest.csv\n";
+    return 2;
+  }
+  std::string err;
+  const auto before = ReadResult(a.out, a.rerun_id, err);
+  RunOptions o;
+  o.out_dir = a.out;
+  o.failure_folders = false;
+  const std::string dir = a.rerun_to.empty() ? a.out + "/runs/" + a.rerun_id : a.rerun_to;
+  if (const auto code = fsvf::run::PrepareRunFolderOption("--to", dir, "campaign rerun", {})) return *code;
+  const nlohmann::json r = FlyRow(*it, o, dir);
+  const std::string digest = r["metrics"].value("command_digest", std::string("none"));
+  std::printf("%s: %s, digest %s\nrun folder: %s (summary.json, log.csv, flight_log.csv, events.csv, "
+              "trajectory.png, timeseries.png)\nthe same flight with fes: %s\n",
+              a.rerun_id.c_str(), r["status"].get<std::string>().c_str(), digest.c_str(), dir.c_str(),
+              RerunCommand(*it, dir).c_str());
+  if (r["status"] == "errored") {
+    std::printf("errored: %s\n", r["reason"].get<std::string>().c_str());
+    return 3;
+  }
+  if (before && before->contains("metrics") && (*before)["metrics"].contains("command_digest")) {
+    const std::string old = (*before)["metrics"]["command_digest"].get<std::string>();
+    std::printf("campaign result digest %s: %s\n", old.c_str(), old == digest ? "bit-identical" : "DIFFERENT");
+    if (old != digest) return 3;
+  } else {
+    std::printf("no earlier result to compare with%s\n", err.empty() ? "" : (" (" + err + ")").c_str());
+  }
+  return r["status"] == "passed" ? 0 : 1;
+}
+
+/// campaign report: merge if needed, the failures' run folders, the baseline's diff, the page.
+int ReportCmd(const Args& a) {
+  nlohmann::json summary = fs::exists(a.out + "/summary.json") ? ReadJsonFile(a.out + "/summary.json") : Merge(a.out);
+  if (MakeFailureFolders(a.out, summary, a.report_folders) > 0) summary = Merge(a.out);  // links to the new folders
+  if (!a.baseline.empty()) {
+    const nlohmann::json d = DiffRuns(ReadRunsTable(a.baseline), ReadRunsTable(a.out));
+    nlohmann::json j = d;
+    j["a"] = a.baseline;
+    j["b"] = a.out;
+    std::ofstream(a.out + "/diff.json") << j.dump(1) << "\n";
+  } else {
+    fs::remove(a.out + "/diff.json");
+  }
+  const std::string script = std::string(FSVF_SOURCE_DIR) + "/scripts/campaign_report.py";
+  if (!fs::exists(script)) {
+    std::cerr << "campaign: report: " << script << " is absent (written by the report engineer)\n";
+    return 3;
+  }
+  const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(a.out);
+  const int rc = std::system(cmd.c_str());
+  return rc == 0 ? 0 : 3;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"campaign: plan, run, merge, rerun and report test campaigns in the FES"};
   fsvf::ShowDefaults(app);
   app.require_subcommand(1);
-  std::string campaign_file, out, ids, shard, facility = "fes", rerun_id;
-  int jobs = 2, sample = 0, sample_folders = 0;
-  bool resume = false, no_failure_folders = false, failure_folders = false;
-  std::vector<std::string> inject_crash, inject_hang;
-  double timeout_s = 0;
+  Args a;
 
   CLI::App* plan_cmd = app.add_subcommand("plan", "write DIR/manifest.csv from a campaign file");
-  plan_cmd->add_option("--campaign", campaign_file, "campaign file (config/campaigns/*.yaml)")->required();
-  plan_cmd->add_option("--out", out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
+  plan_cmd->add_option("--campaign", a.campaign_file, "campaign file (config/campaigns/*.yaml)")->required();
+  plan_cmd->add_option("--out", a.out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
 
   CLI::App* run_cmd = app.add_subcommand("run", "plan if needed, fly the rows in worker processes, merge");
-  run_cmd->add_option("--campaign", campaign_file, "campaign file")->required();
-  run_cmd->add_option("--out", out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
-  run_cmd->add_option("--jobs", jobs, "worker processes (default 2)")->check(CLI::Range(1, 256));
-  run_cmd->add_option("--shard", shard, "i/N: run rows i, i+N, ... of the selection (0-based)");
-  run_cmd->add_flag("--resume", resume, "skip rows that have a valid passed/failed result");
-  run_cmd->add_option("--sample", sample, "a stratified sample of about N rows (every class x variant x vehicle)")
+  run_cmd->add_option("--campaign", a.campaign_file, "campaign file")->required();
+  run_cmd->add_option("--out", a.out, "campaign folder")->required()->check(fsvf::cli::WritableFolder());
+  run_cmd->add_option("--jobs", a.jobs, "worker processes (default 2)")->check(CLI::Range(1, 256));
+  run_cmd->add_option("--shard", a.shard, "i/N: run rows i, i+N, ... of the selection (0-based)");
+  run_cmd->add_flag("--resume", a.resume, "skip rows that have a valid passed/failed result");
+  run_cmd->add_option("--sample", a.sample, "a stratified sample of about N rows (every class x variant x vehicle)")
       ->check(CLI::Range(1, 1000000));
-  run_cmd->add_option("--ids", ids, "only these rows (comma separated ids)");
-  run_cmd->add_option("--facility", facility, "fes, or svf-lockstep: the two SVF processes in lockstep (with --sample; FES rows flown beside)")
+  run_cmd->add_option("--ids", a.ids, "only these rows (comma separated ids)");
+  run_cmd->add_option("--facility", a.facility, "fes, or svf-lockstep: the two SVF processes in lockstep (with --sample; FES rows flown beside)")
       ->check(CLI::IsMember({"fes", "svf-lockstep"}));
-  run_cmd->add_option("--timeout-s", timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)")
+  run_cmd->add_option("--timeout-s", a.timeout_s, "per-scenario wall-clock limit (default: the campaign's timeout_s)")
       ->check(fsvf::cli::Positive());
-  run_cmd->add_option("--sample-folders", sample_folders, "also write run folders for about N passed rows")
+  run_cmd->add_option("--sample-folders", a.sample_folders, "also write run folders for about N passed rows")
       ->check(fsvf::cli::IntRange(0, 1000000));
-  run_cmd->add_flag("--failure-folders", failure_folders,
+  run_cmd->add_flag("--failure-folders", a.failure_folders,
                     "fly failed rows a second time into DIR/runs/ID (logs, summary.json; same digest)");
-  run_cmd->add_flag("--no-failure-folders", no_failure_folders, "the default (kept for old scripts)");
-  run_cmd->add_option("--inject-crash", inject_crash, "test hook: the worker crashes (SIGSEGV) on this row")
+  run_cmd->add_flag("--no-failure-folders", a.no_failure_folders, "the default (kept for old scripts)");
+  run_cmd->add_option("--inject-crash", a.inject_crash, "test hook: the worker crashes (SIGSEGV) on this row")
       ->group("");
-  run_cmd->add_option("--inject-hang", inject_hang, "test hook: the worker hangs on this row")->group("");
+  run_cmd->add_option("--inject-hang", a.inject_hang, "test hook: the worker hangs on this row")->group("");
 
   CLI::App* merge_cmd = app.add_subcommand("merge", "results/*.json -> runs.csv, solves.csv, summary.json, junit.xml");
-  merge_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("--out", a.out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
 
-  std::string rerun_to;
   CLI::App* rerun_cmd = app.add_subcommand(
       "rerun", "fly one row again into its run folder (logs, summary.json, plots) and compare its command digest");
-  rerun_cmd->add_option("id", rerun_id, "row id")->required();
-  rerun_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
-  rerun_cmd->add_option("--to", rerun_to, "the run folder (default: CAMPAIGN/runs/ID, where the report links)")
+  rerun_cmd->add_option("id", a.rerun_id, "row id")->required();
+  rerun_cmd->add_option("--out", a.out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
+  rerun_cmd->add_option("--to", a.rerun_to, "the run folder (default: CAMPAIGN/runs/ID, where the report links)")
       ->check(fsvf::cli::WritableFolder());
 
-  std::string diff_a, diff_b, diff_json;
   CLI::App* diff_cmd = app.add_subcommand(
       "diff", "rows of two merged campaign folders whose verdict, digest, reason or key facts differ (exit 1)");
-  diff_cmd->add_option("a", diff_a, "campaign folder A (merged)")->required()->check(CLI::ExistingDirectory);
-  diff_cmd->add_option("b", diff_b, "campaign folder B (merged)")->required()->check(CLI::ExistingDirectory);
-  diff_cmd->add_option("--json", diff_json, "also write the differences as JSON to FILE")
+  diff_cmd->add_option("a", a.diff_a, "campaign folder A (merged)")->required()->check(CLI::ExistingDirectory);
+  diff_cmd->add_option("b", a.diff_b, "campaign folder B (merged)")->required()->check(CLI::ExistingDirectory);
+  diff_cmd->add_option("--json", a.diff_json, "also write the differences as JSON to FILE")
       ->check(fsvf::cli::WritableFile());
 
-  std::string baseline;
-  int report_folders = 30;
   CLI::App* report_cmd = app.add_subcommand(
       "report", "merge if needed, make the failed rows' run folders, then scripts/campaign_report.py DIR");
-  report_cmd->add_option("--out", out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
-  report_cmd->add_option("--baseline", baseline, "another campaign folder: the report shows what changed against it")
+  report_cmd->add_option("--out", a.out, "campaign folder (planned)")->required()->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--baseline", a.baseline, "another campaign folder: the report shows what changed against it")
       ->check(CLI::ExistingDirectory);
-  report_cmd->add_option("--failure-folders", report_folders,
+  report_cmd->add_option("--failure-folders", a.report_folders,
                          "make the run folders (logs, plots) of at most this many failed rows that have none")
       ->check(fsvf::cli::IntRange(0, 100000));
   fsvf::AddVersionFlag(app, "campaign");
@@ -228,147 +369,20 @@ int main(int argc, char** argv) {
   try {
     if (*plan_cmd) {
       CampaignSpec spec;
-      const std::vector<Scenario> plan = PlanInto(campaign_file, out, spec);
+      const std::vector<Scenario> plan = PlanInto(a.campaign_file, a.out, spec);
       PrintCounts(plan);
-      std::printf("manifest: %s/manifest.csv\n", out.c_str());
+      std::printf("manifest: %s/manifest.csv\n", a.out.c_str());
       return 0;
     }
-    if (*run_cmd) {
-      int shard_i = 0, shard_n = 1;
-      if (!shard.empty()) {
-        if (std::sscanf(shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 ||
-            shard_i >= shard_n) {
-          std::cerr << "campaign: --shard " << shard << ": expected i/N with 0 <= i < N\n";
-          return 2;
-        }
-      }
-      CampaignSpec spec;
-      const std::vector<Scenario> plan = PlanInto(campaign_file, out, spec);
-      std::vector<Scenario> rows = plan;
-      if (!ids.empty()) {
-        const std::vector<std::string> want = SplitComma(ids);
-        rows.clear();
-        for (const std::string& id : want) {
-          const auto it = std::find_if(plan.begin(), plan.end(), [&](const Scenario& s) { return s.id == id; });
-          if (it == plan.end()) {
-            std::cerr << "campaign: --ids: no row " << id << " in " << campaign_file << "\n";
-            return 2;
-          }
-          rows.push_back(*it);
-        }
-      }
-      if (sample > 0) rows = StratifiedSample(rows, sample);
-      const bool svf = facility == "svf-lockstep";
-      // The SVF sample is judged beside the FES rows (the merge adds its rows to runs.csv, facility
-      // svf-lockstep); it becomes the FES selection only when there is none yet.
-      if (!svf) {
-        // A folder holds one selection: another one would silently change what "planned" counts.
-        std::ifstream prev(out + "/selection.txt");
-        std::vector<std::string> before;
-        for (std::string line; std::getline(prev, line);) before.push_back(line);
-        std::vector<std::string> now;
-        for (const Scenario& x : rows) now.push_back(x.id);
-        if (!before.empty() && before != now) {
-          std::cerr << "campaign: run: " << out << " holds a run of another selection (" << before.size()
-                    << " rows; this one has " << now.size()
-                    << "): use another --out, or the same --sample/--ids to continue it (--resume)\n";
-          return 2;
-        }
-      }
-      if (!svf || !fs::exists(out + "/selection.txt")) WriteSelection(out, rows);
-      const std::vector<Scenario> mine = Shard(rows, shard_i, shard_n);
-      RunOptions o;
-      o.out_dir = out;
-      o.jobs = jobs;
-      o.timeout_s = timeout_s > 0 ? timeout_s : spec.timeout_s;
-      o.resume = resume;
-      o.failure_folders = failure_folders && !no_failure_folders;
-      o.sample_folders = sample_folders;
-      o.facility = facility;
-      o.progress_tty = isatty(STDERR_FILENO) != 0;
-      o.inject_crash = inject_crash;
-      o.inject_hang = inject_hang;
-      const RunCounts c = RunRows(mine, o);
-      std::printf("ran %d of %d rows (%d skipped by --resume): %d passed, %d failed, %d errored in %.1f s "
-                  "(%.2f rows/s, %d jobs)\n",
-                  c.total - c.skipped, c.total, c.skipped, c.passed, c.failed, c.errored, c.wall_s,
-                  c.wall_s > 0 ? (c.total - c.skipped) / c.wall_s : 0.0, jobs);
-      nlohmann::json info = {{"facility", facility},   {"jobs", jobs},
-                             {"wall_time_s", c.wall_s}, {"scenarios_run", c.total - c.skipped},
-                             {"shard", shard.empty() ? "0/1" : shard}};
-      std::ofstream(out + (svf ? "/run.svf-lockstep.json" : "/run.json")) << info.dump(1) << "\n";
-      if (svf && !fs::exists(out + "/run.json")) {
-        std::ofstream(out + "/run.json") << nlohmann::json{{"facility", "fes"}, {"jobs", jobs}, {"wall_time_s", 0.0},
-                                                           {"scenarios_run", 0}, {"shard", "0/1"}}.dump(1) << "\n";
-      }
-      if (shard_n > 1) {  // the merge waits for every shard (a dependent job)
-        return c.errored > 0 ? 3 : (c.failed > 0 ? 1 : 0);
-      }
-      const nlohmann::json summary = Merge(out);
-      PrintMerged(summary);
-      std::printf("-> %s/summary.json\n", out.c_str());
-      return MergeExitCode(summary);
-    }
+    if (*run_cmd) return RunCmd(a);
     if (*merge_cmd) {
-      const nlohmann::json summary = Merge(out);
+      const nlohmann::json summary = Merge(a.out);
       PrintMerged(summary);
       return MergeExitCode(summary);
     }
-    if (*rerun_cmd) {
-      const std::vector<Scenario> plan = ReadManifest(out + "/manifest.csv");
-      const auto it = std::find_if(plan.begin(), plan.end(), [&](const Scenario& s) { return s.id == rerun_id; });
-      if (it == plan.end()) {
-        std::cerr << "campaign: rerun: no row " << rerun_id << " in " << out << "/manifest.csv\n";
-        return 2;
-      }
-      std::string err;
-      const auto before = ReadResult(out, rerun_id, err);
-      RunOptions o;
-      o.out_dir = out;
-      o.failure_folders = false;
-      const std::string dir = rerun_to.empty() ? out + "/runs/" + rerun_id : rerun_to;
-      if (const auto code = fsvf::run::PrepareRunFolderOption("--to", dir, "campaign rerun", {})) return *code;
-      const nlohmann::json r = FlyRow(*it, o, dir);
-      const std::string digest = r["metrics"].value("command_digest", std::string("none"));
-      std::printf("%s: %s, digest %s\nrun folder: %s (summary.json, log.csv, flight_log.csv, events.csv, "
-                  "trajectory.png, timeseries.png)\nthe same flight with fes: %s\n",
-                  rerun_id.c_str(), r["status"].get<std::string>().c_str(), digest.c_str(), dir.c_str(),
-                  RerunCommand(*it, dir).c_str());
-      if (r["status"] == "errored") {
-        std::printf("errored: %s\n", r["reason"].get<std::string>().c_str());
-        return 3;
-      }
-      if (before && before->contains("metrics") && (*before)["metrics"].contains("command_digest")) {
-        const std::string old = (*before)["metrics"]["command_digest"].get<std::string>();
-        std::printf("campaign result digest %s: %s\n", old.c_str(), old == digest ? "bit-identical" : "DIFFERENT");
-        if (old != digest) return 3;
-      } else {
-        std::printf("no earlier result to compare with%s\n", err.empty() ? "" : (" (" + err + ")").c_str());
-      }
-      return r["status"] == "passed" ? 0 : 1;
-    }
-    if (*diff_cmd) return RunDiff(diff_a, diff_b, diff_json);
-    if (*report_cmd) {
-      nlohmann::json summary = fs::exists(out + "/summary.json") ? ReadJsonFile(out + "/summary.json") : Merge(out);
-      if (MakeFailureFolders(out, summary, report_folders) > 0) summary = Merge(out);  // links to the new folders
-      if (!baseline.empty()) {
-        const nlohmann::json d = DiffRuns(ReadRunsTable(baseline), ReadRunsTable(out));
-        nlohmann::json j = d;
-        j["a"] = baseline;
-        j["b"] = out;
-        std::ofstream(out + "/diff.json") << j.dump(1) << "\n";
-      } else {
-        fs::remove(out + "/diff.json");
-      }
-      const std::string script = std::string(FSVF_SOURCE_DIR) + "/scripts/campaign_report.py";
-      if (!fs::exists(script)) {
-        std::cerr << "campaign: report: " << script << " is absent (written by the report engineer)\n";
-        return 3;
-      }
-      const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(out);
-      const int rc = std::system(cmd.c_str());
-      return rc == 0 ? 0 : 3;
-    }
+    if (*rerun_cmd) return RerunCmd(a);
+    if (*diff_cmd) return RunDiff(a.diff_a, a.diff_b, a.diff_json);
+    if (*report_cmd) return ReportCmd(a);
   } catch (const fsvf::ConfigError& e) {
     std::cerr << e.what() << '\n';
     return 2;

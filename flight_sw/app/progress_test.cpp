@@ -30,7 +30,7 @@ TEST_CASE("progress: the first row at once, then at most one line a second", "[a
   app::ProgressLine p(f, {{"landing", Vec3::Zero()}});
   fsw::FlightLogRow row;
   for (int k = 0; k < 100; ++k) {  // 100 rows within far less than a second of wall time
-    row.t_ns = k * 10 * kNsPerMs;
+    row.t_ns = TimeNs{k} * 10 * kNsPerMs;
     p.OnRow(row);
   }
   std::rewind(f);
