@@ -1,5 +1,7 @@
 #include "link/handshake.hpp"
 
+#include <random>
+
 #include <fmt/format.h>
 
 #include "link/schema.hpp"
@@ -31,7 +33,26 @@ msg::Handshake MakeHandshake(const HandshakeParams& p, TimeNs t_ns) {
   h.role = static_cast<std::uint8_t>(p.role);
   h.mode = static_cast<std::uint8_t>(p.mode);
   h.period_ns = p.period_ns;
+  h.session_id = p.session_id;
   return h;
+}
+
+std::uint32_t DrawSessionId() {
+  std::random_device rd;
+  std::uint32_t id = 0;
+  while (id == 0) id = rd();
+  return id;
+}
+
+std::string RunId(const msg::Handshake& local, const msg::Handshake& peer) {
+  const msg::Handshake* vs = nullptr;
+  const msg::Handshake* fsw = nullptr;
+  for (const msg::Handshake* h : {&local, &peer}) {
+    if (h->role == static_cast<std::uint8_t>(Role::kVehicleSim)) vs = h;
+    if (h->role == static_cast<std::uint8_t>(Role::kFlightSw)) fsw = h;
+  }
+  if (vs == nullptr || fsw == nullptr || vs->session_id == 0 || fsw->session_id == 0) return {};
+  return fmt::format("{:08x}-{:08x}", vs->session_id, fsw->session_id);
 }
 
 std::string CompareHandshakes(const msg::Handshake& local, const msg::Handshake& peer) {

@@ -25,6 +25,7 @@ struct HandshakeParams {
   Role role = Role::kVehicleSim;
   RunMode mode = RunMode::kLockstep;
   std::uint32_t period_ns = 10'000'000;
+  std::uint32_t session_id = 0;  ///< this side's id of the run; 0: LinkEndpoint::Handshake draws one
   TimeNs resend_interval_ns = 100 * kNsPerMs;
   TimeNs timeout_ns = 10 * kNsPerSecond;  ///< give up if no peer Handshake by then
 };
@@ -63,6 +64,13 @@ class HandshakeMachine {
   TimeNs start_ns_ = 0;
   TimeNs last_sent_ns_ = 0;
 };
+
+/// A random session id, never 0 (the adapters' source of randomness: std::random_device).
+[[nodiscard]] std::uint32_t DrawSessionId();
+
+/// The run id of an agreed handshake: vehicle_sim's session id, '-', flight_sw's, 8 hex digits each,
+/// so both sides derive the same text. Empty if a session id is 0 or the roles are not one of each.
+[[nodiscard]] std::string RunId(const msg::Handshake& local, const msg::Handshake& peer);
 
 /// Empty if `local` and `peer` are compatible, else every difference, one per "; ".
 [[nodiscard]] std::string CompareHandshakes(const msg::Handshake& local, const msg::Handshake& peer);

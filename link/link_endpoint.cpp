@@ -199,7 +199,9 @@ HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params) {
   return Handshake(params, MakeHandshake(params, 0));
 }
 
-HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const msg::Handshake& local) {
+HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const msg::Handshake& local_in) {
+  msg::Handshake local = local_in;
+  if (local.session_id == 0) local.session_id = DrawSessionId();
   HandshakeMachine hm(params, local);
   local_hs_ = local;
   agreed_ = false;
@@ -225,6 +227,7 @@ HandshakeOutcome LinkEndpoint::Handshake(const HandshakeParams& params, const ms
   o.reason = hm.Reason();
   o.peer = hm.Peer();
   agreed_ = o.Ok();
+  if (agreed_) o.run_id = RunId(local, o.peer);
   if (agreed_) sequence_.Reset();
   return o;
 }

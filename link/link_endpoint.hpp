@@ -81,6 +81,7 @@ struct HandshakeOutcome {
   HandshakeState state = HandshakeState::kWaiting;
   std::string reason;  ///< which message or setting differs (refused), or why it timed out
   msg::Handshake peer{};
+  std::string run_id;  ///< agreed only: link::RunId of ours and the peer's (summary.json run_id)
   [[nodiscard]] bool Ok() const { return state == HandshakeState::kAgreed; }
 };
 

@@ -127,6 +127,7 @@ inline constexpr FieldDesc kHandshakeFields[] = {
     FSVF_LINK_FIELD(msg::Handshake, mode, "-", "-", "1 lockstep, 2 realtime", 1, 2),
     FSVF_LINK_FIELD(msg::Handshake, reserved, "-", "-", "[0] ack: 1 once the sender has the peer's Handshake; [1] 0"),
     FSVF_LINK_FIELD(msg::Handshake, period_ns, "ns", "-", "G&C period both sides must agree on"),
+    FSVF_LINK_FIELD(msg::Handshake, session_id, "-", "-", "sender's random id of this run; the two make the run id"),
 };
 
 #undef FSVF_LINK_FIELD

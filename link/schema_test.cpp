@@ -40,7 +40,7 @@ TEST_CASE("field tables cover every member; a stale table is detected at compile
   // Independent of the table: the wire sizes from the struct definitions counted by hand.
   CHECK(PayloadSize(DescOf<msg::SensorFrame>()) == 8 + 18 * 8 + 4 + 4);
   CHECK(PayloadSize(DescOf<msg::ActuatorCommand>()) == 8 + 4 * 8 + 4 + 4);
-  CHECK(PayloadSize(DescOf<msg::Handshake>()) == 8 + 3 * 4 + 4 + 4);
+  CHECK(PayloadSize(DescOf<msg::Handshake>()) == 8 + 3 * 4 + 4 + 4 + 4);
 }
 
 TEST_CASE("the schema hash changes with any name, type, count, order, unit, version or id",

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include "common/config/config_node.hpp"
 #include "common/time/monotonic_clock.hpp"
@@ -281,6 +283,43 @@ TEST_CASE("endpoint handshake over UDP agrees, and refuses a peer with another S
     const HandshakeOutcome a = sim.Handshake(quick);
     CHECK(a.state == HandshakeState::kTimedOut);
   }
+}
+
+TEST_CASE("both sides of an agreed handshake derive one run id, and another run another",
+          "[link][transport][handshake]") {
+  const HandshakeParams sim_hs{.role = Role::kVehicleSim, .resend_interval_ns = 20 * kNsPerMs,
+                               .timeout_ns = 2 * kNsPerSecond};
+  const HandshakeParams fsw_hs{.role = Role::kFlightSw, .resend_interval_ns = 20 * kNsPerMs,
+                               .timeout_ns = 2 * kNsPerSecond};
+  const auto run = [&] {
+    UdpPair p = MakeUdpPair();
+    LinkEndpoint sim(std::move(p.a), {.role = Role::kVehicleSim});
+    LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
+    HandshakeOutcome a;
+    std::thread t([&] { a = sim.Handshake(sim_hs); });
+    const HandshakeOutcome b = fsw.Handshake(fsw_hs);
+    t.join();
+    REQUIRE(a.Ok());
+    REQUIRE(b.Ok());
+    CHECK(a.run_id == b.run_id);
+    // vehicle_sim's session id first, whichever side derives it.
+    CHECK(a.run_id == fmt::format("{:08x}-{:08x}", b.peer.session_id, a.peer.session_id));
+    return a.run_id;
+  };
+  const std::string first = run();
+  CHECK(first.size() == 17);
+  CHECK(first != run());  // two runs: 2^-64 of a false alarm
+
+  // The pure derivation: one side of each role, neither id 0.
+  msg::Handshake v = MakeHandshake({.role = Role::kVehicleSim}, 0);
+  msg::Handshake f = MakeHandshake({.role = Role::kFlightSw}, 0);
+  v.session_id = 0xabcu;
+  f.session_id = 0x12345678u;
+  CHECK(RunId(v, f) == "00000abc-12345678");
+  CHECK(RunId(f, v) == "00000abc-12345678");
+  CHECK(RunId(v, v).empty());
+  f.session_id = 0;
+  CHECK(RunId(v, f).empty());
 }
 
 TEST_CASE("link specs parse, and bad ones give clear errors", "[link][spec]") {

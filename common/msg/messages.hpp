@@ -74,7 +74,7 @@ struct ActuatorCommand {
 /// Link handshake: sent by both sides until the peer's is received; run refused on mismatch.
 struct Handshake {
   static constexpr MsgId kId = MsgId::kHandshake;
-  static constexpr std::uint8_t kVersion = 1;
+  static constexpr std::uint8_t kVersion = 2;
 
   TimeNs t_ns = 0;
   std::uint32_t schema_hash = 0;          ///< hash of every message layout (link/schema)
@@ -84,6 +84,7 @@ struct Handshake {
   std::uint8_t mode = 0;                  ///< 1 lockstep, 2 realtime
   std::uint8_t reserved[2] = {};
   std::uint32_t period_ns = 0;            ///< G&C period both sides must agree on
+  std::uint32_t session_id = 0;           ///< sender's random id of this run (never 0 once drawn)
 };
 
 /// The names of the codes in logs and reports (log.csv engine_state, flight_log.csv engine_request).

@@ -294,6 +294,7 @@ nlohmann::json ToJson(const RunRecord& r) {
   json j;
   j["run_kind"] = RunKindLabel(r.kind);
   j["producer"] = r.producer;
+  j["run_id"] = Opt(r.run_id);
   j["mission"] = r.mission;
   j["expected_outcome"] = r.expected_outcome;
   j["valid"] = r.valid;
@@ -378,6 +379,7 @@ RunRecord RunRecordFromJson(const nlohmann::json& j, const std::string& what) {
   }
   if (!known) rd.Fail("run_kind", "unknown run kind '" + kind + "'");
   r.producer = rd.Get<std::string>("producer");
+  r.run_id = rd.GetOptIfPresent<std::string>("run_id");  // absent in records written before it existed
   r.mission = rd.Get<std::string>("mission");
   r.expected_outcome = rd.Get<std::string>("expected_outcome");
   r.valid = rd.Get<bool>("valid");

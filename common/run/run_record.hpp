@@ -169,6 +169,9 @@ struct LinkHealth {
 struct RunRecord {
   RunKind kind = RunKind::kFes;
   std::string producer;              ///< fes, vehicle_sim, flight_sw, svf_verdict
+  /// SVF: the two processes' session ids agreed in the handshake ("vehicle_sim's-flight_sw's", 8 hex
+  /// digits each), the same in both halves of one run; null in the FES and before the handshake.
+  std::optional<std::string> run_id;
   std::string mission;
   std::string expected_outcome;
   Provenance provenance;

@@ -157,8 +157,8 @@ std::vector<std::vector<std::uint8_t>> LineDirection::PopChunks(TimeNs now) {
     const Byte b = on_line_.front();
     on_line_.pop_front();
     partial_.push_back(b.value);
-    ++stats_.bytes_out;
-    if (b.last_of_chunk) {
+    if (b.last_of_chunk) {  // delivered with its last byte: until then the datagram is on the line
+      stats_.bytes_out += static_cast<std::int64_t>(partial_.size());
       out.push_back(std::move(partial_));
       partial_.clear();
     }

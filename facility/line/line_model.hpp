@@ -35,7 +35,7 @@ struct LineParams {
 struct LineStats {
   std::int64_t chunks_in = 0;
   std::int64_t bytes_in = 0;        ///< handed over by the sender
-  std::int64_t bytes_out = 0;       ///< delivered to the receiver
+  std::int64_t bytes_out = 0;       ///< delivered to the receiver (a datagram with its last byte)
   std::int64_t bits_flipped = 0;
   std::int64_t bytes_dropped = 0;   ///< lost on the line (drop)
   std::int64_t bytes_overflow = 0;  ///< lost at a full transmit queue

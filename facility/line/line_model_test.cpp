@@ -51,6 +51,17 @@ TEST_CASE("Line pacing: 10 bits per byte, frames queue behind each other", "[lin
   CHECK(stream.Stats().bytes_out == 172);
 }
 
+TEST_CASE("Line datagrams: bytes count as delivered when the datagram is, not byte by byte", "[line]") {
+  // A frame half across the line when the emulator stops is not delivered: it is in flight, whole.
+  LineDirection d(Baud(921600));
+  d.Push(0, Frame(172));
+  CHECK(d.PopChunks(1'000'000).empty());  // 92 of its bytes have crossed
+  CHECK(d.Stats().bytes_out == 0);
+  CHECK(d.Stats().bytes_in - d.Stats().bytes_out == 172);
+  REQUIRE(d.PopChunks(2'000'000).size() == 1);
+  CHECK(d.Stats().bytes_out == 172);
+}
+
 TEST_CASE("Line queue: bytes beyond the transmit buffer are lost and counted", "[line]") {
   LineParams p = Baud(115200);
   p.queue_bytes = 100;

@@ -57,6 +57,7 @@ RunRecord Join(const fsvf::facility::MissionFile& m, const RunRecord& v, const R
     why = "lockstep: the simulator applied another command stream than flight_sw sent";
     kind = InvalidKind::kStreamMismatch;
   }
+  r.run_id = v.run_id ? v.run_id : f.run_id;
   r.valid = why.empty();
   r.invalid_reason = why;
   if (!r.valid) r.invalid_kind = kind;
@@ -96,6 +97,32 @@ RunRecord ReadHalf(const std::string& dir, const std::string& option, const std:
   return r;
 }
 
+/// Empty if the two halves belong to this mission and to one run, else why not. Each process's
+/// digest of the mission and vehicle files and the overrides it was given must be the one of those
+/// given here; the run ids (both derived from the one handshake) must be the same. A half without a
+/// record, or without a run id (its handshake never agreed), cannot be compared and is not.
+std::string WhyHalvesDiffer(const fsvf::facility::MissionFile& m, bool overridden, const RunRecord& v,
+                            const RunRecord& f) {
+  const std::string want = fsvf::facility::NewRecord(m, v.kind, "svf_verdict").provenance.config_digest;
+  std::string differs;
+  for (const auto& [who, x] : {std::pair{"vehicle_sim", &v}, std::pair{"flight_sw", &f}}) {
+    if (x->invalid_kind == fsvf::run::InvalidKind::kNoRecord || x->provenance.config_digest == want) continue;
+    differs += fmt::format("{}{} ran with config digest {}", differs.empty() ? "" : ", ", who,
+                           x->provenance.config_digest);
+  }
+  if (!differs.empty()) {
+    return fmt::format("config digest {}, with {}: {}: the run was made with another mission or vehicle file or "
+                       "other overrides; give the ones it was run with",
+                       want, overridden ? "the --set/--seed given" : "no overrides", differs);
+  }
+  if (v.run_id && f.run_id && *v.run_id != *f.run_id) {
+    return fmt::format("the halves are of two runs: vehicle_sim's record has run id {}, flight_sw's {} (each "
+                       "process records the id agreed in its handshake); give the two folders of one run",
+                       *v.run_id, *f.run_id);
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,24 +148,9 @@ int main(int argc, char** argv) {
     std::cerr << "svf_verdict: " << e.what() << '\n';
     return 2;
   }
-  // The halves belong to this mission: each process's digest of the mission and vehicle files and the
-  // overrides it was given must be the one of the files and overrides given here.
-  {
-    const std::string want = fsvf::facility::NewRecord(m, v.kind, "svf_verdict").provenance.config_digest;
-    std::string differs;
-    for (const auto& [who, x] : {std::pair{"vehicle_sim", &v}, std::pair{"flight_sw", &f}}) {
-      if (x->invalid_kind == fsvf::run::InvalidKind::kNoRecord || x->provenance.config_digest == want) continue;
-      differs += fmt::format("{}{} ran with config digest {}", differs.empty() ? "" : ", ", who,
-                             x->provenance.config_digest);
-    }
-    if (!differs.empty()) {
-      std::cerr << "svf_verdict: --mission " << mission << " (config digest " << want << ", with "
-                << (overrides.Overrides().empty() ? std::string("no overrides") : "the --set/--seed given")
-                << "): " << differs
-                << ": the run was made with another mission or vehicle file or other overrides; give the ones it "
-                   "was run with\n";
-      return 2;
-    }
+  if (const std::string why = WhyHalvesDiffer(m, !overrides.Overrides().empty(), v, f); !why.empty()) {
+    std::cerr << "svf_verdict: --mission " << mission << ": " << why << '\n';
+    return 2;
   }
   // A half that left no record ran in the mode of the other one.
   if (v.invalid_kind == fsvf::run::InvalidKind::kNoRecord) v.kind = f.kind;

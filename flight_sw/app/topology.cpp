@@ -386,6 +386,7 @@ int RunFlightSwApp(const FlightSwAppConfig& cfg) {
     run::WriteSummary(out, record);
     return hs.state == link::HandshakeState::kRefused ? 2 : 3;
   }
+  if (!hs.run_id.empty()) record.run_id = hs.run_id;
   std::fprintf(stderr, "flight_sw: link up (%s, %s)\n", ep->Describe().c_str(),
                cfg.realtime ? "realtime" : "lockstep");
 

@@ -67,3 +67,11 @@ add_test(NAME svf:progress
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress.sh ${CMAKE_BINARY_DIR}/bin ${_port} ${CMAKE_BINARY_DIR}/svf_progress
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(svf:progress PROPERTIES LABELS "svf" TIMEOUT 180 RUN_SERIAL TRUE)
+
+# The run id (run_id.sh): both halves of a run record the id agreed in the handshake; svf_verdict
+# refuses halves of two runs of the same mission.
+math(EXPR _port "${_port} + 2")
+add_test(NAME svf:run_id_halves
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_id.sh ${CMAKE_BINARY_DIR}/bin ${_port} ${CMAKE_BINARY_DIR}/svf_run_id
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(svf:run_id_halves PROPERTIES LABELS "svf" TIMEOUT 180)

@@ -168,8 +168,17 @@ rec = live["details"]["link_recording"]
 check(rec["chunks"] > 1000 and rec["write_errors"] == 0, f"recording: {rec['chunks']} chunks, {rec['bytes']} bytes")
 sys.exit(0 if ok else 1)
 PY
-    # A truncated recording replays up to its last whole chunk and says so (no crash).
-    head -c 20000 "$out/fsw.rec" > "$out/cut.rec"
+    # A truncated recording replays up to its last whole chunk and says so (no crash). The cut falls
+    # in the middle of the chunk that holds byte 20000 (a fixed offset could land on a boundary).
+    cut=$(/usr/bin/python3 -c '
+import struct, sys
+d = open(sys.argv[1], "rb").read(); pos = 16
+while True:
+    n = struct.unpack_from("<I", d, pos + 8)[0]
+    if pos + 12 + n > 20000: break
+    pos += 12 + n
+print(pos + 12 + n // 2)' "$out/fsw.rec")
+    head -c "$cut" "$out/fsw.rec" > "$out/cut.rec"
     "$bin/flight_sw" --mission $mission --replay "$out/cut.rec" --out "$out/replay_cut" > "$out/replay_cut.txt" 2>&1
     rc=$?
     [ $rc = 3 ] || fail "replay of a cut recording exit $rc (want 3: it ends without end_of_run)"

@@ -4,7 +4,8 @@
 #   2. svf_verdict joins two halves through the FES's verdict code: the FES's own record read back
 #      as both halves gives the FES's verdict (exit 0), an invalid half makes the run invalid (exit 3,
 #      the reason named), a half from another mission's run is refused (exit 2 names the file), the
-#      halves swapped are refused (exit 2 names the producer), and a run folder without its record
+#      halves swapped are refused (exit 2 names the producer), halves of two runs are refused (exit 2
+#      names both run ids), and a run folder without its record
 #      (the process was killed) is an invalid run with a record that says so (exit 3).
 # Usage: cmake -DFES=... -DSVF_VERDICT=... -DSRC=... -DOUT=... -P run_record.cmake
 file(REMOVE_RECURSE ${OUT})
@@ -50,6 +51,33 @@ string(JSON pass GET "${j}" pass)
 string(JSON le TYPE "${j}" landing_error_m)
 if(NOT pass OR NOT le STREQUAL "NULL")
   message(FATAL_ERROR "joined record: pass ${pass}, landing_error_m ${le} (want true, null)")
+endif()
+
+# Halves of two runs (their run ids differ, all else the same): refused, naming both ids.
+string(REPLACE "\"run_id\": null" "\"run_id\": \"0000000a-0000000b\"" sv_id "${sv}")
+string(REPLACE "\"run_id\": null" "\"run_id\": \"0000000c-0000000d\"" sf_id "${sf}")
+if(sv_id STREQUAL sv)
+  message(FATAL_ERROR "the FES record has no \"run_id\": null to replace")
+endif()
+file(MAKE_DIRECTORY ${OUT}/v2 ${OUT}/f2)
+file(WRITE ${OUT}/v2/summary.json "${sv_id}")
+file(WRITE ${OUT}/f2/summary.json "${sf_id}")
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v2
+                        --fsw-run ${OUT}/f2 --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "halves are of two runs: vehicle_sim's record has run id 0000000a-0000000b, flight_sw's 0000000c-0000000d")
+  message(FATAL_ERROR "svf_verdict with halves of two runs: exit ${rc} (want 2), said: ${out} ${err}")
+endif()
+# The same run id in both: judged, and the joined record carries it.
+string(REPLACE "\"run_id\": null" "\"run_id\": \"0000000a-0000000b\"" sf_id "${sf}")
+file(WRITE ${OUT}/f2/summary.json "${sf_id}")
+execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v2
+                        --fsw-run ${OUT}/f2 --out ${OUT}/join
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${OUT}/join/summary.json j)
+string(JSON jid GET "${j}" run_id)
+if(NOT rc EQUAL 0 OR NOT jid STREQUAL "0000000a-0000000b")
+  message(FATAL_ERROR "svf_verdict with halves of one run: exit ${rc} (want 0), run_id '${jid}': ${out} ${err}")
 endif()
 
 # The halves swapped: refused, naming who wrote each.
