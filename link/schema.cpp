@@ -48,11 +48,9 @@ void StoreBits(std::uint8_t* p, std::size_t size, std::uint64_t v) {
 }
 
 std::int64_t AsSigned(FieldType t, std::uint64_t bits) {
-  switch (t) {
-    case FieldType::kI8: return static_cast<std::int8_t>(static_cast<std::uint8_t>(bits));
-    case FieldType::kI64: return static_cast<std::int64_t>(bits);
-    default: return static_cast<std::int64_t>(bits);
-  }
+  // i8 is sign-extended from its byte; every other type's bits are the value's.
+  if (t == FieldType::kI8) return static_cast<std::int8_t>(static_cast<std::uint8_t>(bits));
+  return static_cast<std::int64_t>(bits);
 }
 
 }  // namespace

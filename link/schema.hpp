@@ -24,10 +24,10 @@ enum class FieldType : std::uint8_t { kI64, kU32, kI8, kU8, kF64 };
 
 [[nodiscard]] constexpr std::size_t WireSize(FieldType t) {
   switch (t) {
-    case FieldType::kI64: return 8;
+    case FieldType::kI64:
     case FieldType::kF64: return 8;
     case FieldType::kU32: return 4;
-    case FieldType::kI8: return 1;
+    case FieldType::kI8:
     case FieldType::kU8: return 1;
   }
   return 0;
@@ -52,6 +52,16 @@ constexpr FieldType FieldTypeOf() {
     return FieldType::kU8;
   } else {
     static_assert(sizeof(U) == 0, "field type not supported on the link: add it to FieldType");
+  }
+}
+
+/// Elements of a member: 1 for a scalar, the product of the extents for an array.
+template <class T>
+constexpr std::size_t ElementCount() {
+  if constexpr (std::is_array_v<T>) {
+    return std::extent_v<T> * ElementCount<std::remove_extent_t<T>>();
+  } else {
+    return 1;
   }
 }
 
@@ -82,8 +92,7 @@ struct MessageDesc {
   ::fsvf::link::FieldDesc {                                                                     \
     #member,                                                                                    \
         ::fsvf::link::FieldTypeOf<std::remove_all_extents_t<decltype(Msg::member)>>(),          \
-        static_cast<std::uint16_t>(sizeof(Msg::member) /                                        \
-                                   sizeof(std::remove_all_extents_t<decltype(Msg::member)>)),   \
+        static_cast<std::uint16_t>(::fsvf::link::ElementCount<decltype(Msg::member)>()),        \
         offsetof(Msg, member), sizeof(std::remove_all_extents_t<decltype(Msg::member)>), unit,  \
         frame, meaning __VA_OPT__(, ) __VA_ARGS__                                               \
   }
