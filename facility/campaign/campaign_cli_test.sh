@@ -97,6 +97,11 @@ mkdir -p "$out.other" && echo x > "$out.other/notes.txt"
 rc=0; "$bin/campaign" run --campaign config/campaigns/test_plan.yaml --out "$out.other" --sample 1 > "$out.other.log" 2>&1 || rc=$?
 [ $rc -eq 2 ] && grep -q "holds other files ('notes.txt')" "$out.other.log" || fail "a folder of other files: exit $rc: $(cat "$out.other.log")"
 [ -f "$out.other/notes.txt" ] && [ ! -f "$out.other/manifest.csv" ] || fail "the folder of other files was written into"
+# What another shard planning into the folder at the same moment leaves there before its manifest
+# (the --out probe, a manifest being written) is not "other files" (a concurrent plan was refused so).
+rm -rf "$out.shard"; mkdir -p "$out.shard" && touch "$out.shard/.fsvf_probe_Zfi9SN" "$out.shard/manifest.csv.tmp.4242"
+rc=0; "$bin/campaign" plan --campaign config/campaigns/test_plan.yaml --out "$out.shard" > "$out.shard.log" 2>&1 || rc=$?
+[ $rc -eq 0 ] && [ -f "$out.shard/manifest.csv" ] || fail "a folder with a concurrent shard's files: exit $rc: $(cat "$out.shard.log")"
 # Shards sharing a folder re-plan it at the same time (campaign-parallel, Slurm arrays): eight
 # concurrent plans into one folder all succeed (a shared manifest.csv.tmp lost the rename in CI).
 pids=()

@@ -42,6 +42,21 @@ std::vector<std::string> SplitComma(const std::string& s) {
   return out;
 }
 
+/// A file another shard planning into the same folder at the same moment may have there before its
+/// manifest.csv: --out's writability probe, or a campaign file being written beside its final name
+/// (NAME.tmp.PID). Not "other files".
+bool IsConcurrentPlanFile(const std::string& name) {
+  if (name.rfind(".fsvf_probe_", 0) == 0) return true;
+  for (const char* f : {"manifest.csv", "campaign.json", "campaign.resolved.yaml"}) {
+    const std::string prefix = std::string(f) + ".tmp.";
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() &&
+        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // Plans into DIR: manifest.csv, campaign.resolved.yaml (the campaign file as planned), campaign.json.
 std::vector<Scenario> PlanInto(const std::string& campaign_file, const std::string& out, CampaignSpec& spec) {
   // A folder with other files and no campaign in it is refused (nothing there is overwritten); the
@@ -49,7 +64,7 @@ std::vector<Scenario> PlanInto(const std::string& campaign_file, const std::stri
   if (fs::is_directory(out) && !fs::exists(out + "/manifest.csv")) {
     for (const auto& e : fs::directory_iterator(out)) {
       const std::string name = e.path().filename().string();
-      if (name != "slurm" && name != "parallel") {
+      if (name != "slurm" && name != "parallel" && !IsConcurrentPlanFile(name)) {
         throw fsvf::ConfigError("--out " + out + ": holds other files ('" + name +
                                 "') and no campaign (manifest.csv): use an empty or a new folder");
       }
@@ -136,19 +151,19 @@ int RunDiff(const std::string& a, const std::string& b, const std::string& json_
   std::printf("campaign diff: %s (%zu rows) vs %s (%zu rows): %d matched, %zu changed, %zu only in A, %zu only in B\n",
               a.c_str(), d["rows_a"].get<std::size_t>(), b.c_str(), d["rows_b"].get<std::size_t>(),
               d["matched"].get<int>(), d["changed"].size(), d["only_a"].size(), d["only_b"].size());
+  if (d["status_changes"].empty() && !d["changed"].empty()) std::printf("  no row changed status\n");
   for (const auto& [change, n] : d["status_changes"].items()) std::printf("  status %s: %d rows\n", change.c_str(), n.get<int>());
+  for (const auto& [col, x] : d["largest_fact_changes"].items()) {
+    std::printf("  largest %s change: %+.4g (%.4g -> %.4g) in %s\n", col.c_str(), x["delta"].get<double>(),
+                x["a"].get<double>(), x["b"].get<double>(), x["id"].get<std::string>().c_str());
+  }
   int shown = 0;
-  for (const auto& row : d["changed"]) {
+  for (const auto& row : d["changed"]) {  // status changes first, then outcomes, then facts
     if (++shown > 20) {
       std::printf("  ... %zu more (--json FILE for all)\n", d["changed"].size() - 20);
       break;
     }
-    std::string what;
-    for (const auto& [col, v] : row["changes"].items()) {
-      what += (what.empty() ? "" : "; ") + col + " " + v[0].get<std::string>() + " -> " + v[1].get<std::string>();
-    }
-    std::printf("  %s (%s): %s\n", row["id"].get<std::string>().c_str(), row["facility"].get<std::string>().c_str(),
-                what.substr(0, 300).c_str());
+    std::printf("  %s\n", fsvf::campaign::DescribeChangedRow(row).substr(0, 400).c_str());
   }
   std::printf("%s (host timing and the rerun command's paths are not compared)\n",
               d["identical"].get<bool>() ? "identical" : "different");

@@ -375,6 +375,35 @@ TEST_CASE("campaign diff: timing and rerun paths aside, every changed verdict, d
   CHECK(d["status_changes"]["failed->passed"] == 1);
   CHECK(d["only_b"] == nlohmann::json({"R4"}));
   CHECK(d["only_a"].empty());
+  // Told as an engineer reads it: what happened first, the digest last, empty values as null.
+  CHECK(DescribeChangedRow(d["changed"][0]) ==
+        "R2 (fes): status passed -> failed; verdict PASS -> FAIL; reason null -> touchdown vertical speed 0.71 m/s; "
+        "command_digest d2 -> e2");
+  CHECK(d["largest_fact_changes"]["landing_error_m"] ==
+        nlohmann::json({{"id", "R3"}, {"a", 3.2}, {"b", 0.03}, {"delta", 0.03 - 3.2}}));
+  // Two campaign seeds: the scenario's columns are counted, not listed; a row whose status changed
+  // comes before rows whose facts changed, whatever the ids.
+  RunsTable s = a;
+  s.header.push_back("d.dispersions.drag_scale");
+  for (auto& r : s.rows) r.push_back("1.0");
+  RunsTable s2 = s;
+  for (auto& r : s2.rows) {
+    r[2] = std::to_string(std::stoi(r[2]) + 100);  // seed
+    r.back() = "1.1";
+  }
+  s2.rows[0][7] = "0.015";  // R1 lands elsewhere
+  s2.rows[2][3] = "passed";  // R3 passes
+  s2.rows[2][4] = "PASS";
+  d = DiffRuns(s, s2);
+  REQUIRE(d["changed"].size() == 3);
+  CHECK(d["changed"][0]["id"] == "R3");
+  CHECK(d["changed"][1]["id"] == "R1");
+  CHECK(DescribeChangedRow(d["changed"][1]) == "R1 (fes): landing_error_m 0.01 -> 0.015; 2 scenario columns");
+  CHECK(d["changed"][2]["id"] == "R2");
+  CHECK(DescribeChangedRow(d["changed"][2]) == "R2 (fes): 2 scenario columns");
+  CHECK(KindOfColumn("d.wind.gust_mps") == DiffColumnKind::kScenario);
+  CHECK(KindOfColumn("touchdown_vz_mps") == DiffColumnKind::kFact);
+  CHECK(KindOfColumn("infeasibility") == DiffColumnKind::kOutcome);
   // A table without the columns that identify a row is refused.
   RunsTable bad;
   bad.header = {"id", "status"};

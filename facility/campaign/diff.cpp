@@ -1,8 +1,10 @@
 #include "facility/campaign/diff.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -67,10 +69,95 @@ nlohmann::json DiffRuns(const RunsTable& a, const RunsTable& b) {
   for (const auto& [key, rb] : ib) {
     if (ia.find(key) == ia.end()) only_b.push_back(key.first);
   }
+  changed = RowsByImportance(changed);
   return {{"rows_a", a.rows.size()},    {"rows_b", b.rows.size()}, {"matched", matched},
           {"only_a", only_a},           {"only_b", only_b},        {"changed", changed},
-          {"status_changes", status_changes},
+          {"status_changes", status_changes}, {"largest_fact_changes", LargestFactChanges(changed)},
           {"identical", changed.empty() && only_a.empty() && only_b.empty()}};
+}
+
+namespace {
+// In the order a changed row tells them.
+constexpr const char* kOutcomeColumns[] = {"status",        "verdict", "reason",        "emergency",
+                                           "infeasibility", "min_error", "replan_reasons", "modes"};
+}  // namespace
+
+DiffColumnKind KindOfColumn(const std::string& column) {
+  static const std::set<std::string> kOutcome(std::begin(kOutcomeColumns), std::end(kOutcomeColumns));
+  static const std::set<std::string> kScenario = {"seed",    "class",    "variant",    "vehicle",     "index",
+                                                  "expected", "requirements", "factor", "pad_east_m", "pad_north_m"};
+  if (kOutcome.count(column) != 0) return DiffColumnKind::kOutcome;
+  if (column == "command_digest") return DiffColumnKind::kDigest;
+  if (kScenario.count(column) != 0 || column.rfind("d.", 0) == 0) return DiffColumnKind::kScenario;
+  return DiffColumnKind::kFact;
+}
+
+std::string DescribeChangedRow(const nlohmann::json& row) {
+  const auto text = [](const nlohmann::json& v) {
+    const std::string s = v.get<std::string>();
+    return s.empty() ? std::string("null") : s;
+  };
+  std::string out = row["id"].get<std::string>() + " (" + row["facility"].get<std::string>() + "):";
+  int scenario = 0;
+  bool first = true;
+  const nlohmann::json& ch = row["changes"];
+  for (const char* col : kOutcomeColumns) {
+    if (!ch.contains(col)) continue;
+    out += (first ? " " : "; ") + std::string(col) + " " + text(ch[col][0]) + " -> " + text(ch[col][1]);
+    first = false;
+  }
+  for (const DiffColumnKind k : {DiffColumnKind::kFact, DiffColumnKind::kDigest}) {
+    for (const auto& [col, v] : ch.items()) {
+      if (KindOfColumn(col) != k) continue;
+      out += (first ? " " : "; ") + col + " " + text(v[0]) + " -> " + text(v[1]);
+      first = false;
+    }
+  }
+  for (const auto& [col, v] : ch.items()) scenario += KindOfColumn(col) == DiffColumnKind::kScenario ? 1 : 0;
+  if (scenario > 0) out += (first ? " " : "; ") + std::to_string(scenario) + " scenario columns";
+  return out;
+}
+
+nlohmann::json RowsByImportance(const nlohmann::json& changed) {
+  const auto rank = [](const nlohmann::json& row) {
+    const nlohmann::json& ch = row["changes"];
+    if (ch.contains("status")) return 0;
+    int best = 4;
+    for (const auto& [col, v] : ch.items()) {
+      const DiffColumnKind k = KindOfColumn(col);
+      best = std::min(best, k == DiffColumnKind::kOutcome ? 1 : k == DiffColumnKind::kFact ? 2 : 3);
+    }
+    return best;
+  };
+  std::vector<nlohmann::json> rows(changed.begin(), changed.end());
+  std::stable_sort(rows.begin(), rows.end(), [&](const nlohmann::json& x, const nlohmann::json& y) {
+    const int rx = rank(x), ry = rank(y);
+    return rx != ry ? rx < ry : x["id"].get<std::string>() < y["id"].get<std::string>();
+  });
+  return rows;
+}
+
+nlohmann::json LargestFactChanges(const nlohmann::json& changed) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const char* col : {"landing_error_m", "touchdown_vz_mps", "tilt_deg", "rate_norm_dps", "fuel_used_kg"}) {
+    for (const auto& row : changed) {
+      const auto it = row["changes"].find(col);
+      if (it == row["changes"].end()) continue;
+      const std::string sa = (*it)[0].get<std::string>(), sb = (*it)[1].get<std::string>();
+      if (sa.empty() || sb.empty()) continue;
+      double a = 0, b = 0;
+      try {
+        a = std::stod(sa);
+        b = std::stod(sb);
+      } catch (const std::exception&) {
+        continue;  // not a number: no delta
+      }
+      if (!out.contains(col) || std::abs(b - a) > std::abs(out[col]["delta"].get<double>())) {
+        out[col] = {{"id", row["id"]}, {"a", a}, {"b", b}, {"delta", b - a}};
+      }
+    }
+  }
+  return out;
 }
 
 RunsTable ReadRunsTable(const std::string& campaign_dir) {

@@ -3,6 +3,7 @@
 // digest, failure reason or key facts changed, matched by (id, facility). Two revisions of the
 // software, two batch backends (local, Slurm, GNU parallel: identical but for timing), two campaign
 // seeds (the same ids, other scenarios: the seed column says so). Pure: tables in, JSON out.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,24 @@ struct RunsTable {
 ///  "changes": {column: [a, b]}}], "status_changes": {"passed->failed": n, ...}, "identical": bool}.
 /// Throws std::runtime_error when a table lacks the id, facility or status column.
 [[nodiscard]] nlohmann::json DiffRuns(const RunsTable& a, const RunsTable& b);
+
+/// What a runs.csv column says of a row, in the order a changed row is told: what happened
+/// (status, verdict, reason, modes, declarations), the judged facts, the command digest, and what the
+/// row is (seed, dispersions d.*, pads, class, expected...: the scenario, counted but not listed).
+enum class DiffColumnKind : std::uint8_t { kOutcome, kFact, kDigest, kScenario };
+[[nodiscard]] DiffColumnKind KindOfColumn(const std::string& column);
+
+/// One changed row of DiffRuns' "changed" in one line: "ID (FACILITY): col a -> b; ...", outcome
+/// columns first, then facts, then the digest, then "N scenario columns"; an empty value is "null".
+[[nodiscard]] std::string DescribeChangedRow(const nlohmann::json& row);
+
+/// The changed rows in the order an engineer reads them: a changed status first, then a changed
+/// outcome, then a changed fact, then the rest; by id within each.
+[[nodiscard]] nlohmann::json RowsByImportance(const nlohmann::json& changed);
+
+/// The largest change of each key fact that changed (landing error, touchdown speed, tilt, rate,
+/// fuel): {column: {"id", "a", "b", "delta"}}, numbers only (a null on either side is not a delta).
+[[nodiscard]] nlohmann::json LargestFactChanges(const nlohmann::json& changed);
 
 /// Reads DIR/runs.csv (throws std::runtime_error naming the file).
 [[nodiscard]] RunsTable ReadRunsTable(const std::string& campaign_dir);
