@@ -141,7 +141,7 @@ FlightSwParams ParseFlightSwParams(ConfigNode& n, std::vector<Pad> pads, double 
 
   if (auto g = n.OptionalChild("guidance")) {
     GuidanceParams& gp = p.guidance;
-    gp.solver.nodes = g->Integer("nodes", gp.solver.nodes, Range{3, 500});
+    gp.solver.nodes = g->Integer("nodes", gp.solver.nodes, Range{guidance::kMinNodes, guidance::kMaxNodes});
     gp.solver.deadline_s = g->Number("deadline_s", gp.solver.deadline_s, Range::Positive());
     gp.solver.max_iterations = g->Integer("max_iterations", gp.solver.max_iterations, Range{1, 100000});
     gp.solver.tol = g->Number("tol", gp.solver.tol, Range::Positive());

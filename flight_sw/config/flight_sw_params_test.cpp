@@ -129,6 +129,12 @@ TEST_CASE("Bad flight_sw input is rejected with file:line:col, key and reason", 
     const std::string e = ErrorOf(Replace(ok, "{name: abort_west", "{name: landing"));
     CHECK_THAT(e, Catch::Contains("duplicate pad name 'landing'"));
   }
+  SECTION("grid nodes: the solver's range, not a wider one (401 was accepted, then the solver threw: exit 3)") {
+    CHECK_THAT(ErrorOf(Replace(ok, "nodes: 30", "nodes: 401")),
+               Catch::Contains("flight_sw.guidance.nodes: value 401 out of range"));
+    CHECK_THAT(ErrorOf(Replace(ok, "nodes: 30", "nodes: 2")), Catch::Contains("flight_sw.guidance.nodes: value 2 out of range"));
+    CHECK(Parse(Replace(ok, "nodes: 30", "nodes: 400")).guidance.solver.nodes == 400);
+  }
   SECTION("negative lead time") {
     const std::string e = ErrorOf(Replace(ok, "planning_lead_s: 0.5", "planning_lead_s: -1"));
     CHECK_THAT(e, Catch::Contains("flight_sw.replan.planning_lead_s: value -1 out of range"));

@@ -586,7 +586,10 @@ struct OptimalGuidance::Impl {
 };
 
 OptimalGuidance::OptimalGuidance(const SolverOptions& o) : options_(o), impl_(std::make_unique<Impl>()) {
-  if (o.nodes < 3 || o.nodes > 400) throw std::invalid_argument("SolverOptions.nodes must be in [3, 400]");
+  if (o.nodes < kMinNodes || o.nodes > kMaxNodes) {
+    throw std::invalid_argument("SolverOptions.nodes must be in [" + std::to_string(kMinNodes) + ", " +
+                                std::to_string(kMaxNodes) + "]");
+  }
   if (!(o.deadline_s > 0.0)) throw std::invalid_argument("SolverOptions.deadline_s must be > 0");
   if (o.max_iterations < 1) throw std::invalid_argument("SolverOptions.max_iterations must be >= 1");
   if (!(o.tol > 0.0) || !(o.acceptable_tol >= o.tol)) {

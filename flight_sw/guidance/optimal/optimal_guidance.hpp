@@ -84,8 +84,14 @@ enum class KktSolver {
   kMumps,  ///< Ipopt's MUMPS
 };
 
+/// The grid sizes the solver takes: its constructor refuses others, and every parser of `nodes`
+/// (mission, problem file, bench) checks against these, so a bad value is bad input (exit 2 with its
+/// position), not a solver fault at start-up.
+inline constexpr int kMinNodes = 3;
+inline constexpr int kMaxNodes = 400;
+
 struct SolverOptions {
-  int nodes = 30;               ///< grid nodes (>= 3); intervals = nodes - 1
+  int nodes = 30;               ///< grid nodes in [kMinNodes, kMaxNodes]; intervals = nodes - 1
   KktSolver kkt_solver = KktSolver::kStage;  ///< linear solver of Ipopt's augmented system
   double deadline_s = 0.5;      ///< wall-clock limit of one Solve (checked once per Ipopt iteration)
   int max_iterations = 200;

@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out, "output JSON file")->check(fsvf::cli::WritableFile());
   cli.add_option("--count", count, "number of problems (>= 1)")->check(CLI::Range(1, 100000));
   cli.add_option("--seed", seed, "RNG seed");
-  cli.add_option("--nodes", nodes, "grid nodes")->check(CLI::Range(3, 400));
+  cli.add_option("--nodes", nodes, "grid nodes")->check(CLI::Range(kMinNodes, kMaxNodes));
   cli.add_option("--replan-dt", replan_dt_s, "warm replanning offset [s]")->check(fsvf::cli::FiniteRange(0.0, 5.0));
   std::vector<std::string> ipopt_opts;
   cli.add_option("--ipopt", ipopt_opts, "expert Ipopt option override name=value (repeatable)");

@@ -79,7 +79,7 @@ GuidanceCase ReadGuidanceCase(ConfigNode& root) {
 
   if (auto so = root.OptionalChild("solver")) {
     SolverOptions& s = c.solver;
-    s.nodes = so->Integer("nodes", s.nodes, Range::Between(3, 400));
+    s.nodes = so->Integer("nodes", s.nodes, Range::Between(kMinNodes, kMaxNodes));
     s.deadline_s = so->Number("deadline_s", s.deadline_s, Range::Positive());
     s.max_iterations = so->Integer("max_iterations", s.max_iterations, Range::Between(1, 100000));
     s.tol = so->Number("tol", s.tol, Range::Positive());
