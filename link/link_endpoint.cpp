@@ -118,7 +118,7 @@ PollResult LinkEndpoint::Poll(TimeNs timeout_ns) {
     }
     // 3. Read (with the remaining time). Once the time is up, keep reading without waiting until the
     //    transport is empty: returning after one chunk of garbage would leave valid frames queued
-    //    behind it and every later period would act on older ones (issue 11: commands 1.5 s old).
+    //    behind it and every later period would act on older ones (commands 1.5 s old were seen).
     //    While the peer is alive, wake up when its valid-frame deadline passes (loss on time).
     TimeNs wait = std::max<TimeNs>(left, 0);
     if (ps == PeerState::kAlive) {

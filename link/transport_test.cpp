@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -34,6 +35,20 @@ UdpPair MakeUdpPair() {
   p.a->SetRemotePort(p.b->LocalPort());
   p.b->SetRemotePort(p.a->LocalPort());
   return p;
+}
+
+// Handshake parameters of one role, quick enough for a test (20 ms resend, 2 s timeout).
+HandshakeParams QuickHandshake(Role role) {
+  return {.role = role, .resend_interval_ns = 20 * kNsPerMs, .timeout_ns = 2 * kNsPerSecond};
+}
+
+// Both sides' handshakes at once (the simulator's on a thread): {simulator's, flight software's}.
+std::pair<HandshakeOutcome, HandshakeOutcome> HandshakeBoth(LinkEndpoint& sim, LinkEndpoint& fsw) {
+  HandshakeOutcome a;
+  std::thread t([&] { a = sim.Handshake(QuickHandshake(Role::kVehicleSim)); });
+  const HandshakeOutcome b = fsw.Handshake(QuickHandshake(Role::kFlightSw));
+  t.join();
+  return {a, b};
 }
 
 // Waits for the next message (skipping nothing): fails the test on anything but a message.
@@ -287,18 +302,11 @@ TEST_CASE("endpoint handshake over UDP agrees, and refuses a peer with another S
 
 TEST_CASE("both sides of an agreed handshake derive one run id, and another run another",
           "[link][transport][handshake]") {
-  const HandshakeParams sim_hs{.role = Role::kVehicleSim, .resend_interval_ns = 20 * kNsPerMs,
-                               .timeout_ns = 2 * kNsPerSecond};
-  const HandshakeParams fsw_hs{.role = Role::kFlightSw, .resend_interval_ns = 20 * kNsPerMs,
-                               .timeout_ns = 2 * kNsPerSecond};
-  const auto run = [&] {
+  const auto run = [] {
     UdpPair p = MakeUdpPair();
     LinkEndpoint sim(std::move(p.a), {.role = Role::kVehicleSim});
     LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
-    HandshakeOutcome a;
-    std::thread t([&] { a = sim.Handshake(sim_hs); });
-    const HandshakeOutcome b = fsw.Handshake(fsw_hs);
-    t.join();
+    const auto [a, b] = HandshakeBoth(sim, fsw);
     REQUIRE(a.Ok());
     REQUIRE(b.Ok());
     CHECK(a.run_id == b.run_id);
@@ -425,7 +433,7 @@ TEST_CASE("link monitor: lost only after the timeout on valid frames; max inter-
   CHECK(m.MaxInterarrivalNs() == 4900);
 }
 
-// Issue 11: garbage datagrams from the peer's own address queued in front of valid frames. The
+// Garbage datagrams from the peer's own address queued in front of valid frames. The
 // per-period drain (Poll(0) until it returns no message, as both SVF loops do) must reach the newest
 // valid frame behind them; before the fix Poll(0) gave up after one datagram of garbage, so the
 // valid frames waited in the socket and every later period acted on older ones.
@@ -608,17 +616,11 @@ TEST_CASE("a frame rejected for a bad value does not move the sequence count", "
 
 TEST_CASE("after the agreement a flood of the peer's Handshakes draws at most one answer per interval",
           "[link][transport][handshake]") {
-  const HandshakeParams sim_hs{.role = Role::kVehicleSim, .resend_interval_ns = 20 * kNsPerMs,
-                               .timeout_ns = 2 * kNsPerSecond};
-  const HandshakeParams fsw_hs{.role = Role::kFlightSw, .resend_interval_ns = 20 * kNsPerMs,
-                               .timeout_ns = 2 * kNsPerSecond};
+  const HandshakeParams fsw_hs = QuickHandshake(Role::kFlightSw);
   UdpPair p = MakeUdpPair();
   LinkEndpoint sim(std::move(p.a), {.role = Role::kVehicleSim});
   LinkEndpoint fsw(std::move(p.b), {.role = Role::kFlightSw});
-  HandshakeOutcome a;
-  std::thread t([&] { a = sim.Handshake(sim_hs); });
-  const HandshakeOutcome b = fsw.Handshake(fsw_hs);
-  t.join();
+  const auto [a, b] = HandshakeBoth(sim, fsw);
   REQUIRE(a.Ok());
   REQUIRE(b.Ok());
   (void)sim.DrainLatest();  // whatever the handshake left

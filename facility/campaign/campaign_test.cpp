@@ -22,7 +22,7 @@
 using namespace fsvf::campaign;
 
 TEST_CASE("Clopper-Pearson one-sided 95 % upper bounds match published values", "[campaign]") {
-  // k = 0: 1 - 0.05^(1/n) (the "rule of three" ~3/n); n = 2576 -> 1.16e-3 (issue 13).
+  // k = 0: 1 - 0.05^(1/n) (the "rule of three" ~3/n); n = 2576 -> 1.16e-3 (the full plan).
   CHECK(ClopperPearsonUpper(0, 2576) == Approx(1.1623e-3).epsilon(1e-4));
   CHECK(ClopperPearsonUpper(0, 10) == Approx(0.258866).epsilon(1e-5));
   // The exact bound is the beta quantile qbeta(0.95, k + 1, n - k) (independent reference:

@@ -32,8 +32,8 @@ foreach(c IN ITEMS kill_fsw_udp kill_sim_pty schema_mismatch)
   math(EXPR _port "${_port} + 2")
 endforeach()
 
-# The real-time link under garbage, stalls and pty byte noise, and record/replay (issue 11;
-# link_faults.sh). udp_spoof sends garbage with the peer's source address through a raw socket; a
+# The real-time link under garbage, stalls and pty byte noise, and record/replay
+# (link_faults.sh). udp_spoof sends garbage with the peer's source address through a raw socket; a
 # case without CAP_NET_RAW is skipped (exit 77). Not in the module table: a test tool, no DEPS.
 add_executable(udp_spoof udp_spoof.cpp)
 target_link_libraries(udp_spoof PRIVATE fsvf_common)  # --version: the build's revision

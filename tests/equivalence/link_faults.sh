@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The real-time link under noise and stalls (issue 11). Each case flies config/missions/1d_nominal.yaml
+# The real-time link under noise and stalls. Each case flies config/missions/1d_nominal.yaml
 # (about 30 s) in real time with both processes' peer timeout at 30 s (longer than any stall here),
 # then runs svf_verdict. The rule: the flight lands where the link can carry it, or the run is
 # invalid (exit 3) with the right reason; never a valid run that crashed because of the link.

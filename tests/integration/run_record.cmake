@@ -33,6 +33,13 @@ if(NOT EXISTS ${OUT}/fes/logs.mat)
   message(FATAL_ERROR "--mat wrote no logs.mat")
 endif()
 
+# svf_verdict(VEHICLE_RUN FSW_RUN [ARGS...]) on ${mission}, the joined record in ${OUT}/join: rc, out, err.
+macro(svf_verdict vrun frun)
+  execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} ${ARGN} --vehicle-run ${vrun} --fsw-run ${frun}
+                          --out ${OUT}/join
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+endmacro()
+
 # 2. svf_verdict on the FES record read back as both halves (same kind, same digest), each written
 #    as its process would (producer).
 file(MAKE_DIRECTORY ${OUT}/v ${OUT}/f ${OUT}/join)
@@ -40,9 +47,7 @@ string(REPLACE "\"producer\": \"fes\"" "\"producer\": \"vehicle_sim\"" sv "${s}"
 string(REPLACE "\"producer\": \"fes\"" "\"producer\": \"flight_sw\"" sf "${s}")
 file(WRITE ${OUT}/v/summary.json "${sv}")
 file(WRITE ${OUT}/f/summary.json "${sf}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
-                        --fsw-run ${OUT}/f --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/f --seed 3)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "svf_verdict on two valid halves: exit ${rc} (want 0): ${out} ${err}")
 endif()
@@ -62,18 +67,14 @@ endif()
 file(MAKE_DIRECTORY ${OUT}/v2 ${OUT}/f2)
 file(WRITE ${OUT}/v2/summary.json "${sv_id}")
 file(WRITE ${OUT}/f2/summary.json "${sf_id}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v2
-                        --fsw-run ${OUT}/f2 --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v2 ${OUT}/f2 --seed 3)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "halves are of two runs: vehicle_sim's record has run id 0000000a-0000000b, flight_sw's 0000000c-0000000d")
   message(FATAL_ERROR "svf_verdict with halves of two runs: exit ${rc} (want 2), said: ${out} ${err}")
 endif()
 # The same run id in both: judged, and the joined record carries it.
 string(REPLACE "\"run_id\": null" "\"run_id\": \"0000000a-0000000b\"" sf_id "${sf}")
 file(WRITE ${OUT}/f2/summary.json "${sf_id}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v2
-                        --fsw-run ${OUT}/f2 --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v2 ${OUT}/f2 --seed 3)
 file(READ ${OUT}/join/summary.json j)
 string(JSON jid GET "${j}" run_id)
 if(NOT rc EQUAL 0 OR NOT jid STREQUAL "0000000a-0000000b")
@@ -81,17 +82,13 @@ if(NOT rc EQUAL 0 OR NOT jid STREQUAL "0000000a-0000000b")
 endif()
 
 # The halves swapped: refused, naming who wrote each.
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/f
-                        --fsw-run ${OUT}/v --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/f ${OUT}/v --seed 3)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--vehicle-run .*/f: the record was written by flight_sw, not vehicle_sim")
   message(FATAL_ERROR "svf_verdict with the halves swapped: exit ${rc} (want 2), said: ${out} ${err}")
 endif()
 # A run folder without its record (kill -9): invalid, a record naming the process, exit 3.
 file(MAKE_DIRECTORY ${OUT}/killed)
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
-                        --fsw-run ${OUT}/killed --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/killed --seed 3)
 if(NOT rc EQUAL 3 OR NOT out MATCHES "invalid run: flight_sw: no run record")
   message(FATAL_ERROR "svf_verdict with a half that left no record: exit ${rc} (want 3), said: ${out} ${err}")
 endif()
@@ -102,16 +99,12 @@ if(NOT kind STREQUAL "no_record")
 endif()
 # Halves of a run made with other inputs (here: without the --seed they were run with) are refused,
 # naming the config digests, instead of being judged against the wrong mission.
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
-                        --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/f)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "vehicle_sim ran with config digest .*, flight_sw ran with config digest .*another mission")
   message(FATAL_ERROR "svf_verdict against other inputs: exit ${rc} (want 2), said: ${out} ${err}")
 endif()
 # A folder that does not exist is a wrong argument, not a killed process.
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v
-                        --fsw-run ${OUT}/no_such_folder --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/no_such_folder --seed 3)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "no such run folder")
   message(FATAL_ERROR "svf_verdict with a missing folder: exit ${rc} (want 2), said: ${err}")
 endif()
@@ -119,17 +112,13 @@ endif()
 string(REPLACE "\"valid\": true" "\"valid\": false" bad "${sf}")
 string(REPLACE "\"invalid_reason\": null" "\"invalid_reason\": \"link: peer lost\"" bad "${bad}")
 file(WRITE ${OUT}/f/summary.json "${bad}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --seed 3 --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
-                        --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/f --seed 3)
 if(NOT rc EQUAL 3 OR NOT out MATCHES "INVALID: flight_sw: link: peer lost")
   message(FATAL_ERROR "svf_verdict with an invalid half: exit ${rc} (want 3), said: ${out} ${err}")
 endif()
 
 file(WRITE ${OUT}/f/summary.json "{\"run_kind\": \"FES\"}")
-execute_process(COMMAND ${SVF_VERDICT} --mission ${mission} --vehicle-run ${OUT}/v --fsw-run ${OUT}/f
-                        --out ${OUT}/join
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+svf_verdict(${OUT}/v ${OUT}/f)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "f/summary.json: producer: missing")
   message(FATAL_ERROR "svf_verdict with a malformed half: exit ${rc} (want 2), said: ${err}")
 endif()
