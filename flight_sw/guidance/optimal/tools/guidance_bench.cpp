@@ -196,40 +196,187 @@ std::string CpuModel() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App cli{"Benchmark the optimal guidance (cold and warm-started solves) on a seeded DTV problem set"};
-  fsvf::ShowDefaults(cli);
-  std::string out = "out/bench/guidance.json";
+/// The bench's settings (its command line).
+struct BenchArgs {
   int count = 240;
   std::uint64_t seed = 20261214;
   int nodes = 30;
   double replan_dt_s = 0.5;
   bool verbose = false;
+  bool no_baseline = false;
+  std::string kkt = "stage";
+};
+
+/// The three solvers: the one benchmarked, a long reference that decides feasibility, and Ipopt's
+/// MUMPS on the same cold problems (the baseline, timed apart; also checks the two agree).
+struct BenchSolvers {
+  OptimalGuidance& guidance;
+  OptimalGuidance& reference;
+  OptimalGuidance& baseline;
+};
+
+/// What the problems gave, accumulated.
+struct BenchTally {
+  std::vector<Timing> cold, warm, base_cold;
+  std::map<std::string, std::pair<std::vector<Timing>, std::vector<Timing>>> by_cat;
+  std::map<std::string, int> kinds;
+  int feasible = 0, infeasible_confirmed = 0, fallbacks = 0, restorations = 0;
+  double max_fuel_rel_diff = 0.0;
+  nlohmann::json failures = nlohmann::json::array();
+};
+
+/// One problem: solved cold, then warm-started replan_dt later; timed and tallied.
+void RunCase(int i, const Case& c, const BenchArgs& args, const BenchSolvers& solvers, Generator& gen,
+             BenchTally& t) {
+  const double replan_dt_s = args.replan_dt_s;
+  const double c0 = CpuMs();
+  const SolveResult rc = solvers.guidance.Solve(c.problem);
+  const double cpu_cold = CpuMs() - c0;
+  double cpu_warm = 0.0;
+  // Replan dt later from the state predicted by the plan (plus small tracking errors), warm-started.
+  OptimalProblem pw = c.problem;
+  SolveResult rw;
+  bool have_warm = false;
+  if (IsFlyable(rc.status)) {
+    const TrajectoryPoint s = Sample(rc.trajectory, replan_dt_s);
+    pw.r0_I_m = s.r_I_m + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
+    pw.v0_I_mps = s.v_I_mps + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
+    pw.thrust0_I_N = s.thrust_I_N;
+    pw.mass_kg = s.mass_kg;
+    pw.tf_min_s = std::max(0.5, c.problem.tf_min_s - replan_dt_s);
+    pw.tf_max_s = c.problem.tf_max_s - replan_dt_s;
+    const Trajectory w = Shifted(rc.trajectory, replan_dt_s, args.nodes);
+    const double c1 = CpuMs();
+    rw = solvers.guidance.Solve(pw, &w);
+    cpu_warm = CpuMs() - c1;
+    have_warm = true;
+  }
+  bool feasible_case = IsFlyable(rc.status) && (!have_warm || IsFlyable(rw.status));
+  if (!feasible_case) {
+    // Is it feasible at all? A long cold solve decides (not timed in the statistics).
+    const SolveResult rr = solvers.reference.Solve(have_warm ? pw : c.problem);
+    if (IsFlyable(rr.status)) {
+      feasible_case = true;
+    } else {
+      ++t.infeasible_confirmed;
+    }
+    t.failures.push_back({{"index", i}, {"category", c.category}, {"cold", ToString(rc.status)},
+                        {"warm", have_warm ? ToString(rw.status) : "not_run"},
+                        {"reference", ToString(rr.status)}, {"cold_ms", rc.solve_ms}});
+  }
+  if (!feasible_case) return;
+  ++t.feasible;
+  t.fallbacks += rc.kkt_fallbacks + (have_warm ? rw.kkt_fallbacks : 0);
+  t.restorations += (rc.restoration_phase ? 1 : 0) + (have_warm && rw.restoration_phase ? 1 : 0);
+  if (!args.no_baseline) {
+    const double b0 = CpuMs();
+    const SolveResult rb = solvers.baseline.Solve(c.problem);
+    t.base_cold.push_back(Timing{rb.solve_ms, rb.iterations, IsFlyable(rb.status), CpuMs() - b0});
+    if (IsFlyable(rb.status) && IsFlyable(rc.status) && rb.kind == rc.kind && rb.fuel_kg > 0.0) {
+      t.max_fuel_rel_diff = std::max(t.max_fuel_rel_diff, std::abs(rc.fuel_kg - rb.fuel_kg) / rb.fuel_kg);
+    }
+  }
+  t.kinds[ToString(rc.kind)]++;
+  const Timing sc{rc.solve_ms, rc.iterations, IsFlyable(rc.status), cpu_cold};
+  t.cold.push_back(sc);
+  t.by_cat[c.category].first.push_back(sc);
+  // A failed cold solve leaves no plan to warm-start from: it counts as a warm failure too.
+  const Timing sw = have_warm ? Timing{rw.solve_ms, rw.iterations, IsFlyable(rw.status), cpu_warm} : Timing{rc.solve_ms, 0, false, cpu_cold};
+  t.warm.push_back(sw);
+  t.by_cat[c.category].second.push_back(sw);
+  if (args.verbose) {
+    std::fprintf(stderr, "%4d %-13s cold %-10s %-17s %6.2f ms %3d it tf %6.2f fuel %.4f | warm %-10s %6.2f ms %3d it\n",
+                 i, c.category.c_str(), ToString(rc.status), ToString(rc.kind), rc.solve_ms, rc.iterations,
+                 rc.tf_s, rc.fuel_kg, have_warm ? ToString(rw.status) : "-", sw.ms, sw.iterations);
+  }
+}
+
+/// The bench's JSON (docs/performance.md).
+nlohmann::json BenchJson(const BenchArgs& args, const BenchTally& t) {
+  nlohmann::json j;
+  j["cold"] = Stats(t.cold);
+  j["warm"] = Stats(t.warm);
+  j["count"] = args.count;
+  j["feasible_count"] = t.feasible;
+  j["infeasible_confirmed"] = t.infeasible_confirmed;
+  j["seed"] = args.seed;
+  j["nodes"] = args.nodes;
+  j["replan_dt_s"] = args.replan_dt_s;
+  j["kinds_solved"] = t.kinds;
+  j["failures"] = t.failures;
+  j["kkt_solver"] = args.kkt;
+  j["kkt_fallbacks_to_mumps"] = t.fallbacks;
+  j["restoration_phases"] = t.restorations;
+  if (!args.no_baseline) {
+    j["baseline_mumps_cold"] = Stats(t.base_cold);
+    const double bm = j["baseline_mumps_cold"].value("median_ms", 0.0);
+    const double cm = j["cold"].value("median_ms", 0.0);
+    j["speedup_cold_median_vs_mumps"] = cm > 0.0 ? bm / cm : 0.0;
+    j["max_fuel_rel_diff_vs_mumps"] = t.max_fuel_rel_diff;
+  }
+  for (auto& [cat, cw] : t.by_cat) {
+    j["categories"][cat] = {{"cold", Stats(cw.first)}, {"warm", Stats(cw.second)}};
+  }
+  utsname u{};
+  uname(&u);
+  j["machine"] = {{"cpu", CpuModel()},
+                  {"kernel", std::string(u.sysname) + " " + u.release},
+                  {"hardware_concurrency", std::thread::hardware_concurrency()},
+                  {"ipopt", "3.11.9 (Debian)"},
+                  {"version", FSVF_VERSION},
+                  {"git_revision", FSVF_GIT_REVISION}};
+  return j;
+}
+
+/// The summary lines on stdout.
+void PrintBench(const nlohmann::json& j, const BenchArgs& args, const BenchTally& t, const std::string& out) {
+  std::printf("kkt %s: fallbacks to MUMPS %d, restoration phases %d",
+              args.kkt.c_str(), t.fallbacks, t.restorations);
+  if (!args.no_baseline) {
+    std::printf("; MUMPS baseline cold median %.2f ms (x%.2f), max fuel difference %.2e",
+                j["baseline_mumps_cold"].value("median_ms", 0.0), j.value("speedup_cold_median_vs_mumps", 0.0),
+                t.max_fuel_rel_diff);
+  }
+  std::printf("\n");
+  std::printf("cold: median %.2f ms, mean %.2f, p99 %.2f, max %.2f, iterations median %d, success %.3f, cpu median %.2f ms\n",
+              j["cold"].value("median_ms", 0.0), j["cold"].value("mean_ms", 0.0), j["cold"].value("p99_ms", 0.0),
+              j["cold"].value("max_ms", 0.0), j["cold"].value("iterations_median", 0),
+              j["cold"].value("success_rate", 0.0), j["cold"].value("cpu_median_ms", 0.0));
+  std::printf("warm: median %.2f ms, mean %.2f, p99 %.2f, max %.2f, iterations median %d, success %.3f, cpu median %.2f ms\n",
+              j["warm"].value("median_ms", 0.0), j["warm"].value("mean_ms", 0.0), j["warm"].value("p99_ms", 0.0),
+              j["warm"].value("max_ms", 0.0), j["warm"].value("iterations_median", 0),
+              j["warm"].value("success_rate", 0.0), j["warm"].value("cpu_median_ms", 0.0));
+  std::printf("count %d, feasible %d, written to %s\n", args.count, t.feasible, out.c_str());
+}
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Benchmark the optimal guidance (cold and warm-started solves) on a seeded DTV problem set"};
+  fsvf::ShowDefaults(cli);
+  std::string out = "out/bench/guidance.json";
+  BenchArgs args;
   double deadline_s = 2.0;
   double warm_mu = 1e-8;
   bool no_warm_mult = false, warm_adaptive = false;
   cli.add_option("--out", out, "output JSON file")->check(fsvf::cli::WritableFile());
-  cli.add_option("--count", count, "number of problems (>= 1)")->check(CLI::Range(1, 100000));
-  cli.add_option("--seed", seed, "RNG seed");
-  cli.add_option("--nodes", nodes, "grid nodes")->check(CLI::Range(kMinNodes, kMaxNodes));
-  cli.add_option("--replan-dt", replan_dt_s, "warm replanning offset [s]")->check(fsvf::cli::FiniteRange(0.0, 5.0));
+  cli.add_option("--count", args.count, "number of problems (>= 1)")->check(CLI::Range(1, 100000));
+  cli.add_option("--seed", args.seed, "RNG seed");
+  cli.add_option("--nodes", args.nodes, "grid nodes")->check(CLI::Range(kMinNodes, kMaxNodes));
+  cli.add_option("--replan-dt", args.replan_dt_s, "warm replanning offset [s]")->check(fsvf::cli::FiniteRange(0.0, 5.0));
   std::vector<std::string> ipopt_opts;
   cli.add_option("--ipopt", ipopt_opts, "expert Ipopt option override name=value (repeatable)");
   cli.add_option("--deadline", deadline_s, "per-solve deadline [s] (raise it under valgrind)")->check(fsvf::cli::Positive());
   cli.add_option("--warm-mu", warm_mu, "mu_init of warm starts")->check(fsvf::cli::Positive());
   cli.add_flag("--no-warm-multipliers", no_warm_mult, "warm-start the primal point only");
   cli.add_flag("--warm-adaptive", warm_adaptive, "adaptive (not monotone) mu strategy for warm starts");
-  std::string kkt = "stage";
-  cli.add_option("--kkt", kkt, "linear solver of the KKT system")->check(CLI::IsMember({"stage", "mumps"}));
-  bool no_baseline = false;
-  cli.add_flag("--no-baseline", no_baseline, "skip the MUMPS baseline (cold solves of the same set)");
-  cli.add_flag("--verbose", verbose, "one line per problem on stderr");
+  cli.add_option("--kkt", args.kkt, "linear solver of the KKT system")->check(CLI::IsMember({"stage", "mumps"}));
+  cli.add_flag("--no-baseline", args.no_baseline, "skip the MUMPS baseline (cold solves of the same set)");
+  cli.add_flag("--verbose", args.verbose, "one line per problem on stderr");
   fsvf::AddVersionFlag(cli, "guidance_bench");
   if (const auto code = fsvf::ParseCommandLine(cli, argc, argv)) return *code;
 
   SolverOptions so;
-  so.nodes = nodes;
-  so.kkt_solver = kkt == "mumps" ? KktSolver::kMumps : KktSolver::kStage;
+  so.nodes = args.nodes;
+  so.kkt_solver = args.kkt == "mumps" ? KktSolver::kMumps : KktSolver::kStage;
   so.deadline_s = deadline_s;
   so.warm_start_mu_init = warm_mu;
   so.warm_start_multipliers = !no_warm_mult;
@@ -251,21 +398,14 @@ int main(int argc, char** argv) {
   SolverOptions base_opt = so;
   base_opt.kkt_solver = KktSolver::kMumps;
   OptimalGuidance baseline(base_opt);
-  std::vector<Timing> base_cold;
-  double max_fuel_rel_diff = 0.0;
-  int fallbacks = 0, restorations = 0;
 
-  Generator gen(seed);
-  std::vector<Timing> cold, warm;
-  std::map<std::string, std::pair<std::vector<Timing>, std::vector<Timing>>> by_cat;
-  std::map<std::string, int> kinds;
-  int feasible = 0, infeasible_confirmed = 0;
-  nlohmann::json failures = nlohmann::json::array();
+  Generator gen(args.seed);
+  BenchTally t;
   // Warm up (first MUMPS/Ipopt call allocates).
   const OptimalProblem warm_up = gen.Descent(false, false).problem;
   (void)guidance.Solve(warm_up);
-  if (!no_baseline) (void)baseline.Solve(warm_up);
-  for (int i = 0; i < count; ++i) {
+  if (!args.no_baseline) (void)baseline.Solve(warm_up);
+  for (int i = 0; i < args.count; ++i) {
     Case c;
     switch (i % 6) {
       case 0: c = gen.Ascent(false); break;
@@ -275,100 +415,9 @@ int main(int argc, char** argv) {
       case 4: c = gen.Descent(false, true); break;
       default: c = gen.Descent(false, false); break;
     }
-    const double c0 = CpuMs();
-    const SolveResult rc = guidance.Solve(c.problem);
-    const double cpu_cold = CpuMs() - c0;
-    double cpu_warm = 0.0;
-    // Replan dt later from the state predicted by the plan (plus small tracking errors), warm-started.
-    OptimalProblem pw = c.problem;
-    SolveResult rw;
-    bool have_warm = false;
-    if (IsFlyable(rc.status)) {
-      const TrajectoryPoint s = Sample(rc.trajectory, replan_dt_s);
-      pw.r0_I_m = s.r_I_m + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
-      pw.v0_I_mps = s.v_I_mps + Vec3(gen.U(-0.05, 0.05), gen.U(-0.05, 0.05), gen.U(-0.05, 0.05));
-      pw.thrust0_I_N = s.thrust_I_N;
-      pw.mass_kg = s.mass_kg;
-      pw.tf_min_s = std::max(0.5, c.problem.tf_min_s - replan_dt_s);
-      pw.tf_max_s = c.problem.tf_max_s - replan_dt_s;
-      const Trajectory w = Shifted(rc.trajectory, replan_dt_s, nodes);
-      const double c1 = CpuMs();
-      rw = guidance.Solve(pw, &w);
-      cpu_warm = CpuMs() - c1;
-      have_warm = true;
-    }
-    bool feasible_case = IsFlyable(rc.status) && (!have_warm || IsFlyable(rw.status));
-    if (!feasible_case) {
-      // Is it feasible at all? A long cold solve decides (not timed in the statistics).
-      const SolveResult rr = reference.Solve(have_warm ? pw : c.problem);
-      if (IsFlyable(rr.status)) {
-        feasible_case = true;
-      } else {
-        ++infeasible_confirmed;
-      }
-      failures.push_back({{"index", i}, {"category", c.category}, {"cold", ToString(rc.status)},
-                          {"warm", have_warm ? ToString(rw.status) : "not_run"},
-                          {"reference", ToString(rr.status)}, {"cold_ms", rc.solve_ms}});
-    }
-    if (!feasible_case) continue;
-    ++feasible;
-    fallbacks += rc.kkt_fallbacks + (have_warm ? rw.kkt_fallbacks : 0);
-    restorations += (rc.restoration_phase ? 1 : 0) + (have_warm && rw.restoration_phase ? 1 : 0);
-    if (!no_baseline) {
-      const double b0 = CpuMs();
-      const SolveResult rb = baseline.Solve(c.problem);
-      base_cold.push_back(Timing{rb.solve_ms, rb.iterations, IsFlyable(rb.status), CpuMs() - b0});
-      if (IsFlyable(rb.status) && IsFlyable(rc.status) && rb.kind == rc.kind && rb.fuel_kg > 0.0) {
-        max_fuel_rel_diff = std::max(max_fuel_rel_diff, std::abs(rc.fuel_kg - rb.fuel_kg) / rb.fuel_kg);
-      }
-    }
-    kinds[ToString(rc.kind)]++;
-    const Timing sc{rc.solve_ms, rc.iterations, IsFlyable(rc.status), cpu_cold};
-    cold.push_back(sc);
-    by_cat[c.category].first.push_back(sc);
-    // A failed cold solve leaves no plan to warm-start from: it counts as a warm failure too.
-    const Timing sw = have_warm ? Timing{rw.solve_ms, rw.iterations, IsFlyable(rw.status), cpu_warm} : Timing{rc.solve_ms, 0, false, cpu_cold};
-    warm.push_back(sw);
-    by_cat[c.category].second.push_back(sw);
-    if (verbose) {
-      std::fprintf(stderr, "%4d %-13s cold %-10s %-17s %6.2f ms %3d it tf %6.2f fuel %.4f | warm %-10s %6.2f ms %3d it\n",
-                   i, c.category.c_str(), ToString(rc.status), ToString(rc.kind), rc.solve_ms, rc.iterations,
-                   rc.tf_s, rc.fuel_kg, have_warm ? ToString(rw.status) : "-", sw.ms, sw.iterations);
-    }
+    RunCase(i, c, args, {guidance, reference, baseline}, gen, t);
   }
-
-  nlohmann::json j;
-  j["cold"] = Stats(cold);
-  j["warm"] = Stats(warm);
-  j["count"] = count;
-  j["feasible_count"] = feasible;
-  j["infeasible_confirmed"] = infeasible_confirmed;
-  j["seed"] = seed;
-  j["nodes"] = nodes;
-  j["replan_dt_s"] = replan_dt_s;
-  j["kinds_solved"] = kinds;
-  j["failures"] = failures;
-  j["kkt_solver"] = kkt;
-  j["kkt_fallbacks_to_mumps"] = fallbacks;
-  j["restoration_phases"] = restorations;
-  if (!no_baseline) {
-    j["baseline_mumps_cold"] = Stats(base_cold);
-    const double bm = j["baseline_mumps_cold"].value("median_ms", 0.0);
-    const double cm = j["cold"].value("median_ms", 0.0);
-    j["speedup_cold_median_vs_mumps"] = cm > 0.0 ? bm / cm : 0.0;
-    j["max_fuel_rel_diff_vs_mumps"] = max_fuel_rel_diff;
-  }
-  for (auto& [cat, cw] : by_cat) {
-    j["categories"][cat] = {{"cold", Stats(cw.first)}, {"warm", Stats(cw.second)}};
-  }
-  utsname u{};
-  uname(&u);
-  j["machine"] = {{"cpu", CpuModel()},
-                  {"kernel", std::string(u.sysname) + " " + u.release},
-                  {"hardware_concurrency", std::thread::hardware_concurrency()},
-                  {"ipopt", "3.11.9 (Debian)"},
-                  {"version", FSVF_VERSION},
-                  {"git_revision", FSVF_GIT_REVISION}};
+  const nlohmann::json j = BenchJson(args, t);
   const std::filesystem::path path(out);
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   std::ofstream f(out);
@@ -377,22 +426,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   f << j.dump(1) << "\n";
-  std::printf("kkt %s: fallbacks to MUMPS %d, restoration phases %d",
-              kkt.c_str(), fallbacks, restorations);
-  if (!no_baseline) {
-    std::printf("; MUMPS baseline cold median %.2f ms (x%.2f), max fuel difference %.2e",
-                j["baseline_mumps_cold"].value("median_ms", 0.0), j.value("speedup_cold_median_vs_mumps", 0.0),
-                max_fuel_rel_diff);
-  }
-  std::printf("\n");
-  std::printf("cold: median %.2f ms, mean %.2f, p99 %.2f, max %.2f, iterations median %d, success %.3f, cpu median %.2f ms\n",
-              j["cold"].value("median_ms", 0.0), j["cold"].value("mean_ms", 0.0), j["cold"].value("p99_ms", 0.0),
-              j["cold"].value("max_ms", 0.0), j["cold"].value("iterations_median", 0),
-              j["cold"].value("success_rate", 0.0), j["cold"].value("cpu_median_ms", 0.0));
-  std::printf("warm: median %.2f ms, mean %.2f, p99 %.2f, max %.2f, iterations median %d, success %.3f, cpu median %.2f ms\n",
-              j["warm"].value("median_ms", 0.0), j["warm"].value("mean_ms", 0.0), j["warm"].value("p99_ms", 0.0),
-              j["warm"].value("max_ms", 0.0), j["warm"].value("iterations_median", 0),
-              j["warm"].value("success_rate", 0.0), j["warm"].value("cpu_median_ms", 0.0));
-  std::printf("count %d, feasible %d, written to %s\n", count, feasible, out.c_str());
+  PrintBench(j, args, t, out);
   return 0;
 }
