@@ -168,39 +168,33 @@ std::string CannotBrakeCoverageKey(const nlohmann::json& infeasibility,
   return "";
 }
 
-nlohmann::json Merge(const std::string& dir) {
-  namespace fs = std::filesystem;
-  const std::vector<Scenario> manifest = ReadManifest(dir + "/manifest.csv");
-  const nlohmann::json meta = nlohmann::json::parse(ReadText(dir + "/campaign.json"));
-  nlohmann::json run_info = nlohmann::json::object();
-  if (fs::exists(dir + "/run.json")) run_info = nlohmann::json::parse(ReadText(dir + "/run.json"));
-  std::vector<Scenario> rows;
-  if (fs::exists(dir + "/selection.txt")) {
-    std::set<std::string> sel;
-    std::stringstream ss(ReadText(dir + "/selection.txt"));
-    std::string id;
-    while (std::getline(ss, id)) {
-      if (!id.empty()) sel.insert(id);
-    }
-    for (const Scenario& s : manifest) {
-      if (sel.count(s.id)) rows.push_back(s);
-    }
-  } else {
-    rows = manifest;
+namespace {
+
+struct Group {
+  int planned = 0, passed = 0, failed = 0, errored = 0;
+};
+
+/// The rows this folder's run selected (selection.txt), or the whole manifest.
+std::vector<Scenario> SelectedRows(const std::string& dir, const std::vector<Scenario>& manifest) {
+  if (!std::filesystem::exists(dir + "/selection.txt")) return manifest;
+  std::set<std::string> sel;
+  std::stringstream ss(ReadText(dir + "/selection.txt"));
+  std::string id;
+  while (std::getline(ss, id)) {
+    if (!id.empty()) sel.insert(id);
   }
-  std::map<std::string, std::string> criterion_of;  // requirement id -> criterion
-  for (const auto& r : meta["requirements"]) criterion_of[r["id"]] = r["criterion"];
+  std::vector<Scenario> rows;
+  for (const Scenario& s : manifest) {
+    if (sel.count(s.id)) rows.push_back(s);
+  }
+  return rows;
+}
 
-  const std::vector<std::string> dnames = DispersedNames(rows);
-  std::vector<std::string> header = RunsColumns();
-  for (const std::string& d : dnames) header.push_back("d." + d);
-  for (const std::string& k : RunsTailColumns()) header.push_back(k);
-  std::string runs_csv = CsvLine(header);
-  std::string solves_csv = CsvLine({"id", "facility", "index", "reason", "kind", "status", "iterations", "solve_ms"});
-
-  nlohmann::json summary;
+/// What the merge accumulates over the rows: the tables' text, the counts, the coverage, the
+/// failures, the JUnit cases.
+struct MergeTally {
+  std::string runs_csv, solves_csv;
   int passed = 0, failed = 0, errored = 0;
-  struct Group { int planned = 0, passed = 0, failed = 0, errored = 0; };
   std::map<std::string, Group> groups;
   std::vector<std::string> group_order;
   std::map<std::string, Group> per_class;
@@ -213,109 +207,129 @@ nlohmann::json Merge(const std::string& dir) {
   std::map<std::string, std::set<std::string>> limits_of;  // class -> the limits its rows were judged against
   std::map<std::string, std::vector<std::string>> junit;  // class.variant -> testcases
   std::map<std::string, std::array<int, 3>> junit_counts;  // tests, failures, errors
-  std::string facility_name = run_info.value("facility", "fes");
   std::set<std::string> ids_seen;
   bool reconciled = true;
+};
 
-  for (const Scenario& s : rows) {
-    if (!ids_seen.insert(s.id).second) reconciled = false;  // duplicate ids
-    std::string err;
-    const auto res = ReadResult(dir, s.id, err);
-    nlohmann::json r = res ? *res
-                           : ErroredResult(s, err.empty() ? "no result (never run, or the run was lost)" : err, 0.0,
-                                           facility_name);
-    const std::string status = r["status"];
-    const nlohmann::json& m = r["metrics"];
-    auto metric = [&](const char* k) { return m.contains(k) ? m[k] : nlohmann::json(nullptr); };
-    if (status == "passed") ++passed;
-    else if (status == "failed") ++failed;
-    else ++errored;
-    const std::string gkey = s.cls + "|" + s.variant + "|" + s.vehicle;
-    if (!groups.count(gkey)) group_order.push_back(gkey);
-    for (Group* g : {&groups[gkey], &per_class[s.cls], &per_class["overall"]}) {
-      ++g->planned;
-      if (status == "passed") ++g->passed;
-      else if (status == "failed") ++g->failed;
-      else ++g->errored;
-    }
-    const std::string fac = r.value("facility", facility_name);
-    for (const auto& sv : r["solves"]) {
-      solves_csv += CsvLine({s.id, fac, Cell(sv["index"]), Cell(sv["reason"]), Cell(sv["kind"]), Cell(sv["status"]),
-                             Cell(sv["iterations"]), Cell(sv["solve_ms"])});
-      solve_ms[fac].push_back(sv["solve_ms"].get<double>());
-      iterations[fac].push_back(sv["iterations"].get<double>());
-    }
-    if (status != "errored") {
-      // Counted once per run (a run that enters a mode twice exercised it once).
-      std::set<std::string> modes_seen, transitions_seen, reasons_seen;
-      for (const std::string& mode : SplitSemi(Cell(metric("modes")))) {
-        if (modes_seen.insert(mode).second) ++mode_runs[mode];
-      }
-      for (const auto& t : r["transitions"]) {
-        const std::string name = t.get<std::string>();
-        if (transitions_seen.insert(name).second) ++transition_runs[name];
-      }
-      for (const std::string& why : SplitSemi(Cell(metric("replan_reasons")))) {
-        if (reasons_seen.insert(why).second) ++reason_runs[why];
-      }
-      if (metric("emergency") == 1) ++emergency;
-      if (metric("min_error") == 1) ++min_error;
-      if (!metric("infeasibility").is_null()) ++infeasible;
-      // cannot_brake declarations, with or without the truth's certificate; certified rows not declared.
-      // (the test plan's soft speed: touchdown_vz 0.5 + tol 0.1; the verdict uses the row's own criteria)
-      const std::string cb = CannotBrakeCoverageKey(metric("infeasibility"), metric("braking_bound_mps"));
-      if (cb == "declared_certified") ++cannot_brake_certified;
-      if (cb == "declared_not_certified") ++cannot_brake_uncertified;
-      if (cb == "certified_not_declared") ++certified_undeclared;
-    }
-    // Requirements this row verifies: failed when one of the verdict's sentences breaks its criterion.
-    std::set<std::string> broken;
-    for (const auto& f : r["failures"]) {
-      for (const std::string& c : CriteriaOfFailure(f.get<std::string>())) broken.insert(c);
-    }
-    for (const std::string& id : s.requirements) {
-      Group& g = req[id];
-      ++g.planned;
-      if (status == "errored") ++g.errored;
-      else if (broken.count(criterion_of[id])) ++g.failed;
-      else ++g.passed;
-    }
-    if (r.contains("limits") && r["limits"].is_object() && !r["limits"].empty()) {
-      limits_of[s.cls].insert(r["limits"].dump());
-    }
-    const std::string rerun = RerunCommand(s);
-    if (status != "passed") {
-      // What the report groups and links by: the row's class and variant, the criteria its verdict
-      // broke (errored: the facility's), the command that makes its run folder and where that is.
-      nlohmann::json crit = nlohmann::json::array();
-      if (status == "errored") crit.push_back("errored");
-      for (const std::string& c : broken) crit.push_back(c);
-      if (status == "failed" && broken.empty()) crit.push_back("outcome");
-      const bool folder = std::filesystem::exists(dir + "/runs/" + s.id + "/summary.json");
-      failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun},
-                          {"class", s.cls}, {"variant", s.variant}, {"vehicle", s.vehicle}, {"criteria", crit},
-                          {"run_folder", folder ? nlohmann::json("runs/" + s.id) : nlohmann::json(nullptr)},
-                          {"make_run_folder", "build/bin/campaign rerun " + s.id + " --out " + dir}});
-    }
-    runs_csv += RunsLine(s, r, fac, dnames);
+/// What the merge knows of the campaign while it reads the rows.
+struct MergeContext {
+  const std::string& dir;
+  const std::string& facility_name;
+  const std::vector<std::string>& dnames;
+  const std::map<std::string, std::string>& criterion_of;  // requirement id -> criterion
+};
 
-    const std::string suite = s.cls + "." + s.variant;
+/// The criterion a requirement is judged by ("" for an id the campaign does not list).
+std::string CriterionOf(const MergeContext& cx, const std::string& requirement) {
+  const auto it = cx.criterion_of.find(requirement);
+  return it == cx.criterion_of.end() ? std::string() : it->second;
+}
 
-    std::string tc = "    <testcase name=\"" + Xml(s.id) + "\" classname=\"" + Xml(suite) + "\" time=\"" +
-                     Cell(r["wall_s"]) + "\">";
-    auto& jc = junit_counts[suite];
-    ++jc[0];
-    if (status == "failed") {
-      ++jc[1];
-      tc += "<failure message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</failure>";
-    } else if (status == "errored") {
-      ++jc[2];
-      tc += "<error message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</error>";
-    }
-    junit[suite].push_back(tc + "</testcase>\n");
+/// One row of the plan: its result (or an errored one) tallied.
+void TallyRow(const MergeContext& cx, const Scenario& s, MergeTally& t) {
+  const std::string& dir = cx.dir;
+  const std::string& facility_name = cx.facility_name;
+  if (!t.ids_seen.insert(s.id).second) t.reconciled = false;  // duplicate ids
+  std::string err;
+  const auto res = ReadResult(dir, s.id, err);
+  nlohmann::json r = res ? *res
+                         : ErroredResult(s, err.empty() ? "no result (never run, or the run was lost)" : err, 0.0,
+                                         facility_name);
+  const std::string status = r["status"];
+  const nlohmann::json& m = r["metrics"];
+  auto metric = [&](const char* k) { return m.contains(k) ? m[k] : nlohmann::json(nullptr); };
+  if (status == "passed") ++t.passed;
+  else if (status == "failed") ++t.failed;
+  else ++t.errored;
+  const std::string gkey = s.cls + "|" + s.variant + "|" + s.vehicle;
+  if (!t.groups.count(gkey)) t.group_order.push_back(gkey);
+  for (Group* g : {&t.groups[gkey], &t.per_class[s.cls], &t.per_class["overall"]}) {
+    ++g->planned;
+    if (status == "passed") ++g->passed;
+    else if (status == "failed") ++g->failed;
+    else ++g->errored;
   }
-  // SVF lockstep rows (results/ID.svf-lockstep.json): extra runs.csv rows beside the FES's, compared
-  // with them (verdict and command digest); they do not count in planned/passed (the FES is judged).
+  const std::string fac = r.value("facility", facility_name);
+  for (const auto& sv : r["solves"]) {
+    t.solves_csv += CsvLine({s.id, fac, Cell(sv["index"]), Cell(sv["reason"]), Cell(sv["kind"]), Cell(sv["status"]),
+                           Cell(sv["iterations"]), Cell(sv["solve_ms"])});
+    t.solve_ms[fac].push_back(sv["solve_ms"].get<double>());
+    t.iterations[fac].push_back(sv["iterations"].get<double>());
+  }
+  if (status != "errored") {
+    // Counted once per run (a run that enters a mode twice exercised it once).
+    std::set<std::string> modes_seen, transitions_seen, reasons_seen;
+    for (const std::string& mode : SplitSemi(Cell(metric("modes")))) {
+      if (modes_seen.insert(mode).second) ++t.mode_runs[mode];
+    }
+    for (const auto& tn : r["transitions"]) {
+      const std::string name = tn.get<std::string>();
+      if (transitions_seen.insert(name).second) ++t.transition_runs[name];
+    }
+    for (const std::string& why : SplitSemi(Cell(metric("replan_reasons")))) {
+      if (reasons_seen.insert(why).second) ++t.reason_runs[why];
+    }
+    if (metric("emergency") == 1) ++t.emergency;
+    if (metric("min_error") == 1) ++t.min_error;
+    if (!metric("infeasibility").is_null()) ++t.infeasible;
+    // cannot_brake declarations, with or without the truth's certificate; certified rows not declared.
+    // (the test plan's soft speed: touchdown_vz 0.5 + tol 0.1; the verdict uses the row's own criteria)
+    const std::string cb = CannotBrakeCoverageKey(metric("infeasibility"), metric("braking_bound_mps"));
+    if (cb == "declared_certified") ++t.cannot_brake_certified;
+    if (cb == "declared_not_certified") ++t.cannot_brake_uncertified;
+    if (cb == "certified_not_declared") ++t.certified_undeclared;
+  }
+  // Requirements this row verifies: failed when one of the verdict's sentences breaks its criterion.
+  std::set<std::string> broken;
+  for (const auto& f : r["failures"]) {
+    for (const std::string& c : CriteriaOfFailure(f.get<std::string>())) broken.insert(c);
+  }
+  for (const std::string& id : s.requirements) {
+    Group& g = t.req[id];
+    ++g.planned;
+    if (status == "errored") ++g.errored;
+    else if (broken.count(CriterionOf(cx, id))) ++g.failed;
+    else ++g.passed;
+  }
+  if (r.contains("limits") && r["limits"].is_object() && !r["limits"].empty()) {
+    t.limits_of[s.cls].insert(r["limits"].dump());
+  }
+  const std::string rerun = RerunCommand(s);
+  if (status != "passed") {
+    // What the report groups and links by: the row's class and variant, the criteria its verdict
+    // broke (errored: the facility's), the command that makes its run folder and where that is.
+    nlohmann::json crit = nlohmann::json::array();
+    if (status == "errored") crit.push_back("errored");
+    for (const std::string& c : broken) crit.push_back(c);
+    if (status == "failed" && broken.empty()) crit.push_back("outcome");
+    const bool folder = std::filesystem::exists(dir + "/runs/" + s.id + "/summary.json");
+    t.failures.push_back({{"id", s.id}, {"status", status}, {"reason", r["reason"]}, {"rerun", rerun},
+                        {"class", s.cls}, {"variant", s.variant}, {"vehicle", s.vehicle}, {"criteria", crit},
+                        {"run_folder", folder ? nlohmann::json("runs/" + s.id) : nlohmann::json(nullptr)},
+                        {"make_run_folder", "build/bin/campaign rerun " + s.id + " --out " + dir}});
+  }
+  t.runs_csv += RunsLine(s, r, fac, cx.dnames);
+
+  const std::string suite = s.cls + "." + s.variant;
+
+  std::string tc = "    <testcase name=\"" + Xml(s.id) + "\" classname=\"" + Xml(suite) + "\" time=\"" +
+                   Cell(r["wall_s"]) + "\">";
+  auto& jc = t.junit_counts[suite];
+  ++jc[0];
+  if (status == "failed") {
+    ++jc[1];
+    tc += "<failure message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</failure>";
+  } else if (status == "errored") {
+    ++jc[2];
+    tc += "<error message=\"" + Xml(Cell(r["reason"])) + "\">" + Xml(rerun) + "</error>";
+  }
+  t.junit[suite].push_back(tc + "</testcase>\n");
+}
+
+/// SVF lockstep rows (results/ID.svf-lockstep.json): extra runs.csv rows beside the FES's, compared
+/// with them (verdict and command digest); they do not count in planned/passed (the FES is judged).
+nlohmann::json TallySvfRows(const MergeContext& cx, const std::vector<Scenario>& manifest, MergeTally& t) {
+  const std::string& dir = cx.dir;
   nlohmann::json svf = {{"rows", 0}, {"same", 0}, {"mismatches", nlohmann::json::array()}};
   for (const Scenario& s : manifest) {
     std::string err;
@@ -326,12 +340,12 @@ nlohmann::json Merge(const std::string& dir) {
     }
     svf["rows"] = svf["rows"].get<int>() + 1;
     for (const auto& x : (*sv)["solves"]) {
-      solves_csv += CsvLine({s.id, "svf-lockstep", Cell(x["index"]), Cell(x["reason"]), Cell(x["kind"]),
+      t.solves_csv += CsvLine({s.id, "svf-lockstep", Cell(x["index"]), Cell(x["reason"]), Cell(x["kind"]),
                              Cell(x["status"]), Cell(x["iterations"]), Cell(x["solve_ms"])});
-      solve_ms["svf-lockstep"].push_back(x["solve_ms"].get<double>());
-      iterations["svf-lockstep"].push_back(x["iterations"].get<double>());
+      t.solve_ms["svf-lockstep"].push_back(x["solve_ms"].get<double>());
+      t.iterations["svf-lockstep"].push_back(x["iterations"].get<double>());
     }
-    runs_csv += RunsLine(s, *sv, "svf-lockstep", dnames);
+    t.runs_csv += RunsLine(s, *sv, "svf-lockstep", cx.dnames);
     const auto fes = ReadResult(dir, s.id, err);
     auto digest = [](const nlohmann::json& r) { return r["metrics"].value("command_digest", std::string()); };
     const bool same = fes && (*fes)["verdict"] == (*sv)["verdict"] && !digest(*fes).empty() &&
@@ -346,7 +360,13 @@ nlohmann::json Merge(const std::string& dir) {
                               " " + digest(*sv) + ((*sv)["status"] == "errored" ? " (" + Cell((*sv)["reason"]) + ")" : "")}});
     }
   }
-  // Result files that belong to no row of the plan: the merge would not account for them.
+  return svf;
+}
+
+/// Result files that belong to no row of the plan: the merge would not account for them.
+bool NoStrayResults(const std::string& dir, const std::vector<Scenario>& manifest) {
+  namespace fs = std::filesystem;
+  bool reconciled = true;
   if (fs::exists(dir + "/results")) {
     std::set<std::string> all_ids;
     for (const Scenario& s : manifest) all_ids.insert(s.id);
@@ -357,16 +377,97 @@ nlohmann::json Merge(const std::string& dir) {
       (void)name;
     }
   }
-  const int planned = static_cast<int>(rows.size());
-  reconciled = reconciled && planned == passed + failed + errored;
+  return reconciled;
+}
 
+/// Which modes, transitions, replan reasons and landings the rows exercised, and which never.
+nlohmann::json Coverage(const MergeTally& t) {
+  nlohmann::json cov;
+  cov["modes"] = t.mode_runs;
+  cov["transitions"] = t.transition_runs;
+  cov["replan_reasons"] = t.reason_runs;
+  cov["emergency_landings"] = t.emergency;
+  cov["min_error_landings"] = t.min_error;
+  cov["declared_infeasible"] = t.infeasible;
+  cov["cannot_brake"] = {{"declared_certified", t.cannot_brake_certified},
+                         {"declared_not_certified", t.cannot_brake_uncertified},
+                         {"certified_not_declared", t.certified_undeclared}};
+  std::vector<std::string> never;
+  for (int i = 0; i < mvm::kModeCount; ++i) {
+    const std::string name = mvm::ModeName(mvm::ModeFromIndex(i));
+    if (!t.mode_runs.count(name)) never.push_back("mode " + name);
+  }
+  std::set<std::string> table_transitions;
+  for (const mvm::ModeRow& row : mvm::GetModeRows()) {
+    if (row.entry.disposition == mvm::Disposition::kTransition && row.entry.next != row.mode) {
+      table_transitions.insert(std::string(mvm::ModeName(row.mode)) + "->" + mvm::ModeName(row.entry.next));
+    }
+  }
+  for (const std::string& tr : table_transitions) {
+    if (!t.transition_runs.count(tr)) never.push_back("transition " + tr);
+  }
+  for (const char* why : {"first_plan", "phase_change", "tracking_error", "propulsion_fault", "retarget", "retry"}) {
+    if (!t.reason_runs.count(why)) never.push_back(std::string("replan reason ") + why);
+  }
+  if (t.emergency == 0) never.push_back("emergency landing");
+  if (t.min_error == 0) never.push_back("min-error landing");
+  if (t.infeasible == 0) never.push_back("declared infeasibility");
+  cov["never_exercised"] = never;
+  return cov;
+}
+
+/// junit.xml: one testsuite per class.variant, one testcase per row.
+std::string JunitXml(const std::string& campaign, int planned, const MergeTally& t) {
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" + Xml(campaign) +
+                    "\" tests=\"" + std::to_string(planned) + "\" failures=\"" + std::to_string(t.failed) +
+                    "\" errors=\"" + std::to_string(t.errored) + "\">\n";
+  for (const auto& [suite, cases] : t.junit) {
+    const auto& jc = t.junit_counts.at(suite);
+    xml += "  <testsuite name=\"" + Xml(suite) + "\" tests=\"" + std::to_string(jc[0]) + "\" failures=\"" +
+           std::to_string(jc[1]) + "\" errors=\"" + std::to_string(jc[2]) + "\">\n";
+    for (const std::string& c : cases) xml += c;
+    xml += "  </testsuite>\n";
+  }
+  xml += "</testsuites>\n";
+
+  return xml;
+}
+
+}  // namespace
+
+nlohmann::json Merge(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::vector<Scenario> manifest = ReadManifest(dir + "/manifest.csv");
+  const nlohmann::json meta = nlohmann::json::parse(ReadText(dir + "/campaign.json"));
+  nlohmann::json run_info = nlohmann::json::object();
+  if (fs::exists(dir + "/run.json")) run_info = nlohmann::json::parse(ReadText(dir + "/run.json"));
+  const std::vector<Scenario> rows = SelectedRows(dir, manifest);
+  std::map<std::string, std::string> criterion_of;  // requirement id -> criterion
+  for (const auto& r : meta["requirements"]) criterion_of[r["id"]] = r["criterion"];
+
+  const std::vector<std::string> dnames = DispersedNames(rows);
+  std::vector<std::string> header = RunsColumns();
+  for (const std::string& d : dnames) header.push_back("d." + d);
+  for (const std::string& k : RunsTailColumns()) header.push_back(k);
+  MergeTally t;
+  t.runs_csv = CsvLine(header);
+  t.solves_csv = CsvLine({"id", "facility", "index", "reason", "kind", "status", "iterations", "solve_ms"});
+  const std::string facility_name = run_info.value("facility", "fes");
+  const MergeContext cx{dir, facility_name, dnames, criterion_of};
+  for (const Scenario& s : rows) TallyRow(cx, s, t);
+  const nlohmann::json svf = TallySvfRows(cx, manifest, t);
+  const int planned = static_cast<int>(rows.size());
+  const bool reconciled =
+      t.reconciled && NoStrayResults(dir, manifest) && planned == t.passed + t.failed + t.errored;
+
+  nlohmann::json summary;
   summary["campaign"] = meta["campaign"];
   summary["campaign_seed"] = meta["campaign_seed"];
   summary["facility"] = facility_name;
   summary["planned"] = planned;
-  summary["passed"] = passed;
-  summary["failed"] = failed;
-  summary["errored"] = errored;
+  summary["passed"] = t.passed;
+  summary["failed"] = t.failed;
+  summary["errored"] = t.errored;
   summary["reconciled"] = reconciled;
   // Without run.json (results merged from elsewhere) or with no time measured these facts do not
   // exist: null, not 0.
@@ -383,10 +484,10 @@ nlohmann::json Merge(const std::string& dir) {
   summary["jobs"] = number_or_null("jobs");
   summary["git_revision"] = FSVF_GIT_REVISION;
   summary["groups"] = nlohmann::json::array();
-  for (const std::string& g : group_order) {
+  for (const std::string& g : t.group_order) {
     const std::string cls = g.substr(0, g.find('|'));
     const std::string rest = g.substr(g.find('|') + 1);
-    const Group& x = groups[g];
+    const Group& x = t.groups[g];
     summary["groups"].push_back({{"class", cls}, {"variant", rest.substr(0, rest.find('|'))},
                                  {"vehicle", rest.substr(rest.find('|') + 1)}, {"planned", x.planned},
                                  {"passed", x.passed}, {"failed", x.failed}, {"errored", x.errored}});
@@ -394,15 +495,15 @@ nlohmann::json Merge(const std::string& dir) {
   // k failures of n judged rows (errored rows count as failures: no evidence the flight was right).
   nlohmann::json st = nlohmann::json::object();
   for (const char* cls : {"1D", "3D", "RTG", "overall"}) {
-    const Group& x = per_class[cls];
+    const Group& x = t.per_class[cls];
     const int k = x.failed + x.errored;
     st[cls] = {{"n", x.planned}, {"passed", x.passed}, {"failed", x.failed}, {"errored", x.errored},
                {"cp_upper_95", x.planned > 0 ? nlohmann::json(ClopperPearsonUpper(k, x.planned)) : nlohmann::json(nullptr)}};
   }
   summary["statistics"] = st;
   nlohmann::json solver = nlohmann::json::object();
-  for (const auto& [fac, v] : solve_ms) {
-    const Stats a = Describe(v), b = Describe(iterations[fac]);
+  for (const auto& [fac, v] : t.solve_ms) {
+    const Stats a = Describe(v), b = Describe(t.iterations[fac]);
     solver[fac] = {{"solves", a.count},
                    {"solve_ms", {{"median", a.median}, {"mean", a.mean}, {"max", a.max}, {"min", a.min}}},
                    {"iterations", {{"median", b.median}, {"mean", b.mean}, {"max", b.max}, {"min", b.min}}}};
@@ -410,66 +511,24 @@ nlohmann::json Merge(const std::string& dir) {
   summary["solver"] = solver;
   summary["requirements"] = nlohmann::json::array();
   for (const auto& r : meta["requirements"]) {
-    const Group& g = req[r["id"]];
+    const Group& g = t.req[r["id"]];
     summary["requirements"].push_back({{"id", r["id"]}, {"text", r["text"]}, {"criterion", r["criterion"]},
                                        {"scenarios", g.planned}, {"passed", g.passed}, {"failed", g.failed},
                                        {"errored", g.errored}});
   }
-  nlohmann::json cov;
-  cov["modes"] = mode_runs;
-  cov["transitions"] = transition_runs;
-  cov["replan_reasons"] = reason_runs;
-  cov["emergency_landings"] = emergency;
-  cov["min_error_landings"] = min_error;
-  cov["declared_infeasible"] = infeasible;
-  cov["cannot_brake"] = {{"declared_certified", cannot_brake_certified},
-                         {"declared_not_certified", cannot_brake_uncertified},
-                         {"certified_not_declared", certified_undeclared}};
-  std::vector<std::string> never;
-  for (int i = 0; i < mvm::kModeCount; ++i) {
-    const std::string name = mvm::ModeName(mvm::ModeFromIndex(i));
-    if (!mode_runs.count(name)) never.push_back("mode " + name);
-  }
-  std::set<std::string> table_transitions;
-  for (const mvm::ModeRow& row : mvm::GetModeRows()) {
-    if (row.entry.disposition == mvm::Disposition::kTransition && row.entry.next != row.mode) {
-      table_transitions.insert(std::string(mvm::ModeName(row.mode)) + "->" + mvm::ModeName(row.entry.next));
-    }
-  }
-  for (const std::string& t : table_transitions) {
-    if (!transition_runs.count(t)) never.push_back("transition " + t);
-  }
-  for (const char* why : {"first_plan", "phase_change", "tracking_error", "propulsion_fault", "retarget", "retry"}) {
-    if (!reason_runs.count(why)) never.push_back(std::string("replan reason ") + why);
-  }
-  if (emergency == 0) never.push_back("emergency landing");
-  if (min_error == 0) never.push_back("min-error landing");
-  if (infeasible == 0) never.push_back("declared infeasibility");
-  cov["never_exercised"] = never;
-  summary["coverage"] = cov;
-  summary["failures"] = failures;
+  summary["coverage"] = Coverage(t);
+  summary["failures"] = t.failures;
   // Per class, the pass criteria's limits when every row of the class was judged against the same
   // ones (the report draws them), else null.
   summary["limits"] = nlohmann::json::object();
-  for (const auto& [cls, set] : limits_of) {
+  for (const auto& [cls, set] : t.limits_of) {
     summary["limits"][cls] = set.size() == 1 ? nlohmann::json::parse(*set.begin()) : nlohmann::json(nullptr);
   }
   if (svf["rows"].get<int>() > 0 || !svf["mismatches"].empty()) summary["svf_lockstep"] = svf;
 
-  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" + Xml(meta["campaign"].get<std::string>()) +
-                    "\" tests=\"" + std::to_string(planned) + "\" failures=\"" + std::to_string(failed) +
-                    "\" errors=\"" + std::to_string(errored) + "\">\n";
-  for (const auto& [suite, cases] : junit) {
-    const auto& jc = junit_counts[suite];
-    xml += "  <testsuite name=\"" + Xml(suite) + "\" tests=\"" + std::to_string(jc[0]) + "\" failures=\"" +
-           std::to_string(jc[1]) + "\" errors=\"" + std::to_string(jc[2]) + "\">\n";
-    for (const std::string& c : cases) xml += c;
-    xml += "  </testsuite>\n";
-  }
-  xml += "</testsuites>\n";
-
-  WriteAtomic(dir + "/runs.csv", runs_csv);
-  WriteAtomic(dir + "/solves.csv", solves_csv);
+  const std::string xml = JunitXml(meta["campaign"].get<std::string>(), planned, t);
+  WriteAtomic(dir + "/runs.csv", t.runs_csv);
+  WriteAtomic(dir + "/solves.csv", t.solves_csv);
   WriteAtomic(dir + "/junit.xml", xml);
   WriteAtomic(dir + "/summary.json", summary.dump(1) + "\n");
   return summary;
